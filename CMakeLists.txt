@@ -14,7 +14,6 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 option(ETALON_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(ETALON_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ETALON_WERROR "Treat warnings as errors" OFF)
-option(ETALON_STRESS_TESTS "Build the long-double stress suite of the ray kernels (in progress: known failures, see docs)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(EtalonHelpers)

@@ -5,6 +5,13 @@
 
 namespace etalon {
 
+namespace {
+
+// True for the first non-zero component positive: exactly one of n and −n.
+inline bool PositiveSide(const Vec3& n) { return n.x > 0.0 || (n.x == 0.0 && (n.y > 0.0 || (n.y == 0.0 && n.z > 0.0))); }
+
+}  // namespace
+
 int SolveQuadratic(double a, double b, double c, double& t0, double& t1) {
   // D = b² − a c, with the product's rounding error recovered by an FMA (Kahan) so that nearly
   // tangent rays get the sign of D right.
@@ -42,8 +49,8 @@ Quadric TransformQuadric(const Quadric& q, const Affine& w) {
 void Primitive::Intersect(const Ray& rayIn, double t0, double t1, SpanList& out) const {
   // Directions far from unit length are rescaled by a power of two (exact: every t scales back exactly)
   // so that the squares of d in the quadric neither underflow nor overflow. Rays of the renderer are unit.
+  if (!IsFinite(rayIn.d) || !IsFinite(rayIn.o)) return;  // NaN or infinite: no ray (NaN would pass every test)
   const double dMax = MaxAbsComponent(rayIn.d);
-  if (!std::isfinite(dMax)) return;  // a NaN or infinite direction defines no ray
   if (dMax > 0.0 && !(dMax >= 0x1p-200 && dMax <= 0x1p200)) {
     const int e = std::ilogb(dMax);
     const Ray scaled{rayIn.o, Vec3(std::ldexp(rayIn.d.x, -e), std::ldexp(rayIn.d.y, -e), std::ldexp(rayIn.d.z, -e))};
@@ -84,7 +91,12 @@ void Primitive::IntersectScaled(const Ray& ray, double t0, double t1, SpanList& 
     const double denom = glm::dot(pl.n, ray.d);
     const double num = pl.Eval(ray.o);
     if (denom == 0.0) {
-      if (num <= 0.0) return;  // outside the half-space, or lying in its plane: a miss
+      // Parallel to the plane: inside or outside it all along. Lying exactly in it, a tie-break on the
+      // normal's direction puts the ray in exactly one of two complementary half-spaces (the rule that
+      // keeps rasterised triangles from sharing pixels): a ray in the shared face plane of two cubes
+      // unioned face to face then hits one of them instead of passing between both (a see-through crack
+      // along that line of pixels), and A ∩ B of two abutting solids still shows no phantom face.
+      if (num < 0.0 || (num == 0.0 && !PositiveSide(pl.n))) return;
       continue;
     }
     const double t = -num / denom;
@@ -106,27 +118,34 @@ void Primitive::IntersectScaled(const Ray& ray, double t0, double t1, SpanList& 
   // a point of the ray near the surface rather than about the ray origin. About a far-away origin (a
   // camera at distance D from a part of size r) c would cancel ~D²/r² of its digits (Haines et al.,
   // "Precision improvements for ray/sphere intersection", Ray Tracing Gems, 2019). First the point closest
-  // to the quadric's origin (never farther than the ray origin); then, if that is not farther away, the
+  // to the quadric's origin (never farther than the ray origin); then, when b² − ac still cancels, the
   // vertex of q along the ray (b = 0 there, c = −disc/a): for an anisotropic quadric (a flat ellipsoid,
-  // a long thin cylinder seen end-on) the Euclidean closest point can be far from where q is small, and
-  // b² − ac would still cancel to the thickness²/size² of the digits.
+  // a long thin cylinder, a needle cone) the Euclidean closest point can be far from where q is small,
+  // and b² − ac would lose ~(size/thickness)² of its digits.
   const Vec3 x0 = quadric.Local(ray.o);
   const Vec3 dl = quadric.frame * ray.d;
   const double dd = glm::dot(dl, dl);
   double tq = dd > 0.0 ? -glm::dot(x0, dl) / dd : 0.0;
   Vec3 xq = x0 + tq * dl;
-  const Vec3 Ad = quadric.A * dl;
-  const double a = glm::dot(dl, Ad);
-  if (a != 0.0) {
-    const double tv = -(glm::dot(Ad, xq) + glm::dot(dl, quadric.b)) / a;  // A is symmetric
-    if (std::fabs(tv) * MaxAbsComponent(dl) <= MaxAbsComponent(x0) + MaxAbsComponent(xq)) {
+  const double a = glm::dot(dl, quadric.A * dl);
+  Vec3 Axb = quadric.A * xq + quadric.b;
+  double b = glm::dot(dl, Axb);
+  double c = glm::dot(xq, Axb) + glm::dot(quadric.b, xq) + quadric.c;
+  if (a != 0.0 && 16.0 * std::fabs(b * b - a * c) < b * b + std::fabs(a * c)) {
+    // b² − ac cancels: re-expand about the vertex, if it lies within the primitive's box size of the
+    // closest point (world units; rounding there is then no worse). A far vertex (a ≈ 0: a ray along a
+    // cylinder's axis or a cone's generator) would cancel the near root instead.
+    const double tv = -b / a;
+    const double size = bounds.IsBounded() ? MaxAbsComponent(bounds.Diagonal()) : 0.0;
+    const Vec3 closeOffset = ray.o + tq * ray.d - quadric.origin;
+    if (MaxAbsComponent(closeOffset + tv * ray.d) <= MaxAbsComponent(closeOffset) + size) {
       xq += tv * dl;
       tq += tv;
+      Axb = quadric.A * xq + quadric.b;
+      b = glm::dot(dl, Axb);
+      c = glm::dot(xq, Axb) + glm::dot(quadric.b, xq) + quadric.c;
     }
   }
-  const Vec3 Axb = quadric.A * xq + quadric.b;
-  const double b = glm::dot(dl, Axb);
-  const double c = glm::dot(xq, Axb) + glm::dot(quadric.b, xq) + quadric.c;
   const auto qs = static_cast<std::int16_t>(QuadricSurface());
   auto emit = [&](double sIn, bool quadIn, double sOut, bool quadOut) {
     SpanEnd in = planeIn, outEnd = planeOut;
@@ -135,19 +154,28 @@ void Primitive::IntersectScaled(const Ray& ray, double t0, double t1, SpanList& 
     if (in.t < outEnd.t) out.push_back(Span{in, outEnd});
   };
 
-  double r0 = 0, r1 = 0;
-  const int n = SolveQuadratic(a, b, c, r0, r1);
-  r0 += tq;
-  r1 += tq;
-  if (n == 0) {
-    // No crossing: q keeps one sign along the whole ray.
-    const double sign = a != 0.0 ? a : (b != 0.0 ? 0.0 : c);
-    if (sign > 0.0) emit(0, false, 0, false);
+  if (a == 0.0) {
+    // q is linear (a ray along a cylinder's axis or a cone's generator). Handled before the quadratic
+    // formula: with b subnormal, b² − ac underflows to 0 and would read as "no crossing".
+    if (b == 0.0) {
+      if (c > 0.0) emit(0, false, 0, false);
+      return;
+    }
+    const double r = tq - c / (2.0 * b);  // may be ±inf: emit() then keeps the plane ends
+    if (b > 0.0) emit(r, true, 0, false);
+    else emit(0, false, r, true);
     return;
   }
-  if (n == 1) {  // a == 0: q is linear, inside on one side of the root
-    if (b > 0.0) emit(r0, true, 0, false);
-    else emit(0, false, r0, true);
+  double r0 = 0, r1 = 0;
+  int n = SolveQuadratic(a, b, c, r0, r1);
+  r0 += tq;
+  r1 += tq;
+  // Two roots closer than the resolution of t are a double root: a tangent (a < 0: a miss) or a ray
+  // through a cone's apex (a > 0: inside on both sides), not a sliver span or a sliver gap.
+  if (n == 2 && !(r1 - r0 > 4.0 * std::numeric_limits<double>::epsilon() * std::fmax(std::fabs(r0), std::fabs(r1)))) n = 0;
+  if (n == 0) {
+    // No crossing: q keeps the sign of a along the whole ray.
+    if (a > 0.0) emit(0, false, 0, false);
     return;
   }
   if (a < 0.0) {

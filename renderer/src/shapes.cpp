@@ -11,9 +11,14 @@ namespace {
 
 [[noreturn]] void Bad(const std::string& problem) { throw InputError("", "", problem); }
 
-Plane MakePlane(const Vec3& n, double d) {
+Plane MakePlane(const Vec3& nIn, double dIn) {
+  // Rescale by a power of two first (exact) so that |n|² neither underflows nor overflows.
+  const double m = MaxAbsComponent(nIn);
+  if (!(m > 0.0) || !std::isfinite(m)) Bad("a plane needs a non-zero normal (a, b, c)");
+  const int e = -std::ilogb(m);
+  const Vec3 n(std::ldexp(nIn.x, e), std::ldexp(nIn.y, e), std::ldexp(nIn.z, e));
+  const double d = std::ldexp(dIn, e);
   const double len = glm::length(n);
-  if (!(len > 0.0) || !std::isfinite(len)) Bad("a plane needs a non-zero normal (a, b, c)");
   return {n / len, d / len};
 }
 
@@ -177,17 +182,18 @@ Primitive MakeQuadric(const std::array<double, 10>& k, const std::vector<std::ar
   if (!(quadMag > 0.0)) Bad("all coefficients but K are zero: not a surface");
   Primitive p;
   p.kind = PrimitiveKind::kQuadric;
-  // Scale so the largest coefficient is in [1, 2) (the inside sign is unchanged by a positive factor). A
-  // power of two is exact and cannot overflow: 1/mag is inf for subnormal coefficients (1e-310).
-  const double s = std::ldexp(1.0, -std::ilogb(mag));
+  // Scale so the largest coefficient is in [1, 2) (the inside sign is unchanged by a positive factor), by
+  // a power of two applied to each coefficient: exact, and no overflow (1/mag is inf for 1e-310).
+  const int e = -std::ilogb(mag);
+  auto sc = [&](size_t i) { return std::ldexp(k[i], e); };
   Mat3 A;
-  A[0][0] = k[0] * s; A[1][1] = k[1] * s; A[2][2] = k[2] * s;
-  A[0][1] = A[1][0] = k[3] * s;
-  A[1][2] = A[2][1] = k[4] * s;
-  A[0][2] = A[2][0] = k[5] * s;
+  A[0][0] = sc(0); A[1][1] = sc(1); A[2][2] = sc(2);
+  A[0][1] = A[1][0] = sc(3);
+  A[1][2] = A[2][1] = sc(4);
+  A[0][2] = A[2][0] = sc(5);
   p.quadric.A = A;
-  p.quadric.b = Vec3(k[6], k[7], k[8]) * s;
-  p.quadric.c = k[9] * s;
+  p.quadric.b = Vec3(sc(6), sc(7), sc(8));
+  p.quadric.c = sc(9);
   for (const auto& q : bounds) {
     for (double v : q)
       if (!std::isfinite(v)) Bad("bound coefficients must be finite");

@@ -8,11 +8,7 @@ etalon_add_test(NAME renderer_tests
     span_test.cpp
     sun_position_test.cpp
   DEPS etalon::renderer nlohmann_json::nlohmann_json)
-# The long-double stress suite still exposes failures (near-degenerate quadrics, cone apexes, edge/vertex
-# rays) that are being fixed; it is kept out of the default run until then (-DETALON_STRESS_TESTS=ON).
-if(ETALON_STRESS_TESTS)
-  etalon_add_test(NAME renderer_stress_tests SOURCES stress_primitive_test.cpp stress_scene_test.cpp DEPS etalon::renderer)
-endif()
+etalon_add_test(NAME renderer_stress_tests SOURCES stress_primitive_test.cpp stress_scene_test.cpp DEPS etalon::renderer)
 etalon_add_test(NAME renderer_povray_tests SOURCES povray_crosscheck_test.cpp
   DEPS etalon::renderer etalon_test_support opencv_imgproc nlohmann_json::nlohmann_json)
 etalon_add_test(NAME renderer_io_tests SOURCES scene_io_test.cpp DEPS etalon::renderer)

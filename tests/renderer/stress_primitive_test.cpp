@@ -14,10 +14,6 @@
 //    axis, through a cone apex, denormal/tiny/huge/zero directions.
 // 3. Near-degenerate quadrics: flat ellipsoids, long thin cylinders, needle cones, tiny-coefficient
 //    quadrics, hyperboloids close to a cone.
-#include "etalon/renderer/primitive.h"
-
-#include "etalon/renderer/shapes.h"
-
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <tbb/parallel_for.h>
@@ -33,6 +29,9 @@
 #include <random>
 #include <string>
 #include <vector>
+
+#include "etalon/renderer/primitive.h"
+#include "etalon/renderer/shapes.h"
 
 namespace etalon {
 namespace {
@@ -138,15 +137,24 @@ struct Rng {
     LD n = 0;
     do {
       n = 0;
-      for (LD& c : q) { c = U(-1, 1); n += c * c; }
+      for (LD& c : q) {
+        c = U(-1, 1);
+        n += c * c;
+      }
     } while (n > 1 || n < 1e-4L);
     n = std::sqrt(n);
     for (LD& c : q) c /= n;
     const LD w = q[0], x = q[1], y = q[2], z = q[3];
     M3 r;
-    r.m[0][0] = 1 - 2 * (y * y + z * z); r.m[0][1] = 2 * (x * y - w * z);     r.m[0][2] = 2 * (x * z + w * y);
-    r.m[1][0] = 2 * (x * y + w * z);     r.m[1][1] = 1 - 2 * (x * x + z * z); r.m[1][2] = 2 * (y * z - w * x);
-    r.m[2][0] = 2 * (x * z - w * y);     r.m[2][1] = 2 * (y * z + w * x);     r.m[2][2] = 1 - 2 * (x * x + y * y);
+    r.m[0][0] = 1 - 2 * (y * y + z * z);
+    r.m[0][1] = 2 * (x * y - w * z);
+    r.m[0][2] = 2 * (x * z + w * y);
+    r.m[1][0] = 2 * (x * y + w * z);
+    r.m[1][1] = 1 - 2 * (x * x + z * z);
+    r.m[1][2] = 2 * (y * z - w * x);
+    r.m[2][0] = 2 * (x * z - w * y);
+    r.m[2][1] = 2 * (y * z + w * x);
+    r.m[2][2] = 1 - 2 * (x * x + y * y);
     return r;
   }
 };
@@ -161,12 +169,25 @@ L3 AnyPerp(const L3& n) {
 // the quadric g ≥ 0. Surface indices follow etalon's (planes in the order given, then the quadric).
 
 enum class Kind {
-  kBox, kPolyhedron, kSphere, kEllipsoid, kCylinder, kConeFrustum, kConeApex, kDoubleCone,
-  kHyperboloid1, kHyperboloid2, kParaboloid, kPolygon, kCount
+  kBox,
+  kPolyhedron,
+  kSphere,
+  kEllipsoid,
+  kCylinder,
+  kConeFrustum,
+  kConeApex,
+  kDoubleCone,
+  kHyperboloid1,
+  kHyperboloid2,
+  kParaboloid,
+  kPolygon,
+  kCount
 };
 const char* KindName(Kind k) {
-  static const char* names[] = {"box", "polyhedron", "sphere", "ellipsoid", "cylinder", "cone frustum", "cone apex",
-                                "double cone", "hyperboloid 1 sheet", "hyperboloid 2 sheets", "paraboloid", "polygon"};
+  static const char* names[] = {
+      "box",          "polyhedron", "sphere",      "ellipsoid",           "cylinder",
+      "cone frustum", "cone apex",  "double cone", "hyperboloid 1 sheet", "hyperboloid 2 sheets",
+      "paraboloid",   "polygon"};
   return names[static_cast<int>(k)];
 }
 
@@ -194,15 +215,16 @@ struct RSpans {
 struct RefPrim {
   std::vector<std::pair<L3, LD>> planes;  // unit inward normal n, offset d
   QKind q = QKind::kNone;
-  L3 center, radii;                       // ellipsoid: g = 1 − Σ((x − c)/r)²
-  L3 base, axis;                          // axial: g = (r0 + k s)² − |x⊥|², s = (x − base)·axis
+  L3 center, radii;  // ellipsoid: g = 1 − Σ((x − c)/r)²
+  L3 base, axis;     // axial: g = (r0 + k s)² − |x⊥|², s = (x − base)·axis
   LD r0 = 0, k = 0;
-  M3 A;                                   // general: g = xᵀA x + 2 b·x + c
+  M3 A;  // general: g = xᵀA x + 2 b·x + c
   L3 b;
   LD c = 0;
-  L3 anchor;                              // the quadratic is set up about the ray's point closest to it
+  L3 anchor;    // the quadratic is set up about the ray's point closest to it
+  LD size = 1;  // the primitive's radius (for the expansion point's reach)
   bool polygon = false;
-  std::vector<L3> poly;                   // convex, either orientation, in the plane z = 0
+  std::vector<L3> poly;  // convex, either orientation, in the plane z = 0
 
   int QuadSurf() const { return static_cast<int>(planes.size()); }
 
@@ -321,7 +343,10 @@ struct RefPrim {
       }
       const LD t = -num / den;
       if (den > 0) {
-        if (t > lo) { lo = t; inS = static_cast<int>(k2); }
+        if (t > lo) {
+          lo = t;
+          inS = static_cast<int>(k2);
+        }
       } else if (t < hi) {
         hi = t;
         outS = static_cast<int>(k2);
@@ -340,18 +365,38 @@ struct RefPrim {
       if (hasOut && sOut < hi) e = {sOut, qs};
       if (a.t < e.t) out.push_back({a, e});
     };
-    // Expanded about the ray's point closest to the anchor (the apex of a cone, the centre otherwise):
-    // about a far origin, or about a cone's base, long double would lose the digits near the apex.
-    const LD tc = Dot(d, d) > 0 ? Dot(anchor - o, d) / Dot(d, d) : 0;
+    // Expanded about the ray's point closest to the anchor (the apex of a cone, the centre otherwise),
+    // then about the vertex of q along the ray unless that is far (a ray along an axis or generator):
+    // about a far origin, about a cone's base or about a point far from a thin cylinder's axis, even
+    // long double would lose the digits that matter (b² − ac cancels to thickness²/distance²).
+    LD tc = Dot(d, d) > 0 ? Dot(anchor - o, d) / Dot(d, d) : 0;
     LD qa, qb, qc;
     Along(o + tc * d, d, qa, qb, qc);
+    if (qa != 0) {
+      const LD tv = -qb / qa;
+      if (std::fabs(tv) * Norm(d) <= Norm(o - anchor) + 4 * size) {
+        tc += tv;
+        Along(o + tc * d, d, qa, qb, qc);
+      }
+    }
+    // One Newton step on the exact quadratic re-expanded at a root (where q is small) polishes it.
+    auto polish = [&](LD r) {
+      LD pa, pb, pc;
+      Along(o + r * d, d, pa, pb, pc);
+      const LD pd = pb * pb - pa * pc;
+      if (!(pd > 0) || pb == 0) return r;  // at a double root (a tangent) there is nothing to polish
+      const LD step = -pc / (pb + std::copysign(std::sqrt(pd), pb));  // the root of the re-expansion nearest r
+      return r + step;
+    };
     if (qa == 0) {
       if (qb == 0) {
         if (qc > 0) emit(false, 0, false, 0);
       } else {
-        const LD r = tc - qc / (2 * qb);
-        if (qb > 0) emit(true, r, false, 0);
-        else emit(false, 0, true, r);
+        const LD r = polish(tc - qc / (2 * qb));
+        if (qb > 0)
+          emit(true, r, false, 0);
+        else
+          emit(false, 0, true, r);
       }
       return out;
     }
@@ -361,7 +406,7 @@ struct RefPrim {
       return out;
     }
     const LD qq = -(qb + std::copysign(std::sqrt(disc), qb));
-    LD rA = tc + qq / qa, rB = tc + qc / qq;
+    LD rA = polish(tc + qq / qa), rB = polish(tc + qc / qq);
     if (rA > rB) std::swap(rA, rB);
     if (qa < 0) {
       emit(true, rA, true, rB);
@@ -413,11 +458,11 @@ struct Case {
   Kind kind{};
   Primitive prim;
   RefPrim ref;
-  LD R = 1;       // model-frame radius of a ball around `centre` containing the primitive
+  LD R = 1;  // model-frame radius of a ball around `centre` containing the primitive
   L3 centre;
-  std::vector<std::array<L3, 2>> segments;  // edges
-  std::vector<Ellipse> rims;                // curved edges
-  std::vector<L3> points;                   // vertices, apexes
+  std::vector<std::array<L3, 2>> segments;                      // edges
+  std::vector<Ellipse> rims;                                    // curved edges
+  std::vector<L3> points;                                       // vertices, apexes
   std::function<void(const RefPrim&, Rng&, L3&, L3&)> surface;  // a surface point and its outward normal (model frame)
   std::function<L3(Rng&)> target;  // optional: where random rays aim (default: the bounding ball)
   // Placement: world = L·model + T.
@@ -450,9 +495,12 @@ std::array<double, 4> PlaneCoefficients(const L3& nc, LD dc, const M3& Q, const 
   return {static_cast<double>(n.x), static_cast<double>(n.y), static_cast<double>(n.z), static_cast<double>(d)};
 }
 
-void SetGeneralReference(RefPrim& r, const std::array<double, 10>& k, const std::vector<std::array<double, 4>>& bounds) {
+void SetGeneralReference(RefPrim& r, const std::array<double, 10>& k,
+                         const std::vector<std::array<double, 4>>& bounds) {
   r.q = QKind::kGeneral;
-  r.A.m[0][0] = k[0]; r.A.m[1][1] = k[1]; r.A.m[2][2] = k[2];
+  r.A.m[0][0] = k[0];
+  r.A.m[1][1] = k[1];
+  r.A.m[2][2] = k[2];
   r.A.m[0][1] = r.A.m[1][0] = k[3];
   r.A.m[1][2] = r.A.m[2][1] = k[4];
   r.A.m[0][2] = r.A.m[2][0] = k[5];
@@ -474,8 +522,10 @@ L3 RandomPerp(Rng& rng, const L3& n) {
 // A (sphere or) ellipsoid of the given centre and radii, in its model frame.
 void FillEllipsoid(Case& cs, Kind kind, const Vec3& cD, const Vec3& radD) {
   RefPrim& r = cs.ref;
-  if (kind == Kind::kSphere) cs.prim = MakeSphere(cD, radD.x);
-  else cs.prim = MakeEllipsoid(cD, radD);
+  if (kind == Kind::kSphere)
+    cs.prim = MakeSphere(cD, radD.x);
+  else
+    cs.prim = MakeEllipsoid(cD, radD);
   r.q = QKind::kEllipsoid;
   r.center = ToL(cD);
   r.radii = ToL(radD);
@@ -493,9 +543,12 @@ void FillAxial(Case& cs, Kind kind, const Vec3& baseD, const Vec3& topD, double 
   RefPrim& r = cs.ref;
   const LD pi = 3.14159265358979323846L;
   const LD ra = raD, rb = rbD;
-  if (kind == Kind::kCylinder) cs.prim = MakeCylinder(baseD, topD, raD);
-  else if (kind == Kind::kDoubleCone) cs.prim = MakeDoubleCone(baseD, topD, raD);
-  else cs.prim = MakeCone(baseD, raD, topD, rbD);
+  if (kind == Kind::kCylinder)
+    cs.prim = MakeCylinder(baseD, topD, raD);
+  else if (kind == Kind::kDoubleCone)
+    cs.prim = MakeDoubleCone(baseD, topD, raD);
+  else
+    cs.prim = MakeCone(baseD, raD, topD, rbD);
   // Reference from the definition (base, top, radii as given, in long double).
   const L3 base = ToL(baseD), top = ToL(topD);
   const LD len = Norm(top - base);
@@ -519,8 +572,10 @@ void FillAxial(Case& cs, Kind kind, const Vec3& baseD, const Vec3& topD, double 
   const L3 u = AnyPerp(a), v = Unit(Cross(a, u));
   const LD rBase = raD, rTop = kind == Kind::kDoubleCone ? raD : rbD;
   cs.rims.push_back({base, rBase * u, rBase * v});
-  if (rTop > 0) cs.rims.push_back({top, rTop * u, rTop * v});
-  else cs.points.push_back(top);
+  if (rTop > 0)
+    cs.rims.push_back({top, rTop * u, rTop * v});
+  else
+    cs.points.push_back(top);
   if (kind == Kind::kDoubleCone) cs.points.push_back(cs.centre);
   const bool dbl = kind == Kind::kDoubleCone;
   cs.surface = [base, len, u, v, dbl, pi](const RefPrim& rp, Rng& g, L3& p, L3& n) {
@@ -580,9 +635,12 @@ void FillCanonicalQuadric(Case& cs, Kind kind, const M3& Q, const L3& C, LD al, 
   if (kind != Kind::kParaboloid) cs.rims.push_back({C - h * ez, rh * al * ex, rh * be * ey});
   cs.surface = [Q, C, al, be, ga, h, kind, pi, radiusAt](const RefPrim& rp, Rng& g, L3& p, L3& n) {
     LD z;
-    if (kind == Kind::kHyperboloid1) z = g.U(-h, h);
-    else if (kind == Kind::kHyperboloid2) z = g.Sign() * g.U(ga, h);
-    else z = g.U(0, h);
+    if (kind == Kind::kHyperboloid1)
+      z = g.U(-h, h);
+    else if (kind == Kind::kHyperboloid2)
+      z = g.Sign() * g.U(ga, h);
+    else
+      z = g.U(0, h);
     const LD rr = radiusAt(z);
     const double phi = static_cast<double>(g.U(0, 2 * pi));
     p = C + Mul(Q, L3{al * rr * static_cast<LD>(std::cos(phi)), be * rr * static_cast<LD>(std::sin(phi)), z});
@@ -670,8 +728,9 @@ Case MakeCase(Kind kind, Rng& rng) {
             for (int rr = 0; rr < 3; ++rr)
               for (int cc = 0; cc < 3; ++cc) m.m[rr][cc] = (*ns[rr])[cc];
             if (std::fabs(Det(m)) < 1e-9L) continue;
-            const L3 p = Mul(Inverse(m), L3{-r.planes[static_cast<size_t>(i)].second, -r.planes[static_cast<size_t>(j)].second,
-                                             -r.planes[static_cast<size_t>(k)].second});
+            const L3 p =
+                Mul(Inverse(m), L3{-r.planes[static_cast<size_t>(i)].second, -r.planes[static_cast<size_t>(j)].second,
+                                   -r.planes[static_cast<size_t>(k)].second});
             V v{p, {}};
             bool inside = true;
             for (int q = 0; q < n; ++q) {
@@ -710,8 +769,10 @@ Case MakeCase(Kind kind, Rng& rng) {
     case Kind::kEllipsoid: {
       const L3 c{rng.U(-0.3L, 0.3L), rng.U(-0.3L, 0.3L), rng.U(-0.3L, 0.3L)};
       L3 rad;
-      if (kind == Kind::kSphere) rad = {1, 1, 1}, rad = rng.U(0.3L, 1.0L) * rad;
-      else rad = {rng.U(0.2L, 1.0L), rng.U(0.2L, 1.0L), rng.U(0.2L, 1.0L)};
+      if (kind == Kind::kSphere)
+        rad = {1, 1, 1}, rad = rng.U(0.3L, 1.0L) * rad;
+      else
+        rad = {rng.U(0.2L, 1.0L), rng.U(0.2L, 1.0L), rng.U(0.2L, 1.0L)};
       FillEllipsoid(cs, kind, ToD(c), ToD(rad));
       break;
     }
@@ -748,7 +809,8 @@ Case MakeCase(Kind kind, Rng& rng) {
       std::vector<Vec3> vd;
       for (int i = 0; i < nv; ++i) {
         const LD rad = rng.U(0.5L, 1.0L);
-        vd.push_back(ToD(L3{rad * std::cos(ang[static_cast<size_t>(i)]), rad * std::sin(ang[static_cast<size_t>(i)]), 0}));
+        vd.push_back(
+            ToD(L3{rad * std::cos(ang[static_cast<size_t>(i)]), rad * std::sin(ang[static_cast<size_t>(i)]), 0}));
       }
       try {
         cs.prim = MakePolygon(vd);
@@ -800,6 +862,7 @@ void Place(Case& cs, Rng& rng) {
   if (rng.U() < 0.15L) T = sigma * cs.R * rng.LogU(3, 5) * rng.UnitVec();  // far from the origin
   w.t = ToD(T);
   cs.prim.Transform(w);
+  cs.ref.size = cs.R;
   cs.L = FromGlm(w.L);  // the double matrix etalon received is the truth
   cs.Linv = Inverse(cs.L);
   cs.T = ToL(w.t);
@@ -811,38 +874,52 @@ void Place(Case& cs, Rng& rng) {
 // Statistics.
 
 struct Stats {
-  std::vector<double> errT;       // every matched, non-clipped span end
-  std::vector<double> errTwc;     // well-conditioned: |cos θ| ≥ 0.01 (and ≥ 0.01·s from a cone apex)
-  std::vector<double> errTcond;   // errT·|cos θ| / (ε (1 + |T|/s)): the condition-normalised error
-  std::vector<double> errN;       // normal angle error (rad), every matched end
-  std::vector<double> errNwc;     // well-conditioned (|cos θ| ≥ 0.01, curvature κ ≤ 10/s), / (1 + (|T| + |t d|)/s)
-  std::vector<double> errNcond;   // errN / (ε (1 + κ (s + |T| + |t d|)/|cos θ|)): condition-normalised
+  std::vector<double> errT;      // every matched, non-clipped span end
+  std::vector<double> errTwc;    // well-conditioned: |cos θ| ≥ 0.01 (and ≥ 0.01·s from a cone apex)
+  std::vector<double> errTcond;  // errT·|cos θ| / (ε (1 + |T|/s)): the condition-normalised error
+  std::vector<double> errN;      // normal angle error (rad), every matched end
+  std::vector<double> errNwc;    // well-conditioned (|cos θ| ≥ 0.01, curvature κ ≤ 10/s), / (1 + (|T| + |t d|)/s)
+  std::vector<double> errNcond;  // errN / (ε (1 + κ (s + |T| + |t d|)/|cos θ|)): condition-normalised
   std::int64_t rays = 0, hits = 0, ends = 0;
   std::int64_t disagreeCount = 0, disagreeSurf = 0, disagreeRandom = 0;  // random: ray types 0, 1, 4
-  double maxDelta = 0;            // the largest δ_min/(s + |T|) of a disagreement
-  std::int64_t unexplained = 0;   // disagreements with no reference ray within δ giving etalon's answer
-  std::int64_t outOfBounds = 0;   // reference surface points outside prim.bounds
-  std::int64_t nonFinite = 0;     // NaN/inf in t or normals
-  std::vector<std::string> failures;  // the first few, with seed / primitive / ray
-  std::int64_t sensitivityChecked = 0;    // ends beyond the 1/|cos θ| model, checked against the reference's sensitivity
-  double maxSensRatio = 0;                // their largest error / sensitivity
+  double maxDelta = 0;                  // the largest δ_min/(s + |T|) of a disagreement
+  std::int64_t unexplained = 0;         // disagreements with no reference ray within δ giving etalon's answer
+  std::int64_t outOfBounds = 0;         // reference surface points outside prim.bounds
+  std::int64_t nonFinite = 0;           // NaN/inf in t or normals
+  std::vector<std::string> failures;    // the first few, with seed / primitive / ray
+  std::int64_t sensitivityChecked = 0;  // ends beyond the 1/|cos θ| model, checked against the reference's sensitivity
+  std::int64_t nearEventEnds = 0;       // of which within 4ε·(s + |T|) of an event (t not well defined)
+  double maxSensRatio = 0;              // their largest error / sensitivity
   double worstTcond = 0, worstNcond = 0;  // and where they occurred
   std::string worstTcondAt, worstNcondAt;
   void Merge(const Stats& o) {
-    if (o.worstTcond > worstTcond) { worstTcond = o.worstTcond; worstTcondAt = o.worstTcondAt; }
-    if (o.worstNcond > worstNcond) { worstNcond = o.worstNcond; worstNcondAt = o.worstNcondAt; }
+    if (o.worstTcond > worstTcond) {
+      worstTcond = o.worstTcond;
+      worstTcondAt = o.worstTcondAt;
+    }
+    if (o.worstNcond > worstNcond) {
+      worstNcond = o.worstNcond;
+      worstNcondAt = o.worstNcondAt;
+    }
     errT.insert(errT.end(), o.errT.begin(), o.errT.end());
     errTwc.insert(errTwc.end(), o.errTwc.begin(), o.errTwc.end());
     errTcond.insert(errTcond.end(), o.errTcond.begin(), o.errTcond.end());
     errN.insert(errN.end(), o.errN.begin(), o.errN.end());
     errNwc.insert(errNwc.end(), o.errNwc.begin(), o.errNwc.end());
     errNcond.insert(errNcond.end(), o.errNcond.begin(), o.errNcond.end());
-    rays += o.rays; hits += o.hits; ends += o.ends;
-    disagreeCount += o.disagreeCount; disagreeSurf += o.disagreeSurf; disagreeRandom += o.disagreeRandom;
+    rays += o.rays;
+    hits += o.hits;
+    ends += o.ends;
+    disagreeCount += o.disagreeCount;
+    disagreeSurf += o.disagreeSurf;
+    disagreeRandom += o.disagreeRandom;
     maxDelta = std::max(maxDelta, o.maxDelta);
     sensitivityChecked += o.sensitivityChecked;
+    nearEventEnds += o.nearEventEnds;
     maxSensRatio = std::max(maxSensRatio, o.maxSensRatio);
-    unexplained += o.unexplained; outOfBounds += o.outOfBounds; nonFinite += o.nonFinite;
+    unexplained += o.unexplained;
+    outOfBounds += o.outOfBounds;
+    nonFinite += o.nonFinite;
     for (const std::string& f : o.failures)
       if (failures.size() < 10) failures.push_back(f);
   }
@@ -858,13 +935,13 @@ double Max(const std::vector<double>& v) { return v.empty() ? 0 : *std::max_elem
 
 // The error bounds this file asserts (docs/numerics.md derives them).
 struct Bounds {
-  double errTwc = 1e-12;     // relative t error of a well-conditioned hit, times (1 + |T|/s)
+  double errTwc = 1e-12;     // relative t error of a well-conditioned hit (|cos θ| ≥ 0.01), / (1 + |T|/s)
   double errTcond = 16;      // errT·|cos θ| in units of ε (1 + |T|/s): backward-stable
   double sensitivity = 4;    // beyond that: |Δt|·|d| ≤ 4 × the reference's change under a 4ε move of the ray
-  double errNwc = 1e-12;     // normal angle (rad) of a well-conditioned hit, times (1 + (|T| + |t d|)/s)
-  double errNcond = 64;      // errN in units of ε (1 + κ (s + |T| + |t d|)/|cos θ|), κ = |H|/|∇g| the curvature
-  double delta = 1e-13;      // a disagreeing ray passes within δ·(s + |T|) of an edge / tangent point
-  double randomRate = 1e-5;  // disagreements among the purely random rays (types 0, 1, 4), per ray
+  double errNwc = 5e-13;     // normal angle (rad) of a well-conditioned hit, / (1 + (|T| + |t d|)/s)
+  double errNcond = 16;      // errN in units of ε (1 + κ (s + |T| + |t d|)/|cos θ|), κ = |H|/|∇g| the curvature
+  double delta = 1e-14;      // a disagreeing ray passes within δ·(s + |T|) of an edge / tangent point
+  double randomRate = 1e-6;  // disagreements among the purely random rays (types 0, 1, 4), per ray
 };
 
 // The distance from the ray to the nearest topological event of the reference (an edge, vertex, apex,
@@ -882,7 +959,9 @@ struct Bounds {
 const std::array<std::array<LD, 2>, 64>& Circle() {
   static const std::array<std::array<LD, 2>, 64> c = [] {
     std::array<std::array<LD, 2>, 64> r{};
-    for (int k = 0; k < 64; ++k) r[static_cast<size_t>(k)] = {std::cos(2 * 3.14159265358979323846L * k / 64), std::sin(2 * 3.14159265358979323846L * k / 64)};
+    for (int k = 0; k < 64; ++k)
+      r[static_cast<size_t>(k)] = {std::cos(2 * 3.14159265358979323846L * k / 64),
+                                   std::sin(2 * 3.14159265358979323846L * k / 64)};
     return r;
   }();
   return c;
@@ -907,7 +986,8 @@ double EventDistance(const Case& cs, const L3& ow, const L3& dw, const Sig& base
       std::vector<std::pair<L3, LD>> planes = cs.ref.planes;
       if (cs.ref.polygon) planes.push_back({L3{0, 0, 1}, 0});
       for (const auto& pl : planes) {
-        const LD f = std::max(std::fabs(Dot(pl.first, m + half) + pl.second), std::fabs(Dot(pl.first, m - half) + pl.second));
+        const LD f =
+            std::max(std::fabs(Dot(pl.first, m + half) + pl.second), std::fabs(Dot(pl.first, m - half) + pl.second));
         best = std::min(best, f / cs.R * static_cast<LD>(cs.s) / scale);
       }
     }
@@ -923,7 +1003,7 @@ double EventDistance(const Case& cs, const L3& ow, const L3& dw, const Sig& base
         const auto& cw2 = Circle()[static_cast<size_t>(4 * k + static_cast<int>(mode % 4))];
         const L3 w = delta * scale * (cw2[0] * e1 + cw2[1] * e2);
         L3 o2 = ow + w, d2 = dw;  // mode 0: a translation
-        if (mode > 0) {            // a tilt about pivot q: q fixed, q + s·d̂ moved by w
+        if (mode > 0) {           // a tilt about pivot q: q fixed, q + s·d̂ moved by w
           const L3& q = pivots[mode - 1];
           d2 = dlen * Unit(static_cast<LD>(cs.s) * du + w);
           o2 = q - (Dot(q - ow, du) / dlen) * d2;
@@ -948,8 +1028,8 @@ double EventDistance(const Case& cs, const L3& ow, const L3& dw, const Sig& base
 
 // The reference's own sensitivity of span end (i, e) to moving the ray's points near the primitive by
 // 4ε·(s + |T|) (translations and tilts as in EventDistance): the error any double-precision kernel may
-// make at an ill-conditioned end (a ray sliding along a cone's generator into its apex, …). 0 when the
-// topology changes under such a move (the end is then at an event).
+// make at an ill-conditioned end (a ray sliding along a cone's generator into its apex, …). −1 when the
+// topology changes under such a move: the ray then passes within 4ε·(s + |T|) of an event.
 LD ReferenceSensitivity(const Case& cs, const L3& ow, const L3& dw, const Sig& base, size_t i, int e) {
   const L3 du = Unit(dw);
   const LD scale = cs.s + cs.tMag, dlen = Norm(dw);
@@ -970,7 +1050,7 @@ LD ReferenceSensitivity(const Case& cs, const L3& ow, const L3& dw, const Sig& b
         o2 = pivot - (Dot(pivot - ow, du) / dlen) * d2;
       }
       const RSpans r = cs.ref.Spans(Mul(cs.Linv, o2 - cs.T), Mul(cs.Linv, d2));
-      if (SigOf(r) != base) return 0;
+      if (SigOf(r) != base) return -1;
       worst = std::max(worst, std::fabs((e == 0 ? r[i].in.t : r[i].out.t) - t0) * dlen);
     }
   return worst;
@@ -993,12 +1073,14 @@ void CompareRay(const Case& cs, const Ray& ray, int type, Stats& st, const std::
   auto fail = [&](const std::string& what) {
     if (where.empty()) where = whereFn();
     if (st.failures.size() < 10)
-      st.failures.push_back(fmt::format("{} {}: ray o=({:.17g},{:.17g},{:.17g}) d=({:.17g},{:.17g},{:.17g})", where, what,
-                                        ray.o.x, ray.o.y, ray.o.z, ray.d.x, ray.d.y, ray.d.z));
+      st.failures.push_back(fmt::format("{} {}: ray o=({:.17g},{:.17g},{:.17g}) d=({:.17g},{:.17g},{:.17g})", where,
+                                        what, ray.o.x, ray.o.y, ray.o.z, ray.d.x, ray.d.y, ray.d.z));
   };
   if (se != sr) {
-    if (se.size() != sr.size()) ++st.disagreeCount;
-    else ++st.disagreeSurf;
+    if (se.size() != sr.size())
+      ++st.disagreeCount;
+    else
+      ++st.disagreeSurf;
     if (type <= 1 || type == 4) ++st.disagreeRandom;
     std::vector<L3> pivots;
     if (!es.empty()) pivots.push_back(ow + static_cast<LD>(es[0].in.prim == kClipped ? es[0].out.t : es[0].in.t) * dw);
@@ -1007,8 +1089,10 @@ void CompareRay(const Case& cs, const Ray& ray, int type, Stats& st, const std::
     st.maxDelta = std::max(st.maxDelta, dm);
     if (!(dm <= bnd.delta)) {
       ++st.unexplained;
-      fail(fmt::format("disagreement (etalon {} spans, reference {}) but the ray passes no edge/tangent point within δ; "
-                       "event distance = {:.3g}", se.size(), sr.size(), dm));
+      fail(
+          fmt::format("disagreement (etalon {} spans, reference {}) but the ray passes no edge/tangent point within δ; "
+                      "event distance = {:.3g}",
+                      se.size(), sr.size(), dm));
     }
     return;
   }
@@ -1024,8 +1108,8 @@ void CompareRay(const Case& cs, const Ray& ray, int type, Stats& st, const std::
       const L3 xw = ow + re.t * dw;
       if (!cs.prim.bounds.Expanded(1e-9 * (cs.s + cs.tMag)).Contains(ToD(xw))) {
         ++st.outOfBounds;
-        fail(fmt::format("surface point outside the primitive's bounds ({:.17g}, {:.17g}, {:.17g})", static_cast<double>(xw.x),
-                         static_cast<double>(xw.y), static_cast<double>(xw.z)));
+        fail(fmt::format("surface point outside the primitive's bounds ({:.17g}, {:.17g}, {:.17g})",
+                         static_cast<double>(xw.x), static_cast<double>(xw.y), static_cast<double>(xw.z)));
       }
       const L3 nl = cs.ref.OutNormalLocal(re.surf, xl);
       const L3 nw = Unit(Mul(Transpose(cs.Linv), nl));
@@ -1050,7 +1134,8 @@ void CompareRay(const Case& cs, const Ray& ray, int type, Stats& st, const std::
       const double along = static_cast<double>(std::fabs(re.t)) * dlen;
       const double farN = 1.0 + (cs.tMag + along) / cs.s;
       // The normal is evaluated at etalon's point, off by |Δt|·|d| ≲ ε (s + |T| + |t d|)/|cos θ| along the ray.
-      const double condN = 1.0 + static_cast<double>(kappa) * (cs.s + cs.tMag + along) / std::max(static_cast<double>(cosT), 1e-300);
+      const double condN =
+          1.0 + static_cast<double>(kappa) * (cs.s + cs.tMag + along) / std::max(static_cast<double>(cosT), 1e-300);
       const bool wc = cosT >= 0.01L;
       st.errT.push_back(errT);
       st.errN.push_back(errN);
@@ -1059,7 +1144,8 @@ void CompareRay(const Case& cs, const Ray& ray, int type, Stats& st, const std::
       if (st.errTcond.back() > st.worstTcond) {
         if (where.empty()) where = whereFn();
         st.worstTcond = st.errTcond.back();
-        st.worstTcondAt = fmt::format("{} end {}.{} errT {:.3g} cos {:.3g}", where, i, e, errT, static_cast<double>(cosT));
+        st.worstTcondAt =
+            fmt::format("{} end {}.{} errT {:.3g} cos {:.3g}", where, i, e, errT, static_cast<double>(cosT));
       }
       if (st.errNcond.back() > st.worstNcond) {
         if (where.empty()) where = whereFn();
@@ -1067,10 +1153,12 @@ void CompareRay(const Case& cs, const Ray& ray, int type, Stats& st, const std::
         st.worstNcondAt = fmt::format("{} end {}.{} errN {:.3g} cos {:.3g} kappa*s {:.3g}", where, i, e, errN,
                                       static_cast<double>(cosT), static_cast<double>(kappa) * cs.s);
       }
-      if (errN > bnd.errNcond * kEps * condN) fail(fmt::format("normal error {:.3g} at curvature {:.3g}/s", errN, static_cast<double>(kappa) * cs.s));
+      if (errN > bnd.errNcond * kEps * condN)
+        fail(fmt::format("normal error {:.3g} at curvature {:.3g}/s", errN, static_cast<double>(kappa) * cs.s));
       if (wc) {
         st.errTwc.push_back(errT / far);
-        if (errT > bnd.errTwc * far) fail(fmt::format("well-conditioned t error {:.3g} (cos θ {:.3g})", errT, static_cast<double>(cosT)));
+        if (errT > bnd.errTwc * far)
+          fail(fmt::format("well-conditioned t error {:.3g} (cos θ {:.3g})", errT, static_cast<double>(cosT)));
       }
       if (wc && kappa * cs.s <= 10) {
         st.errNwc.push_back(errN / farN);
@@ -1081,8 +1169,12 @@ void CompareRay(const Case& cs, const Ray& ray, int type, Stats& st, const std::
         ++st.sensitivityChecked;
         const LD sens = ReferenceSensitivity(cs, ow, dw, sr, i, e);
         const LD errAbs = std::fabs(static_cast<LD>(ee.t) - re.t) * static_cast<LD>(dlen);
-        st.maxSensRatio = std::max(st.maxSensRatio, sens > 0 ? static_cast<double>(errAbs / sens) : kInf);
-        if (!(errAbs <= bnd.sensitivity * sens))
+        if (sens < 0) {
+          ++st.nearEventEnds;  // within 4ε·(s + |T|) of an edge/tangent point: t is not well defined
+        } else {
+          st.maxSensRatio = std::max(st.maxSensRatio, sens > 0 ? static_cast<double>(errAbs / sens) : kInf);
+        }
+        if (sens >= 0 && !(errAbs <= bnd.sensitivity * sens))
           fail(fmt::format("t error {:.3g} at cos θ {:.3g}: not backward-stable (reference sensitivity {:.3g})", errT,
                            static_cast<double>(cosT), static_cast<double>(sens)));
       }
@@ -1157,10 +1249,10 @@ Ray DrawRay(const Case& cs, Rng& rng, int& type) {
 
 // Runs `nPrims` primitives made by `make` (then randomly placed), `raysPerPrim` rays each.
 Stats RunCases(const char* name, const std::function<void(Case&, Rng&)>& make, int nPrims, int raysPerPrim,
-               const Bounds& bnd) {
+               const Bounds& bnd, const std::function<std::uint64_t(int)>& seedOf) {
   std::vector<Stats> per(static_cast<size_t>(nPrims));
   tbb::parallel_for(0, nPrims, [&](int i) {
-    const std::uint64_t seed = kSeed ^ 0x5DEECE66DULL ^ static_cast<std::uint64_t>(i) * 0x9E3779B97F4A7C15ULL;
+    const std::uint64_t seed = seedOf(i);
     Rng rng(seed);
     Case cs;
     make(cs, rng);
@@ -1169,8 +1261,9 @@ Stats RunCases(const char* name, const std::function<void(Case&, Rng&)>& make, i
     for (int k = 0; k < raysPerPrim; ++k) {
       int type = 0;
       const Ray ray = DrawRay(cs, rng, type);
-      CompareRay(cs, ray, type, st,
-                 [&] { return fmt::format("[seed {:#x} '{}' primitive {} ray {} type {}]", seed, name, i, k, type); }, bnd);
+      CompareRay(
+          cs, ray, type, st,
+          [&] { return fmt::format("[seed {:#x} '{}' primitive {} ray {} type {}]", seed, name, i, k, type); }, bnd);
     }
   });
   Stats all;
@@ -1181,7 +1274,8 @@ Stats RunCases(const char* name, const std::function<void(Case&, Rng&)>& make, i
 Stats RunKind(Kind kind, int nPrims, int raysPerPrim, const Bounds& bnd) {
   std::vector<Stats> per(static_cast<size_t>(nPrims));
   tbb::parallel_for(0, nPrims, [&](int i) {
-    const std::uint64_t seed = kSeed ^ (static_cast<std::uint64_t>(kind) << 40) ^ static_cast<std::uint64_t>(i) * 0x9E3779B97F4A7C15ULL;
+    const std::uint64_t seed =
+        kSeed ^ (static_cast<std::uint64_t>(kind) << 40) ^ static_cast<std::uint64_t>(i) * 0x9E3779B97F4A7C15ULL;
     Rng rng(seed);
     Case cs = MakeCase(kind, rng);
     Place(cs, rng);
@@ -1189,9 +1283,12 @@ Stats RunKind(Kind kind, int nPrims, int raysPerPrim, const Bounds& bnd) {
     for (int k = 0; k < raysPerPrim; ++k) {
       int type = 0;
       const Ray ray = DrawRay(cs, rng, type);
-      CompareRay(cs, ray, type, st,
-                 [&] { return fmt::format("[seed {:#x} kind '{}' primitive {} ray {} type {}]", seed, KindName(kind), i, k, type); },
-                 bnd);
+      CompareRay(
+          cs, ray, type, st,
+          [&] {
+            return fmt::format("[seed {:#x} kind '{}' primitive {} ray {} type {}]", seed, KindName(kind), i, k, type);
+          },
+          bnd);
     }
   });
   Stats all;
@@ -1201,78 +1298,32 @@ Stats RunKind(Kind kind, int nPrims, int raysPerPrim, const Bounds& bnd) {
 
 class PrimitiveStress : public testing::TestWithParam<Kind> {};
 
-// STRESS_DEBUG="kind prim ray" prints both answers for one ray.
-TEST(PrimitiveStressDebug, OneRay) {
-  const char* env = std::getenv("STRESS_DEBUG");
-  if (!env) GTEST_SKIP();
-  int kind = 0, i = 0, ray = 0;
-  std::sscanf(env, "%d %d %d", &kind, &i, &ray);
-  const std::uint64_t seed = kSeed ^ (static_cast<std::uint64_t>(kind) << 40) ^ static_cast<std::uint64_t>(i) * 0x9E3779B97F4A7C15ULL;
-  Rng rng(seed);
-  Case cs = MakeCase(static_cast<Kind>(kind), rng);
-  Place(cs, rng);
-  Ray r{};
-  int type = 0;
-  for (int k = 0; k <= ray; ++k) r = DrawRay(cs, rng, type);
-  SpanList es;
-  cs.prim.Intersect(r, 0.0, kInf, es);
-  const L3 ol = Mul(cs.Linv, ToL(r.o) - cs.T), dl = Mul(cs.Linv, ToL(r.d));
-  const auto rs = cs.ref.Spans(ol, dl);
-  std::printf("type %d s %.3g |T| %.3g\n", type, cs.s, cs.tMag);
-  for (const Span& x : es) std::printf("etalon: [%.17g (%d,%d), %.17g (%d,%d)]\n", x.in.t, x.in.prim, x.in.surf, x.out.t, x.out.prim, x.out.surf);
-  for (const RSpan& x : rs) std::printf("ref:    [%.20Lg (%d), %.20Lg (%d)]\n", x.in.t, x.in.surf, x.out.t, x.out.surf);
-  if (cs.prim.kind == PrimitiveKind::kQuadric) {
-    const Quadric& q = cs.prim.quadric;
-    const Vec3 x0 = q.Local(r.o), dl2 = q.frame * r.d;
-    const double tc = -glm::dot(x0, dl2) / glm::dot(dl2, dl2);
-    const Vec3 xc = x0 + tc * dl2;
-    const Vec3 Axb = q.A * xc + q.b;
-    const double a = glm::dot(dl2, q.A * dl2), b = glm::dot(dl2, Axb), c = glm::dot(xc, Axb) + glm::dot(q.b, xc) + q.c;
-    std::printf("etalon quadric: x0 %.6g %.6g %.6g  tc %.17g xc %.6g %.6g %.6g  a %.6g b %.6g c %.6g disc %.6g\n", x0.x, x0.y,
-                x0.z, tc, xc.x, xc.y, xc.z, a, b, c, b * b - a * c);
-    const L3 xr = ol + (Dot(cs.ref.anchor - ol, dl) / Dot(dl, dl)) * dl;
-    LD qa, qb, qc;
-    cs.ref.Along(xr, dl, qa, qb, qc);
-    std::printf("ref: xc-anchor %.6Lg %.6Lg %.6Lg a %.6Lg b %.6Lg c %.6Lg disc %.6Lg\n", (xr - cs.ref.anchor).x, (xr - cs.ref.anchor).y,
-                (xr - cs.ref.anchor).z, qa, qb, qc, qb * qb - qa * qc);
-  }
-  std::printf("local ray o %.10Lg %.10Lg %.10Lg d %.10Lg %.10Lg %.10Lg\n", ol.x, ol.y, ol.z, dl.x, dl.y, dl.z);
-  if (cs.ref.polygon) {
-    const LD t = -ol.z / dl.z;
-    std::printf("ref crossing t %.17Lg at %.17Lg %.17Lg\n", t, ol.x + t * dl.x, ol.y + t * dl.y);
-  }
-  for (const L3& v : cs.ref.poly) std::printf("vertex %.17Lg %.17Lg %.17Lg\n", v.x, v.y, v.z);
-  if (!es.empty()) {
-    const Vec3 hp = r.At(es[0].in.t);
-    const L3 hl = Mul(cs.Linv, ToL(hp) - cs.T);
-    std::printf("etalon hit local %.17Lg %.17Lg %.17Lg support %.3g\n", hl.x, hl.y, hl.z, cs.prim.support.Eval(hp));
-    for (const Plane& e : cs.prim.planes) std::printf("  edge plane %.6g\n", e.Eval(hp));
-  }
-  for (size_t k = 0; k < cs.ref.planes.size(); ++k) {
-    const auto& pl = cs.ref.planes[k];
-    std::printf("plane %zu: ref num %.6Lg den %.6Lg t %.20Lg | etalon num %.6g den %.6g\n", k, Dot(pl.first, ol) + pl.second,
-                Dot(pl.first, dl), -(Dot(pl.first, ol) + pl.second) / Dot(pl.first, dl), cs.prim.planes[k].Eval(r.o),
-                glm::dot(cs.prim.planes[k].n, r.d));
-  }
-}
-
 TEST_P(PrimitiveStress, MillionRandomRaysAgainstLongDoubleReference) {
   const Kind kind = GetParam();
-  SCOPED_TRACE(fmt::format("seed {:#x}, kind '{}' (per-primitive seeds are printed with each failure)", kSeed, KindName(kind)));
+  SCOPED_TRACE(
+      fmt::format("seed {:#x}, kind '{}' (per-primitive seeds are printed with each failure)", kSeed, KindName(kind)));
   const Bounds bnd;
   const auto t0 = std::chrono::steady_clock::now();
   Stats st = RunKind(kind, 1000, 1000, bnd);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("STRESS %-21s rays %lld hits %lld ends %lld | t rel err max %.2e p99.9 %.2e | wc max %.2e | "
-              "cond max %.0f eps | normal max %.2e p99.9 %.2e wc max %.2e cond max %.0f eps | disagree count %lld surf %lld "
-              "(random %lld) max delta %.2e unexplained %lld | %.2fs\n",
-              KindName(kind), static_cast<long long>(st.rays), static_cast<long long>(st.hits),
-              static_cast<long long>(st.ends), Max(st.errT), Quantile(st.errT, 0.999), Max(st.errTwc), Max(st.errTcond),
-              Max(st.errN), Quantile(st.errN, 0.999), Max(st.errNwc), Max(st.errNcond), static_cast<long long>(st.disagreeCount),
-              static_cast<long long>(st.disagreeSurf), static_cast<long long>(st.disagreeRandom), st.maxDelta,
-              static_cast<long long>(st.unexplained), secs);
-  std::printf("  %lld ends beyond the 1/|cos θ| model, error ≤ %.3g × the reference's own sensitivity\n",
-              static_cast<long long>(st.sensitivityChecked), st.maxSensRatio);
+  std::printf(
+      "STRESS %-21s rays %lld hits %lld ends %lld | t rel err max %.2e p99.9 %.2e | wc max %.2e | "
+      "cond max %.0f eps | normal max %.2e p99.9 %.2e wc max %.2e cond max %.0f eps | disagree count %lld surf %lld "
+      "(random %lld) max delta %.2e unexplained %lld | %.2fs\n",
+      KindName(kind), static_cast<long long>(st.rays), static_cast<long long>(st.hits), static_cast<long long>(st.ends),
+      Max(st.errT), Quantile(st.errT, 0.999), Max(st.errTwc), Max(st.errTcond), Max(st.errN), Quantile(st.errN, 0.999),
+      Max(st.errNwc), Max(st.errNcond), static_cast<long long>(st.disagreeCount),
+      static_cast<long long>(st.disagreeSurf), static_cast<long long>(st.disagreeRandom), st.maxDelta,
+      static_cast<long long>(st.unexplained), secs);
+  std::printf(
+      "TABLE | %s | %.2e | %.2e | %.2e | %.2e | %.1f | %.2e | %.2e | %.2e | %.1f | %lld | %lld | %lld | %.1e |\n",
+      KindName(kind), Max(st.errT), Quantile(st.errT, 0.999), Max(st.errTwc), Quantile(st.errTwc, 0.999),
+      Max(st.errTcond), Max(st.errN), Quantile(st.errN, 0.999), Max(st.errNwc), Max(st.errNcond),
+      static_cast<long long>(st.disagreeCount), static_cast<long long>(st.disagreeSurf),
+      static_cast<long long>(st.disagreeRandom), st.maxDelta);
+  std::printf(
+      "  %lld ends beyond the 1/|cos θ| model: error ≤ %.3g × the reference's own sensitivity, %lld near an event\n",
+      static_cast<long long>(st.sensitivityChecked), st.maxSensRatio, static_cast<long long>(st.nearEventEnds));
   std::printf("  worst t (cond-normalised %.3g): %s\n  worst normal (cond-normalised %.3g): %s\n", st.worstTcond,
               st.worstTcondAt.c_str(), st.worstNcond, st.worstNcondAt.c_str());
   for (const std::string& f : st.failures) ADD_FAILURE() << f;
@@ -1290,9 +1341,9 @@ TEST_P(PrimitiveStress, MillionRandomRaysAgainstLongDoubleReference) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllKinds, PrimitiveStress,
-                         testing::Values(Kind::kBox, Kind::kPolyhedron, Kind::kSphere, Kind::kEllipsoid, Kind::kCylinder,
-                                         Kind::kConeFrustum, Kind::kConeApex, Kind::kDoubleCone, Kind::kHyperboloid1,
-                                         Kind::kHyperboloid2, Kind::kParaboloid, Kind::kPolygon),
+                         testing::Values(Kind::kBox, Kind::kPolyhedron, Kind::kSphere, Kind::kEllipsoid,
+                                         Kind::kCylinder, Kind::kConeFrustum, Kind::kConeApex, Kind::kDoubleCone,
+                                         Kind::kHyperboloid1, Kind::kHyperboloid2, Kind::kParaboloid, Kind::kPolygon),
                          [](const testing::TestParamInfo<Kind>& p) {
                            std::string n = KindName(p.param);
                            for (char& ch : n)
@@ -1303,14 +1354,18 @@ INSTANTIATE_TEST_SUITE_P(AllKinds, PrimitiveStress,
 // ---------------------------------------------------------------------------------------------------
 // 3. Near-degenerate quadrics, through the same reference comparison (10⁵ rays each, randomly placed).
 
-void ExpectStats(const char* name, const Stats& st, const Bounds& bnd, double thin) {
-  std::printf("DEGENERATE %-28s rays %lld hits %lld ends %lld | t rel err max %.2e p99.9 %.2e | cond max %.1f eps | "
-              "normal cond max %.1f eps | disagree %lld+%lld, max delta %.2e | %lld ends checked by sensitivity (max ratio %.3g)\n",
-              name, static_cast<long long>(st.rays), static_cast<long long>(st.hits), static_cast<long long>(st.ends),
-              Max(st.errT), Quantile(st.errT, 0.999), Max(st.errTcond), Max(st.errNcond),
-              static_cast<long long>(st.disagreeCount), static_cast<long long>(st.disagreeSurf), st.maxDelta,
-              static_cast<long long>(st.sensitivityChecked), st.maxSensRatio);
-  (void)thin;
+void ExpectStats(const char* name, const Stats& st, const Bounds& bnd) {
+  std::printf(
+      "DEGENERATE %-28s rays %lld hits %lld ends %lld | t rel err max %.2e p99.9 %.2e | cond max %.1f eps | "
+      "normal cond max %.1f eps | disagree %lld+%lld, max delta %.2e | %lld ends checked by sensitivity (max ratio "
+      "%.3g, "
+      "%lld near an event)\n",
+      name, static_cast<long long>(st.rays), static_cast<long long>(st.hits), static_cast<long long>(st.ends),
+      Max(st.errT), Quantile(st.errT, 0.999), Max(st.errTcond), Max(st.errNcond),
+      static_cast<long long>(st.disagreeCount), static_cast<long long>(st.disagreeSurf), st.maxDelta,
+      static_cast<long long>(st.sensitivityChecked), st.maxSensRatio, static_cast<long long>(st.nearEventEnds));
+  std::printf("  worst t (cond-normalised %.3g): %s\n  worst normal (cond-normalised %.3g): %s\n", st.worstTcond,
+              st.worstTcondAt.c_str(), st.worstNcond, st.worstNcondAt.c_str());
   for (const std::string& f : st.failures) ADD_FAILURE() << name << ": " << f;
   EXPECT_GT(st.hits, st.rays / 10) << name;
   EXPECT_EQ(st.nonFinite, 0) << name;
@@ -1322,76 +1377,76 @@ void ExpectStats(const char* name, const Stats& st, const Bounds& bnd, double th
   EXPECT_LE(st.maxDelta, bnd.delta) << name;
 }
 
-TEST(NearDegenerateQuadrics, FlatEllipsoid) {
-  SCOPED_TRACE(fmt::format("seed {:#x}", kSeed));
-  const Stats st = RunCases("ellipsoid radii 1, 1, 1e-6", [](Case& cs, Rng&) {
-    FillEllipsoid(cs, Kind::kEllipsoid, {0, 0, 0}, {1, 1, 1e-6});
-  }, 100, 1000, Bounds{});
-  ExpectStats("ellipsoid radii 1, 1, 1e-6", st, Bounds{}, 1e-6);
+// The near-degenerate primitives (model frame); the tests place them randomly.
+const char* const kDegenerateNames[] = {"ellipsoid radii 1, 1, 1e-6", "cylinder r 1e-6, length 1e3",
+                                        "cone half-angle 1e-9",       "frustum r 1 -> 1 - 1e-12",
+                                        "hyperboloid waist 1e-6",     "1e-12 x sphere + noise"};
+void MakeDegenerate(int which, Case& cs, Rng& rng) {
+  switch (which) {
+    case 0:
+      FillEllipsoid(cs, Kind::kEllipsoid, {0, 0, 0}, {1, 1, 1e-6});
+      break;
+    case 1:
+      FillAxial(cs, Kind::kCylinder, {0, 0, 0}, {0, 0, 1000}, 1e-6, 1e-6);
+      cs.target = [](Rng& g) {  // near the axis, anywhere along it
+        const L3 perp{g.U(-1, 1), g.U(-1, 1), 0};
+        return L3{0, 0, g.U(-10, 1010)} + 2e-6L * perp;
+      };
+      break;
+    case 2:
+      FillAxial(cs, Kind::kConeApex, {0, 0, 0}, {0, 0, 1}, 1e-9, 0);
+      cs.target = [](Rng& g) {
+        const L3 perp{g.U(-1, 1), g.U(-1, 1), 0};
+        const LD z = g.U(-0.1L, 1.1L);
+        return L3{0, 0, z} + 2e-9L * std::fabs(1 - z) * perp;
+      };
+      break;
+    case 3:
+      FillAxial(cs, Kind::kConeFrustum, {0, 0, 0}, {0, 0, 1}, 1.0, 1.0 - 1e-12);
+      break;
+    case 4:
+      FillCanonicalQuadric(cs, Kind::kHyperboloid1, rng.Rotation(), {0, 0, 0}, 1, 1, 1, 1, 1e-12);
+      cs.target = [](Rng& g) {  // half the rays at the waist
+        if (g.U() < 0.5L) return L3{g.U(-2e-6L, 2e-6L), g.U(-2e-6L, 2e-6L), g.U(-2e-6L, 2e-6L)};
+        return 1.2L * g.InBall();
+      };
+      break;
+    default: {
+      // f = 1e-12 (1 − |x|²) + noise of 1e-22 on every coefficient: a sphere of radius 1 ± ~1e-10.
+      std::array<double, 10> k = {-1e-12, -1e-12, -1e-12, 0, 0, 0, 0, 0, 0, 1e-12};
+      for (double& v : k) v += 1e-22 * static_cast<double>(rng.U(-1, 1));
+      cs.prim = MakeQuadric(k, {});
+      SetGeneralReference(cs.ref, k, {});
+      cs.ref.anchor = cs.centre = {0, 0, 0};
+      cs.R = 1;
+      cs.surface = [](const RefPrim& rp, Rng& g, L3& p, L3& n) {
+        p = g.UnitVec();
+        n = Unit(-rp.Grad(p));
+      };
+      break;
+    }
+  }
 }
 
-TEST(NearDegenerateQuadrics, ThinLongCylinder) {
-  SCOPED_TRACE(fmt::format("seed {:#x}", kSeed));
-  const Stats st = RunCases("cylinder r 1e-6, length 1e3", [](Case& cs, Rng&) {
-    FillAxial(cs, Kind::kCylinder, {0, 0, 0}, {0, 0, 1000}, 1e-6, 1e-6);
-    cs.target = [](Rng& g) {  // near the axis, anywhere along it
-      const L3 perp{g.U(-1, 1), g.U(-1, 1), 0};
-      return L3{0, 0, g.U(-10, 1010)} + 2e-6L * perp;
-    };
-  }, 100, 1000, Bounds{});
-  ExpectStats("cylinder r 1e-6, length 1e3", st, Bounds{}, 1e-6);
+std::uint64_t DegenerateSeed(int which, int i) {
+  return kSeed ^ (0x5DEECE66DULL * static_cast<std::uint64_t>(which + 1)) ^
+         static_cast<std::uint64_t>(i) * 0x9E3779B97F4A7C15ULL;
 }
 
-TEST(NearDegenerateQuadrics, NeedleCone) {
-  SCOPED_TRACE(fmt::format("seed {:#x}", kSeed));
-  const Stats st = RunCases("cone half-angle 1e-9", [](Case& cs, Rng&) {
-    FillAxial(cs, Kind::kConeApex, {0, 0, 0}, {0, 0, 1}, 1e-9, 0);
-    cs.target = [](Rng& g) {
-      const L3 perp{g.U(-1, 1), g.U(-1, 1), 0};
-      const LD z = g.U(-0.1L, 1.1L);
-      return L3{0, 0, z} + 2e-9L * std::fabs(1 - z) * perp;
-    };
-  }, 100, 1000, Bounds{});
-  ExpectStats("cone half-angle 1e-9", st, Bounds{}, 1e-9);
+class NearDegenerate : public testing::TestWithParam<int> {};
+
+TEST_P(NearDegenerate, AgainstLongDoubleReference) {
+  const int which = GetParam();
+  const char* name = kDegenerateNames[which];
+  SCOPED_TRACE(fmt::format("seed {:#x}, '{}'", kSeed, name));
+  const Bounds bnd;
+  const Stats st = RunCases(
+      name, [which](Case& cs, Rng& rng) { MakeDegenerate(which, cs, rng); }, 100, 1000, bnd,
+      [which](int i) { return DegenerateSeed(which, i); });
+  ExpectStats(name, st, bnd);
 }
 
-TEST(NearDegenerateQuadrics, NearlyCylindricalFrustum) {
-  SCOPED_TRACE(fmt::format("seed {:#x}", kSeed));
-  const Stats st = RunCases("frustum r 1 → 1 − 1e-12", [](Case& cs, Rng&) {
-    FillAxial(cs, Kind::kConeFrustum, {0, 0, 0}, {0, 0, 1}, 1.0, 1.0 - 1e-12);
-  }, 100, 1000, Bounds{});
-  ExpectStats("frustum r 1 → 1 − 1e-12", st, Bounds{}, 1);
-}
-
-TEST(NearDegenerateQuadrics, HyperboloidNearACone) {
-  SCOPED_TRACE(fmt::format("seed {:#x}", kSeed));
-  const Stats st = RunCases("hyperboloid waist 1e-6", [](Case& cs, Rng& rng) {
-    FillCanonicalQuadric(cs, Kind::kHyperboloid1, rng.Rotation(), {0, 0, 0}, 1, 1, 1, 1, 1e-12);
-    cs.target = [](Rng& g) {  // half the rays at the waist
-      if (g.U() < 0.5L) return L3{g.U(-2e-6L, 2e-6L), g.U(-2e-6L, 2e-6L), g.U(-2e-6L, 2e-6L)};
-      return 1.2L * g.InBall();
-    };
-  }, 100, 1000, Bounds{});
-  ExpectStats("hyperboloid waist 1e-6", st, Bounds{}, 1e-6);
-}
-
-TEST(NearDegenerateQuadrics, TinyCoefficientsWithNoise) {
-  // f = 1e-12 (1 − |x|²) + noise of 1e-22 on every coefficient: a sphere of radius 1 ± ~1e-10.
-  SCOPED_TRACE(fmt::format("seed {:#x}", kSeed));
-  const Stats st = RunCases("1e-12 × sphere + noise", [](Case& cs, Rng& rng) {
-    std::array<double, 10> k = {-1e-12, -1e-12, -1e-12, 0, 0, 0, 0, 0, 0, 1e-12};
-    for (double& v : k) v += 1e-22 * static_cast<double>(rng.U(-1, 1));
-    cs.prim = MakeQuadric(k, {});
-    SetGeneralReference(cs.ref, k, {});
-    cs.ref.anchor = cs.centre = {0, 0, 0};
-    cs.R = 1;
-    cs.surface = [](const RefPrim& rp, Rng& g, L3& p, L3& n) {
-      p = g.UnitVec();
-      n = Unit(-rp.Grad(p));
-    };
-  }, 100, 1000, Bounds{});
-  ExpectStats("1e-12 × sphere + noise", st, Bounds{}, 1);
-}
+INSTANTIATE_TEST_SUITE_P(NearDegenerateQuadrics, NearDegenerate, testing::Range(0, 6));
 
 TEST(NearDegenerateQuadrics, DenormalAndHugeCoefficientsAreNormalisedExactly) {
   // A sphere typed with coefficients 1e-310 (subnormal) or 1e300: MakeQuadric normalises by a power of
@@ -1415,10 +1470,7 @@ TEST(NearDegenerateQuadrics, BakedRotationWouldMisplaceAFlatEllipsoidsRim) {
   const double pi = 3.14159265358979323846;
   const Vec3 axis = glm::normalize(Vec3(1, 2, 3));
   const double ang = 0.7;
-  // Rodrigues' rotation matrix (glm column-major).
-  Mat3 K(0.0);
-  K[1][0] = -axis.z; K[2][0] = axis.y; K[0][1] = axis.z; K[2][1] = -axis.x; K[0][2] = -axis.y; K[1][2] = axis.x;
-  const Mat3 Rm = Mat3(1.0) + std::sin(ang) * K + (1 - std::cos(ang)) * K * K;
+  const Mat3 Rm = RotationAbout(axis, ang);
   Primitive e = MakeEllipsoid({0, 0, 0}, {1, 1, 1e-6});
   e.Transform(Affine{Rm, Vec3(0.0)});
   Primitive baked = e;  // the same quadric with the rotation multiplied into A
@@ -1435,8 +1487,10 @@ TEST(NearDegenerateQuadrics, BakedRotationWouldMisplaceAFlatEllipsoidsRim) {
     baked.Intersect(Ray{o, d}, 0, kInf, b);
     ASSERT_EQ(a.size(), 1);
     errFrame = std::max(errFrame, std::fabs(a[0].in.t - 2.0));
-    if (b.size() == 1) errBaked = std::max(errBaked, std::fabs(b[0].in.t - 2.0));
-    else errBaked = std::max(errBaked, 1.0);
+    if (b.size() == 1)
+      errBaked = std::max(errBaked, std::fabs(b[0].in.t - 2.0));
+    else
+      errBaked = std::max(errBaked, 1.0);
   }
   std::printf("flat ellipsoid rim error: frame form %.3g, baked rotation %.3g\n", errFrame, errBaked);
   EXPECT_LT(errFrame, 1e-14);
@@ -1478,8 +1532,8 @@ TEST(SpecialRays, ThroughBoxEdgesAndVertices) {
     EXPECT_EQ(glm::length(n), 1.0);
     EXPECT_EQ(glm::dot(n, Vec3(1, 1, 1)) > 0, e == 1);  // entering faces face the ray, exit faces away
   }
-  // Random rays through exact points of every edge and vertex: at most one span, never NaN, and a
-  // ray entering at the edge point enters there to rounding.
+  // Random rays through exact points of every edge and vertex: at most one span, never NaN, and the
+  // edge point is one of its ends to rounding.
   Rng rng(kSeed);
   int spans = 0;
   for (int i = 0; i < 20000; ++i) {
@@ -1492,8 +1546,11 @@ TEST(SpecialRays, ThroughBoxEdgesAndVertices) {
     const int n = CountSpans(b, r, s);
     ASSERT_LE(n, 1) << "edge point " << p.x << " " << p.y << " " << p.z;
     spans += n;
-    if (n == 1 && s[0].in.prim != kClipped && s[0].in.t < 2.0 + 1e-9) {
-      EXPECT_NEAR(s[0].in.t, 2.0, 1e-14);
+    if (n == 1) {  // the edge point is where the ray enters or leaves, to rounding ~ε·|o|/|cos θ|
+      const bool atIn = std::fabs(s[0].in.t - 2.0) < std::fabs(s[0].out.t - 2.0);
+      const SpanEnd& x = atIn ? s[0].in : s[0].out;
+      const double cosT = std::fabs(glm::dot(b.OutwardNormal(x.surf, p), d));
+      EXPECT_LE(std::fabs(x.t - 2.0), 16 * kEps / cosT);
     }
   }
   EXPECT_GT(spans, 1000);
@@ -1534,7 +1591,10 @@ TEST(SpecialRays, TangentRaysMiss) {
   EXPECT_EQ(CountSpans(cy, Ray{{3, 3.999999, -5}, {0, 0, 1}}, s), 1);
 }
 
-TEST(SpecialRays, RaysLyingInAFacePlaneMiss) {
+// A ray lying exactly in a face plane: a miss for a lone box's max faces (inward normal −axis), a grazing
+// hit along its min faces (inward normal +axis) — the tie-break that makes two boxes sharing the face
+// claim the ray exactly once (no crack in their union; CubeGrid.RaysInSharedFacePlanesDoNotSeeThrough).
+TEST(SpecialRays, RaysLyingInAFacePlane) {
   const Primitive b = MakeBox({0, 0, 0}, {1, 1, 1});
   SpanList s;
   for (int a = 0; a < 3; ++a)
@@ -1545,8 +1605,41 @@ TEST(SpecialRays, RaysLyingInAFacePlaneMiss) {
         o[a] = side;
         o[(a + 1) % 3] = dir ? 2.0 : -1.0;
         d[(a + 1) % 3] = dir ? -1.0 : 1.0;
-        EXPECT_EQ(CountSpans(b, Ray{o, d}, s), 0) << "axis " << a << " side " << side << " dir " << dir;
+        SCOPED_TRACE(fmt::format("axis {} side {} dir {}", a, side, dir));
+        const int n = CountSpans(b, Ray{o, d}, s);
+        if (side == 1) {
+          EXPECT_EQ(n, 0);
+        } else {
+          ASSERT_EQ(n, 1);
+          EXPECT_EQ(s[0].in.t, 1.0);
+          EXPECT_EQ(s[0].out.t, 2.0);
+        }
+        // The neighbouring box across that plane gives the complementary answer.
+        Vec3 lo(0.0), hi(1.0);
+        lo[a] = side == 1 ? 1.0 : -1.0;
+        hi[a] = side == 1 ? 2.0 : 0.0;
+        EXPECT_EQ(CountSpans(MakeBox(lo, hi), Ray{o, d}, s), 1 - n);
       }
+  // Rotated and translated copies of two abutting boxes: the shared plane is claimed exactly once.
+  Rng rng(kSeed + 3);
+  for (int i = 0; i < 2000; ++i) {
+    Primitive b0 = MakeBox({-1, 0, 0}, {0, 1, 1}), b1 = MakeBox({0, 0, 0}, {1, 1, 1});
+    const Affine w{ToGlm(rng.Rotation()), ToD(rng.InBall()) * 10.0};
+    b0.Transform(w);
+    b1.Transform(w);
+    // A ray in the shared plane x = 0 (model frame), mapped exactly as the boxes were.
+    const Vec3 o = w.Apply(Vec3(0, static_cast<double>(rng.U(0.3L, 0.7L)), -1));
+    const Vec3 d = w.L * Vec3(0, static_cast<double>(rng.U(-0.1L, 0.1L)), 1);
+    SpanList s1;
+    const int n0 = CountSpans(b0, Ray{o, d}, s), n1 = CountSpans(b1, Ray{o, d}, s1);
+    // Rounding leaves the ray in the plane, or crossing it at some t: the two boxes share the passage
+    // from z = 0 to z = 1 (t = 1…2) without a gap, and never both miss it.
+    ASSERT_GE(n0 + n1, 1) << i;
+    double covered = 0;
+    for (const SpanList* l : {&s, &s1})
+      for (const Span& x : *l) covered += x.out.t - x.in.t;
+    EXPECT_NEAR(covered, 1.0, 1e-12) << i;
+  }
   const Primitive poly = MakePolygon({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}});
   EXPECT_EQ(CountSpans(poly, Ray{{-1, 0.5, 0}, {1, 0, 0}}, s), 0);
 }
@@ -1587,13 +1680,24 @@ TEST(SpecialRays, ThroughAConesApex) {
   EXPECT_NEAR(s[0].out.t, 3, 1e-15);
   // Outside the opening: touches the apex only — no span of positive length.
   EXPECT_EQ(CountSpans(cone, Ray{{-2, 0, 2}, {2, 0, -1}}, s), 0);
-  // Random rays through the apex: at most one span, of positive length only inside the opening.
+  // Random rays through the apex (to rounding): one span inside the opening, none of positive length
+  // outside it. The rounded ray misses the apex by ~ε, so the top cap and the second nappe's root can
+  // cross there and leave a sliver span (≤ 1e-12) beside the main one; the CSG's joinGap merges it.
   Rng rng(kSeed + 2);
+  int slivers = 0;
   for (int i = 0; i < 20000; ++i) {
     const Vec3 d = ToD(rng.UnitVec());
     const Ray r{Vec3(0, 0, 1) - 3.0 * d, d};
-    const int n = CountSpans(cone, r, s);
-    ASSERT_LE(n, 1);
+    int n = CountSpans(cone, r, s);
+    ASSERT_LE(n, 2);
+    if (n == 2) {
+      ++slivers;
+      EXPECT_LT(s[1].in.t - s[0].out.t, 1e-12);
+      EXPECT_LT(std::min(s[0].out.t - s[0].in.t, s[1].out.t - s[1].in.t), 1e-12);
+      SpanUnionAll(s, 1e-12);
+      n = s.size();
+      ASSERT_EQ(n, 1);
+    }
     // Inside the opening (the half-angle is 45°), a ray from above or below passes the solid.
     const bool through = std::fabs(d.z) > std::sqrt(0.5) + 1e-9;
     if (through) {
@@ -1603,6 +1707,8 @@ TEST(SpecialRays, ThroughAConesApex) {
       EXPECT_LT(s[0].out.t - s[0].in.t, 1e-9) << d.x << " " << d.y << " " << d.z;
     }
   }
+  std::printf("rays through a cone's apex: %d of 20000 with an ε-sliver beside the span\n", slivers);
+  EXPECT_LT(slivers, 200);
   // The double cone: through the apex along the axis stays inside (the apex is a single point).
   const Primitive dc = MakeDoubleCone({0, 0, -1}, {0, 0, 1}, 1);
   ASSERT_EQ(CountSpans(dc, Ray{{0, 0, -3}, {0, 0, 1}}, s), 1);
@@ -1617,6 +1723,7 @@ TEST(SpecialRays, TinyHugeDenormalAndZeroDirections) {
   const Vec3 o(0.1, 0.2, -5);
   const Vec3 dir = glm::normalize(Vec3(0.01, -0.02, 1));
   for (const Primitive& p : prims) {
+    SCOPED_TRACE(fmt::format("primitive {} of box, sphere, cylinder, cone, polygon", &p - prims));
     SpanList ref, s;
     p.Intersect(Ray{o, dir}, 0, kInf, ref);
     ASSERT_EQ(ref.size(), 1);
@@ -1625,7 +1732,6 @@ TEST(SpecialRays, TinyHugeDenormalAndZeroDirections) {
       SCOPED_TRACE(fmt::format("|d| scale {}", k));
       s.clear();
       p.Intersect(Ray{o, dir * k}, 0, kInf, s);
-      const double dlen = glm::length(dir * k);
       const bool representable = std::isfinite(ref[0].out.t / k) && std::isnormal(dir.z * k);
       if (!representable) {
         for (const Span& x : s) EXPECT_TRUE(std::isfinite(x.in.t));
@@ -1634,7 +1740,6 @@ TEST(SpecialRays, TinyHugeDenormalAndZeroDirections) {
       ASSERT_EQ(s.size(), 1);
       EXPECT_NEAR(s[0].in.t * k, ref[0].in.t, 1e-13 * ref[0].in.t);
       EXPECT_NEAR(s[0].out.t * k, ref[0].out.t, 1e-13 * ref[0].out.t);
-      (void)dlen;
     }
     // Subnormal components beside normal ones behave like zeros.
     s.clear();
@@ -1663,6 +1768,73 @@ TEST(SpecialRays, TinyHugeDenormalAndZeroDirections) {
       p.Intersect(Ray{o, bad}, 0, kInf, s);
       EXPECT_EQ(s.size(), 0);
     }
+  }
+}
+
+// STRESS_DEBUG="kind prim ray" prints both answers for one ray (kind 100 + i: near-degenerate case i).
+TEST(PrimitiveStressDebug, OneRay) {
+  const char* env = std::getenv("STRESS_DEBUG");
+  if (!env) GTEST_SKIP();
+  int kind = 0, i = 0, ray = 0;
+  std::sscanf(env, "%d %d %d", &kind, &i, &ray);  // kind ≥ 100: near-degenerate case kind − 100
+  const std::uint64_t seed = kind >= 100 ? DegenerateSeed(kind - 100, i)
+                                         : kSeed ^ (static_cast<std::uint64_t>(kind) << 40) ^
+                                               static_cast<std::uint64_t>(i) * 0x9E3779B97F4A7C15ULL;
+  Rng rng(seed);
+  Case cs;
+  if (kind >= 100)
+    MakeDegenerate(kind - 100, cs, rng);
+  else
+    cs = MakeCase(static_cast<Kind>(kind), rng);
+  Place(cs, rng);
+  Ray r{};
+  int type = 0;
+  for (int k = 0; k <= ray; ++k) r = DrawRay(cs, rng, type);
+  SpanList es;
+  cs.prim.Intersect(r, 0.0, kInf, es);
+  const L3 ol = Mul(cs.Linv, ToL(r.o) - cs.T), dl = Mul(cs.Linv, ToL(r.d));
+  const auto rs = cs.ref.Spans(ol, dl);
+  std::printf("type %d s %.3g |T| %.3g\n", type, cs.s, cs.tMag);
+  for (const Span& x : es)
+    std::printf("etalon: [%.17g (%d,%d), %.17g (%d,%d)]\n", x.in.t, x.in.prim, x.in.surf, x.out.t, x.out.prim,
+                x.out.surf);
+  for (const RSpan& x : rs) std::printf("ref:    [%.20Lg (%d), %.20Lg (%d)]\n", x.in.t, x.in.surf, x.out.t, x.out.surf);
+  if (cs.prim.kind == PrimitiveKind::kQuadric) {
+    const Quadric& q = cs.prim.quadric;
+    const Vec3 x0 = q.Local(r.o), dl2 = q.frame * r.d;
+    const double tc = -glm::dot(x0, dl2) / glm::dot(dl2, dl2);
+    const Vec3 xc = x0 + tc * dl2;
+    const Vec3 Axb = q.A * xc + q.b;
+    const double a = glm::dot(dl2, q.A * dl2), b = glm::dot(dl2, Axb), c = glm::dot(xc, Axb) + glm::dot(q.b, xc) + q.c;
+    std::printf("etalon quadric: x0 %.6g %.6g %.6g  tc %.17g xc %.6g %.6g %.6g  a %.6g b %.6g c %.6g disc %.6g\n", x0.x,
+                x0.y, x0.z, tc, xc.x, xc.y, xc.z, a, b, c, b * b - a * c);
+    const double tv = -b / a;
+    const double size = cs.prim.bounds.IsBounded() ? MaxAbsComponent(cs.prim.bounds.Diagonal()) : 0.0;
+    std::printf("vertex step: |tv| |d| %.6g reach %.6g (origin %.6g size %.6g)\n", std::fabs(tv) * MaxAbsComponent(r.d),
+                MaxAbsComponent(r.o - q.origin) + size, MaxAbsComponent(r.o - q.origin), size);
+    const L3 xr = ol + (Dot(cs.ref.anchor - ol, dl) / Dot(dl, dl)) * dl;
+    LD qa, qb, qc;
+    cs.ref.Along(xr, dl, qa, qb, qc);
+    std::printf("ref: xc-anchor %.6Lg %.6Lg %.6Lg a %.6Lg b %.6Lg c %.6Lg disc %.6Lg\n", (xr - cs.ref.anchor).x,
+                (xr - cs.ref.anchor).y, (xr - cs.ref.anchor).z, qa, qb, qc, qb * qb - qa * qc);
+  }
+  std::printf("local ray o %.10Lg %.10Lg %.10Lg d %.10Lg %.10Lg %.10Lg\n", ol.x, ol.y, ol.z, dl.x, dl.y, dl.z);
+  if (cs.ref.polygon) {
+    const LD t = -ol.z / dl.z;
+    std::printf("ref crossing t %.17Lg at %.17Lg %.17Lg\n", t, ol.x + t * dl.x, ol.y + t * dl.y);
+  }
+  for (const L3& v : cs.ref.poly) std::printf("vertex %.17Lg %.17Lg %.17Lg\n", v.x, v.y, v.z);
+  if (!es.empty()) {
+    const Vec3 hp = r.At(es[0].in.t);
+    const L3 hl = Mul(cs.Linv, ToL(hp) - cs.T);
+    std::printf("etalon hit local %.17Lg %.17Lg %.17Lg support %.3g\n", hl.x, hl.y, hl.z, cs.prim.support.Eval(hp));
+    for (const Plane& e : cs.prim.planes) std::printf("  edge plane %.6g\n", e.Eval(hp));
+  }
+  for (size_t k = 0; k < cs.ref.planes.size(); ++k) {
+    const auto& pl = cs.ref.planes[k];
+    std::printf("plane %zu: ref num %.6Lg den %.6Lg t %.20Lg | etalon num %.6g den %.6g\n", k,
+                Dot(pl.first, ol) + pl.second, Dot(pl.first, dl), -(Dot(pl.first, ol) + pl.second) / Dot(pl.first, dl),
+                cs.prim.planes[k].Eval(r.o), glm::dot(cs.prim.planes[k].n, r.d));
   }
 }
 

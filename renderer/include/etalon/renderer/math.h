@@ -35,6 +35,18 @@ inline Vec3 AnyPerpendicular(const Vec3& n) {
   return glm::normalize(glm::cross(n, a));
 }
 
+// The rotation by `angle` radians about the unit vector `axis`, right-handed (Rodrigues' formula).
+inline Mat3 RotationAbout(const Vec3& axis, double angle) {
+  Mat3 k(0.0);  // the cross-product matrix of axis (glm is column-major: k[col][row])
+  k[1][0] = -axis.z;
+  k[2][0] = axis.y;
+  k[0][1] = axis.z;
+  k[2][1] = -axis.x;
+  k[0][2] = -axis.y;
+  k[1][2] = axis.x;
+  return Mat3(1.0) + std::sin(angle) * k + (1 - std::cos(angle)) * k * k;
+}
+
 struct Ray {
   Vec3 o;  // origin
   Vec3 d;  // direction (not necessarily unit; t is measured in units of |d|)

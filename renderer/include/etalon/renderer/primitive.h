@@ -79,9 +79,14 @@ struct Primitive {
   int QuadricSurface() const { return static_cast<int>(planes.size()); }
 
   // The inside-spans of the ray within [t0, t1] (at most two: a double cone or a hyperboloid can give
-  // two). Tangent rays and rays lying in a bounding plane are misses (§3.3.1). Any finite direction is
-  // accepted (t is in units of |d|; tiny, huge and denormal directions are rescaled exactly by a power of
-  // two); a zero direction gives the whole window when the origin is inside and nothing otherwise.
+  // two). Tangent rays are misses (§3.3.1). A ray lying exactly in a bounding plane is inside that
+  // half-space only when the plane's inward normal points to the positive side (first non-zero component
+  // > 0): two complementary half-spaces, e.g. the shared face of two abutting boxes, then claim it exactly
+  // once, so unions have no see-through cracks (for a lone box: a miss in the planes of its max faces, a
+  // grazing hit along its min faces). A polygon is missed by rays in its plane. Any finite direction is
+  // accepted (t is in units of |d|; tiny, huge and subnormal directions are rescaled exactly by a power of
+  // two); a zero direction gives the whole window when the origin is inside and nothing otherwise; a NaN
+  // or infinite origin or direction gives nothing. See docs/numerics.md.
   void Intersect(const Ray& ray, double t0, double t1, SpanList& out) const;
 
   // The primitive's outward unit normal on surface `surf` at p (−∇f/|∇f|; for a polygon: its plane normal).
