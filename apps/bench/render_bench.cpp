@@ -191,13 +191,14 @@ EtalonTiming TimeEtalon(const Scene& scene, int threads, int runs) {
   RenderOptions opt;
   opt.threads = threads;
   EtalonTiming t;
-  std::vector<double> ms, cpu;
+  runs = std::max(runs, 1);
+  std::vector<double> ms(static_cast<size_t>(runs)), cpu(static_cast<size_t>(runs));
   for (int r = 0; r < runs; ++r) {
     const double c0 = CpuMs();
     const auto a = Clock::now();
     RenderOutput out = Render(scene, RenderWindow::Full(scene.camera), opt);
-    ms.push_back(Ms(a, Clock::now()));
-    cpu.push_back(CpuMs() - c0);
+    ms[static_cast<size_t>(r)] = Ms(a, Clock::now());
+    cpu[static_cast<size_t>(r)] = CpuMs() - c0;
     if (r == 0) t.output = std::move(out);
   }
   std::sort(ms.begin(), ms.end());

@@ -703,7 +703,7 @@ MeasuredFit FitMeasured(const Esf& esf, const Aperture& ap, double noise, const 
     prior(0, 0) += big;
     prior_rhs(0) += big * gf.a;
     Eigen::VectorXd vol = Eigen::VectorXd::Zero(nv);
-    for (int k = 0; k < K; ++k) vol(k + 1) = area[static_cast<size_t>(k)];
+    vol.segment(1, K) = Eigen::Map<const Eigen::VectorXd>(area.data(), K);
     const double bigv = big / std::max(vol.squaredNorm(), 1e-300);
     prior += bigv * vol * vol.transpose();
     prior_rhs += bigv * gf.c * vol;

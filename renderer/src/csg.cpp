@@ -15,7 +15,15 @@ int PhiDifference(int a, int b) {
 }
 
 namespace {
-constexpr size_t kUnionBvhMinChildren = 5;
+// Unions with fewer parts are searched flat (a box test per part, nearest-first by box entry): for a
+// handful of parts that is fewer box tests than a hierarchy's two per visited node.
+constexpr size_t kUnionBvhMinChildren = 16;
+constexpr int kFlatSortMax = 32;
+
+struct PartEntry {
+  double t;
+  std::int32_t node;
+};
 }
 
 void CsgTree::Finalize(const std::vector<Primitive>& prims) {
@@ -46,14 +54,17 @@ void CsgTree::FinalizeNode(const std::vector<Primitive>& prims, std::int32_t ni)
         allBounded = allBounded && child(i).bounds.IsBounded();
         boxes.push_back(child(i).bounds);
       }
+      if (n.empty) break;  // all parts empty: nothing to search
+      // Empty parts contribute nothing (φ = −1 everywhere): drop them, and keep the parts' boxes together.
+      std::vector<Bounds3> kept;
+      std::vector<std::int32_t> keptChildren;
+      for (size_t i = 0; i < boxes.size(); ++i)
+        if (!child(i).empty) { kept.push_back(boxes[i]); keptChildren.push_back(n.children[i]); }
+      n.children = keptChildren;
       if (allBounded && n.children.size() >= kUnionBvhMinChildren) {
-        // Empty children get a degenerate box far away from nothing: drop them from the hierarchy.
-        std::vector<Bounds3> kept;
-        std::vector<std::int32_t> keptChildren;
-        for (size_t i = 0; i < boxes.size(); ++i)
-          if (!child(i).empty) { kept.push_back(boxes[i]); keptChildren.push_back(n.children[i]); }
-        n.children = keptChildren;
         n.bvh.Build(kept, 1);  // single-item leaves: a leaf's box is its part's box, tested once
+      } else {
+        n.childBoxes = std::move(kept);
       }
       break;
     }
@@ -110,17 +121,13 @@ void CsgTree::NodeSpans(const std::vector<Primitive>& prims, std::int32_t ni, co
         SpanUnionAll(out, joinGap);
         return;
       }
-      SpanList merged;
-      for (std::int32_t c : n.children) {
-        NodeSpans(prims, c, ray, rinv, t0, t1, joinGap, tmp, false);
-        if (tmp.empty()) continue;
-        if (out.empty()) {
-          out = tmp;
-        } else {
-          SpanUnion(out, tmp, joinGap, merged);
-          out = merged;
-        }
+      for (size_t i = 0; i < n.children.size(); ++i) {
+        double ca = t0, cb = t1;
+        if (!ClipToBox(n.childBoxes[i], rinv, ca, cb)) continue;
+        NodeSpans(prims, n.children[i], ray, rinv, t0, t1, joinGap, tmp, true);
+        for (const Span& sp : tmp) out.push_back(sp);
       }
+      SpanUnionAll(out, joinGap);
       return;
     }
     case CsgOp::kIntersection:
@@ -189,6 +196,24 @@ std::optional<SpanEnd> CsgTree::NodeFirstHit(const std::vector<Primitive>& prims
           return visit(n.children[static_cast<size_t>(item)], tMax, tested);
         },
         boxTested);
+  } else if (n.children.size() <= static_cast<size_t>(kFlatSortMax)) {
+    // The parts whose box the ray crosses, in the order of entry (then index: deterministic).
+    PartEntry e[kFlatSortMax];
+    int m = 0;
+    for (size_t c = 0; c < n.children.size(); ++c) {
+      double ca = t0, cb = tBest;
+      if (!ClipToBox(n.childBoxes[c], rinv, ca, cb)) continue;
+      int i = m++;
+      while (i > 0 && e[i - 1].t > ca) {
+        e[i] = e[i - 1];
+        --i;
+      }
+      e[i] = PartEntry{ca, n.children[c]};
+    }
+    for (int k = 0; k < m; ++k) {
+      if (e[k].t > tBest) break;  // this part and all later ones start beyond the best hit
+      if (!visit(e[k].node, tBest, true)) break;
+    }
   } else {
     for (std::int32_t c : n.children)
       if (!visit(c, tBest, false)) break;
@@ -198,12 +223,18 @@ std::optional<SpanEnd> CsgTree::NodeFirstHit(const std::vector<Primitive>& prims
 
 std::optional<SpanEnd> CsgTree::FirstHit(const std::vector<Primitive>& prims, const Ray& ray, const RayInv& rinv,
                                          double t0, double t1, double joinGap, bool boxTested) const {
+  return SubtreeFirstHit(prims, root_, ray, rinv, t0, t1, joinGap, boxTested);
+}
+
+std::optional<SpanEnd> CsgTree::SubtreeFirstHit(const std::vector<Primitive>& prims, std::int32_t node, const Ray& ray,
+                                                const RayInv& rinv, double t0, double t1, double joinGap,
+                                                bool boxTested) const {
   bool inside = false;
-  auto h = NodeFirstHit(prims, root_, ray, rinv, t0, t1, joinGap, inside, boxTested);
+  auto h = NodeFirstHit(prims, node, ray, rinv, t0, t1, joinGap, inside, boxTested);
   if (!inside) return h;
   // The origin is inside some part: classify exactly with the whole span list.
   SpanList s;
-  NodeSpans(prims, root_, ray, rinv, t0, t1, joinGap, s, boxTested);
+  NodeSpans(prims, node, ray, rinv, t0, t1, joinGap, s, boxTested);
   for (const Span& sp : s) {
     if (sp.in.prim != kClipped) return sp.in;
     if (sp.out.prim != kClipped) return sp.out;
@@ -231,8 +262,11 @@ bool CsgTree::NodeAnyHit(const std::vector<Primitive>& prims, std::int32_t ni, c
           boxTested);
       return hit;
     }
-    for (std::int32_t c : n.children)
-      if (NodeAnyHit(prims, c, ray, rinv, t0, t1, joinGap, false)) return true;
+    for (size_t i = 0; i < n.children.size(); ++i) {
+      double ca = t0, cb = t1;
+      if (!ClipToBox(n.childBoxes[i], rinv, ca, cb)) continue;
+      if (NodeAnyHit(prims, n.children[i], ray, rinv, t0, t1, joinGap, true)) return true;
+    }
     return false;
   }
   SpanList s;
@@ -243,6 +277,11 @@ bool CsgTree::NodeAnyHit(const std::vector<Primitive>& prims, std::int32_t ni, c
 bool CsgTree::AnyHit(const std::vector<Primitive>& prims, const Ray& ray, const RayInv& rinv, double t0, double t1,
                      double joinGap, bool boxTested) const {
   return NodeAnyHit(prims, root_, ray, rinv, t0, t1, joinGap, boxTested);
+}
+
+bool CsgTree::SubtreeAnyHit(const std::vector<Primitive>& prims, std::int32_t node, const Ray& ray, const RayInv& rinv,
+                            double t0, double t1, double joinGap, bool boxTested) const {
+  return NodeAnyHit(prims, node, ray, rinv, t0, t1, joinGap, boxTested);
 }
 
 int CsgTree::Classify(const std::vector<Primitive>& prims, const Vec3& p, double tol) const {

@@ -164,10 +164,14 @@ ScreenShell ProjectShell(const Camera& cam, const RenderWindow& w, const Bounds3
 
 // Shadow shell (§5.3): the object's box and its projection along the sun onto the ground, as a convex
 // polygon on the ground plane. A ground point outside every object's shadow shell is lit without a ray.
-// The hull is kept as normalised edge lines (inside: m·p + c ≥ −pad on every edge) behind a box test.
+// More generally, projecting along the sun maps a whole sun ray to one ground point, π(o) = o_xy −
+// u_xy (o_z − g)/u_z: a sun ray from any point o can only meet the objects whose shell holds π(o) and
+// whose box reaches above o. The hull is kept as normalised edge lines (inside: m·p + c ≥ −pad on every
+// edge) behind a box test.
 struct ShadowShell {
   std::vector<Vec3> edges;  // (m.x, m.y, c) per hull edge
   Vec2 lo{kInf, kInf}, hi{-kInf, -kInf};
+  double top = kInf;  // the box's highest z
   bool everywhere = false;
 
   bool Inside(const Vec2& p, double pad) const {
@@ -195,6 +199,7 @@ ShadowShell MakeShadowShell(const Bounds3& b, const Vec3& toSun, double groundZ)
     const double h = std::max(0.0, c.z - groundZ);
     pts.emplace_back(c.x - toSun.x * h / toSun.z, c.y - toSun.y * h / toSun.z);
   }
+  s.top = b.hi.z;
   const std::vector<Vec2> hull = detail::ConvexHull(pts);  // counter-clockwise: inside is on the left
   for (size_t i = 0; i < hull.size(); ++i) {
     const Vec2& a = hull[i];
@@ -231,24 +236,55 @@ struct ObjectIndex {
   }
 };
 
+// What a primary ray is traced against: a whole object, or one top-level part of an object that is a
+// union seen from outside its box (its first surface point is then the nearest first point of any part,
+// so the parts can be searched — and culled on the screen — one by one).
+struct PrimaryItem {
+  int object;
+  std::int32_t node;  // the CSG node (the tree's root for a whole object)
+  bool whole;
+  Bounds3 box;
+};
+
+std::vector<PrimaryItem> PrimaryItems(const Scene& scene, bool splitUnions) {
+  std::vector<PrimaryItem> items;
+  const Vec3 eye = scene.camera.position();
+  for (size_t k = 0; k < scene.objects().size(); ++k) {
+    const SceneObject& o = scene.objects()[k];
+    const CsgNode& root = o.csg.nodes()[static_cast<size_t>(o.csg.root())];
+    bool split = splitUnions && root.op == CsgOp::kUnion && !root.empty && o.bounds.IsBounded() &&
+                 !o.bounds.Expanded(scene.OffsetAt(eye) + scene.joinGap()).Contains(eye);
+    if (split)
+      for (std::int32_t c : root.children) split = split && o.csg.nodes()[static_cast<size_t>(c)].bounds.IsBounded();
+    if (!split) {
+      items.push_back({static_cast<int>(k), o.csg.root(), true, o.bounds});
+      continue;
+    }
+    for (std::int32_t c : root.children)
+      items.push_back({static_cast<int>(k), c, false, o.csg.nodes()[static_cast<size_t>(c)].bounds});
+  }
+  return items;
+}
+
 struct TraceContext {
   const Scene& scene;
   const std::vector<Primitive>& prims;
   double gap;
+  const std::vector<PrimaryItem>& items;
 };
 
 struct BoxEntry {
   double t;
-  int object;
+  int object;  // the PrimaryItem
 };
 
 // The first visible point along a primary ray among the candidate objects `cand` (the ground included).
 // Candidates are visited in the order of their box entry and the search stops at the first box that
 // starts beyond the best hit so far. `scratch` holds nCand entries.
-SurfaceSample TraceOne(const TraceContext& ctx, const Ray& ray, const int* cand, int nCand, BoxEntry* scratch,
-                       RenderStats& st) {
+void TraceOne(const TraceContext& ctx, const Ray& ray, const int* cand, int nCand, BoxEntry* scratch,
+              RenderStats& st, SurfaceSample& s) {
   const Scene& scene = ctx.scene;
-  SurfaceSample s;
+  s = SurfaceSample{};
   s.depth = std::numeric_limits<float>::infinity();
   double tBest = kInf;
   if (scene.ground && ray.d.z < 0.0 && ray.o.z > scene.ground->height) {
@@ -261,9 +297,9 @@ SurfaceSample TraceOne(const TraceContext& ctx, const Ray& ray, const int* cand,
     const RayInv ri(ray);
     int m = 0;
     for (int k = 0; k < nCand; ++k) {
-      const SceneObject& obj = scene.objects()[static_cast<size_t>(cand[k])];
+      const PrimaryItem& item = ctx.items[static_cast<size_t>(cand[k])];
       double a = 0.0, b = tBest;
-      if (!ClipToBox(obj.bounds, ri, a, b)) continue;
+      if (!ClipToBox(item.box, ri, a, b)) continue;
       // Insertion by (entry, index): a deterministic order whatever the candidate list's order.
       int i = m++;
       while (i > 0 && (scratch[i - 1].t > a || (scratch[i - 1].t == a && scratch[i - 1].object > cand[k]))) {
@@ -274,30 +310,33 @@ SurfaceSample TraceOne(const TraceContext& ctx, const Ray& ray, const int* cand,
     }
     for (int k = 0; k < m; ++k) {
       if (!(scratch[k].t < tBest)) break;  // this box and all later ones start beyond the best hit
-      const SceneObject& obj = scene.objects()[static_cast<size_t>(scratch[k].object)];
+      const PrimaryItem& item = ctx.items[static_cast<size_t>(scratch[k].object)];
+      const CsgTree& tree = scene.objects()[static_cast<size_t>(item.object)].csg;
       ++st.objectTests;
-      auto h = obj.csg.FirstHit(ctx.prims, ray, ri, 0.0, tBest, ctx.gap, /*boxTested=*/true);
+      auto h = item.whole ? tree.FirstHit(ctx.prims, ray, ri, 0.0, tBest, ctx.gap, /*boxTested=*/true)
+                          : tree.SubtreeFirstHit(ctx.prims, item.node, ray, ri, 0.0, tBest, ctx.gap, true);
       if (h && h->t < tBest) {
         tBest = h->t;
         best = h;
-        bestObject = scratch[k].object;
+        bestObject = item.object;
       }
     }
   }
-  if (s.id == 0 && !best) return s;
+  if (s.id == 0 && !best) return;
   s.p = ray.At(tBest);
   s.depth = static_cast<float>(tBest * glm::length(ray.d));
   Vec3 n(0, 0, 1);
   if (best) {
     s.id = static_cast<std::uint16_t>(bestObject + 2);
     s.prim = best->prim;
-    n = ctx.prims[static_cast<size_t>(best->prim)].OutwardNormal(best->surf, s.p);
+    const Primitive& prim = ctx.prims[static_cast<size_t>(best->prim)];
+    n = prim.OutwardNormal(best->surf, s.p);
     if (best->flip) n = -n;
+    s.outward = prim.kind == PrimitiveKind::kPolygon || (!best->flip && !(glm::dot(n, ray.d) > 0.0));
   }
   // Face the viewer: exact for solids seen from outside, the adaptive normal of §3.4.1 for thin polygons.
   if (glm::dot(n, ray.d) > 0.0) n = -n;
   s.n = glm::vec3(n);
-  return s;
 }
 
 // Shadow ray (§3.3.3): true when any object lies on the ray within (0, tMax). `lastHit` is the object that
@@ -335,23 +374,32 @@ bool Occluded(const Scene& scene, const ObjectIndex& index, const Vec3& origin, 
   return hit;
 }
 
-// A sun ray from a ground point, tested against only the objects whose shadow shell holds the point (the
-// others cannot shadow it): no hierarchy to traverse.
-bool OccludedBy(const Scene& scene, const int* casters, int nCasters, const Vec3& origin, const Vec3& dir, double gap,
-                int& lastHit, RenderStats& st) {
+// A part of an object that a sun ray must be tested against: a subtree of its CSG tree.
+struct Caster {
+  int object;
+  std::int32_t node;
+  bool operator==(const Caster& o) const { return object == o.object && node == o.node; }
+};
+
+// A sun ray tested against only the parts whose shadow shells hold its ground projection (the others
+// cannot meet it): no hierarchy to traverse. `lastHit` is the part that occluded the previous ray of the
+// tile, tried first; the answer does not depend on it.
+bool OccludedBy(const Scene& scene, const Caster* casters, int nCasters, const Vec3& origin, const Vec3& dir,
+                double gap, Caster& lastHit, RenderStats& st) {
   ++st.shadowRays;
   const Ray ray{origin, dir};
   const RayInv ri(ray);
-  auto hits = [&](int k) {
-    const SceneObject& obj = scene.objects()[static_cast<size_t>(k)];
+  auto hits = [&](const Caster& c) {
+    const CsgTree& tree = scene.objects()[static_cast<size_t>(c.object)].csg;
     double a = 0.0, b = kInf;
-    return ClipToBox(obj.bounds, ri, a, b) && obj.csg.AnyHit(scene.primitives(), ray, ri, 0.0, kInf, gap, true);
+    return ClipToBox(tree.nodes()[static_cast<size_t>(c.node)].bounds, ri, a, b) &&
+           tree.SubtreeAnyHit(scene.primitives(), c.node, ray, ri, 0.0, kInf, gap, true);
   };
   bool lastIsCaster = false;
   for (int i = 0; i < nCasters; ++i) lastIsCaster = lastIsCaster || casters[i] == lastHit;
   if (lastIsCaster && hits(lastHit)) return true;
   for (int i = 0; i < nCasters; ++i)
-    if (casters[i] != lastHit && hits(casters[i])) {
+    if (!(casters[i] == lastHit) && hits(casters[i])) {
       lastHit = casters[i];
       return true;
     }
@@ -391,30 +439,82 @@ void Accumulate(std::atomic<std::int64_t>* dst, const RenderStats& s) {
 
 RenderStats Collect(const std::atomic<std::int64_t>* src) { return {src[0], src[1], src[2], src[3]}; }
 
+// A visible point's shadow-ray origin (offset along the normal), the offset, and the origin's projection
+// along the sun.
+struct ShadowPrep {
+  Vec3 origin;
+  double pad;  // Scene::OffsetAt of the visible point
+  Vec2 q;
+};
+
+// Per-thread scratch of the tile loops, reused from tile to tile: nothing is allocated or initialised per
+// tile. (Each element is written before it is read.)
+struct TileScratch {
+  std::vector<int> cand, pixCand, tileShells;
+  std::vector<Caster> casters;
+  std::vector<BoxEntry> entries;
+  std::vector<double> offset;
+  std::vector<ShadowPrep> prep;
+  std::vector<SurfaceSample> samples;
+};
+
+TileScratch& Scratch() {
+  thread_local TileScratch s;
+  return s;
+}
+
+template <class T>
+T* Grow(std::vector<T>& v, size_t n) {
+  if (v.size() < n) v.resize(n);
+  return v.data();
+}
+
 // Primary rays of a window, tile by tile (shared by TraceVisible and the fused Render).
 class Tracer {
  public:
   Tracer(const Scene& scene, const RenderWindow& window)
-      : scene_(scene), window_(window), ctx_{scene, scene.primitives(), scene.joinGap()} {
+      : scene_(scene),
+        window_(window),
+        items_(PrimaryItems(scene, true)),
+        ctx_{scene, scene.primitives(), scene.joinGap(), items_} {
     const int spp = std::max(1, scene.settings.samplesPerPixel);
     n_ = std::max(1, static_cast<int>(std::lround(std::sqrt(static_cast<double>(spp)))));
-    for (const SceneObject& o : scene.objects()) shells_.push_back(ProjectShell(scene.camera, window, o.bounds));
+    for (const PrimaryItem& it : items_) shells_.push_back(ProjectShell(scene.camera, window, it.box));
+    // Each item listed in the kTile×kTile output tiles its screen shell overlaps (ParallelTiles' grid).
+    tilesX_ = (window.OutWidth() + kTile - 1) / kTile;
+    tilesY_ = (window.OutHeight() + kTile - 1) / kTile;
+    tileItems_.resize(static_cast<size_t>(tilesX_) * static_cast<size_t>(tilesY_));
+    for (size_t k = 0; k < shells_.size(); ++k) {
+      const ScreenShell& sh = shells_[k];
+      if (sh.x1 < sh.x0 || sh.y1 < sh.y0) continue;
+      for (int ty = sh.y0 / kTile; ty <= std::min(sh.y1 / kTile, tilesY_ - 1); ++ty)
+        for (int tx = sh.x0 / kTile; tx <= std::min(sh.x1 / kTile, tilesX_ - 1); ++tx)
+          tileItems_[static_cast<size_t>(ty) * static_cast<size_t>(tilesX_) + static_cast<size_t>(tx)].push_back(
+              static_cast<int>(k));
+    }
   }
   int SamplesPerSide() const { return n_; }
 
   // Traces the output pixels [x0, x1) × [y0, y1); `at(i, j, s)` is where sample s of pixel (i, j) goes.
   template <class At>
   void TraceTile(int x0, int y0, int x1, int y1, At&& at, RenderStats& st) const {
-    // Objects whose screen shell overlaps this tile: the only ones its receptors trace.
-    std::vector<int> cand;
-    for (size_t k = 0; k < shells_.size(); ++k) {
-      const ScreenShell& s = shells_[k];
-      if (s.x1 >= x0 && s.x0 < x1 && s.y1 >= y0 && s.y0 < y1) cand.push_back(static_cast<int>(k));
+    // Objects (parts) whose screen shell overlaps this tile: the only ones its receptors trace.
+    TileScratch& scratchSpace = Scratch();
+    std::vector<int>& cand = scratchSpace.cand;
+    cand.clear();
+    if (x0 % kTile == 0 && y0 % kTile == 0 && x1 - x0 <= kTile && y1 - y0 <= kTile) {
+      cand = tileItems_[static_cast<size_t>(y0 / kTile) * static_cast<size_t>(tilesX_) + static_cast<size_t>(x0 / kTile)];
+    } else {
+      for (size_t k = 0; k < shells_.size(); ++k) {
+        const ScreenShell& s = shells_[k];
+        if (s.x1 >= x0 && s.x0 < x1 && s.y1 >= y0 && s.y0 < y1) cand.push_back(static_cast<int>(k));
+      }
     }
-    std::vector<int> pixCand;
-    pixCand.reserve(cand.size());
-    std::vector<BoxEntry> scratch(cand.size() + 1);
+    std::vector<int>& pixCand = scratchSpace.pixCand;
+    BoxEntry* scratch = Grow(scratchSpace.entries, cand.size() + 1);
     const int n = n_;
+    double* offset = Grow(scratchSpace.offset, static_cast<size_t>(n));  // sub-sample offsets in a block
+    for (int k = 0; k < n; ++k) offset[k] = window_.step * ((k + 0.5) / n - 0.5);
     for (int i = y0; i < y1; ++i)
       for (int j = x0; j < x1; ++j) {
         pixCand.clear();
@@ -425,12 +525,9 @@ class Tracer {
         const Vec2 c = window_.Receptor(i, j);
         for (int sy = 0; sy < n; ++sy)
           for (int sx = 0; sx < n; ++sx) {
-            const double ox = window_.step * ((sx + 0.5) / n - 0.5);
-            const double oy = window_.step * ((sy + 0.5) / n - 0.5);
-            const Ray ray = scene_.camera.PrimaryRay(c.x + ox, c.y + oy);
+            const Ray ray = scene_.camera.PrimaryRay(c.x + offset[sx], c.y + offset[sy]);
             ++st.primaryRays;
-            at(i, j, sy * n + sx) =
-                TraceOne(ctx_, ray, pixCand.data(), static_cast<int>(pixCand.size()), scratch.data(), st);
+            TraceOne(ctx_, ray, pixCand.data(), static_cast<int>(pixCand.size()), scratch, st, at(i, j, sy * n + sx));
           }
       }
   }
@@ -438,10 +535,66 @@ class Tracer {
  private:
   const Scene& scene_;
   const RenderWindow& window_;
+  std::vector<PrimaryItem> items_;
   TraceContext ctx_;
-  std::vector<ScreenShell> shells_;
+  std::vector<ScreenShell> shells_;  // per item
+  int tilesX_ = 0, tilesY_ = 0;
+  std::vector<std::vector<int>> tileItems_;  // per output tile: the items whose screen shell overlaps it
   int n_ = 1;
 };
+
+// The primitives whose union contains a CSG node's solid (nullopt: none bounded, e.g. a complement): a
+// union's parts together, an intersection's smallest cover, a difference's first operand.
+std::optional<std::vector<int>> Cover(const CsgTree& tree, const std::vector<Primitive>& prims, std::int32_t ni) {
+  const CsgNode& n = tree.nodes()[static_cast<size_t>(ni)];
+  if (n.empty) return std::vector<int>{};
+  switch (n.op) {
+    case CsgOp::kPrimitive:
+      if (!prims[static_cast<size_t>(n.prim)].bounds.IsBounded()) return std::nullopt;
+      return std::vector<int>{n.prim};
+    case CsgOp::kUnion: {
+      std::vector<int> all;
+      for (std::int32_t c : n.children) {
+        auto cc = Cover(tree, prims, c);
+        if (!cc) return std::nullopt;
+        all.insert(all.end(), cc->begin(), cc->end());
+      }
+      return all;
+    }
+    case CsgOp::kIntersection: {
+      std::optional<std::vector<int>> best;
+      for (std::int32_t c : n.children) {
+        auto cc = Cover(tree, prims, c);
+        if (cc && (!best || cc->size() < best->size())) best = std::move(cc);
+      }
+      return best;
+    }
+    case CsgOp::kDifference:
+      return Cover(tree, prims, n.children[0]);
+    case CsgOp::kComplement:
+      return std::nullopt;
+  }
+  return std::nullopt;
+}
+
+// True when a sun ray leaving the primitive's own surface outwards can never re-enter it: a convex
+// primitive (a polyhedron; a quadric with f concave, A negative semidefinite: ellipsoids, cylinders) or a
+// polygon (a ray leaving its plane does not return).
+bool NeverReentered(const Primitive& p) {
+  if (p.kind != PrimitiveKind::kQuadric) return true;
+  const Mat3& A = p.quadric.A;
+  double scale = 0.0;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) scale = std::max(scale, std::fabs(A[i][j]));
+  const double tol = 1e-9 * scale;
+  // −A positive semidefinite: every principal minor ≥ 0.
+  for (int i = 0; i < 3; ++i)
+    if (-A[i][i] < -tol) return false;
+  for (int i = 0; i < 3; ++i)
+    for (int j = i + 1; j < 3; ++j)
+      if (A[i][i] * A[j][j] - A[i][j] * A[j][i] < -tol * scale) return false;
+  return -glm::determinant(A) >= -tol * scale * scale;
+}
 
 // Lighting of visible points, tile by tile (shared by Shade and the fused Render).
 class Shader {
@@ -452,10 +605,52 @@ class Shader {
       for (const SceneObject& o : scene.objects()) {
         shadowShells_.push_back(MakeShadowShell(o.bounds, lighting.sun->dirToSun, scene.ground->height));
         anyEverywhere_ = anyEverywhere_ || shadowShells_.back().everywhere;
+        // Nested shells (§5.3): the object's parts (a top-level union's operands, else the whole tree),
+        // each with the shells of the primitives that cover it. A sun ray that misses every shell of a
+        // part misses the part; only the parts it may meet are searched.
+        const CsgNode& root = o.csg.nodes()[static_cast<size_t>(o.csg.root())];
+        std::vector<std::int32_t> partNodes;
+        if (root.op == CsgOp::kUnion) partNodes = root.children;
+        else partNodes.push_back(o.csg.root());
+        std::vector<ShadowPart> parts;
+        bool covered = true;
+        for (std::int32_t pn : partNodes) {
+          ShadowPart part{pn, {}};
+          auto cover = Cover(o.csg, scene.primitives(), pn);
+          if (!cover) {
+            covered = false;
+            break;
+          }
+          for (int k : *cover) {
+            const Primitive& prim = scene.primitives()[static_cast<size_t>(k)];
+            PartShell ps{MakeShadowShell(prim.bounds, lighting.sun->dirToSun, scene.ground->height), k,
+                         NeverReentered(prim)};
+            covered = covered && !ps.shell.everywhere;
+            part.cover.push_back(std::move(ps));
+          }
+          parts.push_back(std::move(part));
+        }
+        if (!covered) parts.clear();
+        shadowParts_.push_back(std::move(parts));
+        covered_.push_back(covered);
       }
     }
     // A sun below the horizon lights nothing above an opaque ground; without a ground it is still traced.
     sunUp_ = lighting.sun && (!scene.ground || lighting.sun->dirToSun.z > 0.0);
+    if (lighting.sun) invSunZ_ = 1.0 / lighting.sun->dirToSun.z;
+    // A matte ground under sun and sky alone has two radiances, lit and shadowed (the same sums as below).
+    if (scene.ground && lighting.points.empty()) {
+      const Material& gm = scene.materials()[static_cast<size_t>(scene.groundMaterial())];
+      if (!gm.HasSpecular() && !gm.HasRetro()) {
+        const Vec3 up(0, 0, 1);
+        groundConst_ = true;
+        groundSky_ = Rgb(0.0);
+        if (lighting.sky.IsOn()) groundSky_ += SkyRadiance(gm, up, lighting.sky);
+        groundLit_ = groundSky_;
+        if (sunUp_ && glm::dot(up, lighting.sun->dirToSun) > 0.0)
+          groundLit_ += DirectRadiance(gm, up, up, lighting.sun->dirToSun, lighting.sun->irradiance);
+      }
+    }
   }
 
   // Shades the output pixels [x0, x1) × [y0, y1) of `perPixel` samples each (`at(i, j, s)`), writing
@@ -471,32 +666,46 @@ class Shader {
     const std::vector<Primitive>& prims = scene.primitives();
     const Vec3 eye = scene.camera.position();
 
-    // The shadow shells that can hold a ground point of this tile: those overlapping the points' box.
-    std::vector<int> tileShells;  // object indices
-    std::vector<int> casters;
-    if (sunUp_ && shadows && !anyEverywhere_ && !shadowShells_.empty()) {
-      Vec2 lo(kInf), hi(-kInf);
-      double pad = 0.0;
+    // Per sample: the shadow-ray origin (offset along the normal) and, for sun rays tested by shadow shells
+    // (all visible points; needs a ground plane to project on), its projection along the sun.
+    const bool byShells = sunUp_ && shadows && !anyEverywhere_ && !shadowShells_.empty();
+    const int tileSamples = (x1 - x0) * (y1 - y0) * perPixel;
+    TileScratch& scratchSpace = Scratch();
+    ShadowPrep* const prep = Grow(scratchSpace.prep, static_cast<size_t>(tileSamples));
+    Vec2 lo(kInf), hi(-kInf);
+    double maxPad = 0.0;
+    {
+      ShadowPrep* pp = prep;
       for (int i = y0; i < y1; ++i)
         for (int j = x0; j < x1; ++j)
-          for (int s = 0; s < perPixel; ++s) {
+          for (int s = 0; s < perPixel; ++s, ++pp) {
             const SurfaceSample& smp = at(i, j, s);
-            if (smp.id != 1) continue;
-            lo = glm::min(lo, Vec2(smp.p.x, smp.p.y));
-            hi = glm::max(hi, Vec2(smp.p.x, smp.p.y));
-            pad = std::max(pad, scene.OffsetAt(smp.p));
+            if (smp.id == 0) continue;
+            pp->pad = OffsetAt(smp.p);
+            pp->origin = smp.p + Vec3(smp.n) * pp->pad;
+            if (!byShells) continue;
+            pp->q = SunProjection(pp->origin);
+            lo = glm::min(lo, pp->q);
+            hi = glm::max(hi, pp->q);
+            maxPad = std::max(maxPad, pp->pad);
           }
-      if (lo.x <= hi.x)
-        for (size_t k = 0; k < shadowShells_.size(); ++k)
-          if (shadowShells_[k].Overlaps(lo, hi, pad)) tileShells.push_back(static_cast<int>(k));
     }
+    // The shells that can hold the projection of a sun ray of this tile: those overlapping their box.
+    std::vector<int>& tileShells = scratchSpace.tileShells;  // object indices
+    std::vector<Caster>& casters = scratchSpace.casters;
+    tileShells.clear();
+    if (byShells && lo.x <= hi.x)
+      for (size_t k = 0; k < shadowShells_.size(); ++k)
+        if (shadowShells_[k].Overlaps(lo, hi, maxPad)) tileShells.push_back(static_cast<int>(k));
 
     int lastOccluder = -1;
+    Caster lastPart{-1, -1};
+    const ShadowPrep* pp = prep;
     for (int i = y0; i < y1; ++i)
       for (int j = x0; j < x1; ++j) {
         Rgb sum(0.0);
         bool aovShadow = false;
-        for (int s = 0; s < perPixel; ++s) {
+        for (int s = 0; s < perPixel; ++s, ++pp) {
           const SurfaceSample& smp = at(i, j, s);
           Rgb L(0.0);
           bool inShadow = false;
@@ -506,31 +715,30 @@ class Shader {
             const Material& m = mats[static_cast<size_t>(smp.id == 1 ? scene.groundMaterial()
                                                                      : prims[static_cast<size_t>(smp.prim)].material)];
             const Vec3 n(smp.n);
-            const Vec3 v = glm::normalize(eye - smp.p);
-            if (lighting.sky.IsOn()) L += SkyRadiance(m, n, lighting.sky);
-            const Vec3 origin = smp.p + n * scene.OffsetAt(smp.p);
+            const bool flatGround = smp.id == 1 && groundConst_;  // radiance groundLit_ or groundSky_
+            const Vec3 v = flatGround ? n : glm::normalize(eye - smp.p);
+            if (lighting.sky.IsOn() && !flatGround) L += SkyRadiance(m, n, lighting.sky);
+            const Vec3& origin = pp->origin;
             inShadow = true;
             if (sunUp_) {
               const Vec3& u = lighting.sun->dirToSun;
               if (glm::dot(n, u) > 0.0) {
                 bool occluded = false;
                 if (shadows && !scene.objects().empty()) {
-                  if (smp.id == 1 && !anyEverywhere_) {
-                    // A ground point: only the objects whose shadow shell holds it can shadow it.
+                  if (byShells && origin.z >= scene.ground->height) {
+                    // Only the objects whose shadow shell holds the ray's projection, and whose box reaches
+                    // above its origin, can shadow the point.
                     casters.clear();
-                    const Vec2 g(smp.p.x, smp.p.y);
-                    const double pad = scene.OffsetAt(smp.p);
-                    for (int k : tileShells)
-                      if (shadowShells_[static_cast<size_t>(k)].Inside(g, pad)) casters.push_back(k);
+                    for (int k : tileShells) AddCasters(k, origin, pp->q, pp->pad, smp.prim, smp.outward != 0, casters);
                     if (casters.empty()) ++st.shadowRaysSkipped;
                     else occluded = OccludedBy(scene, casters.data(), static_cast<int>(casters.size()), origin, u, gap,
-                                               lastOccluder, st);
+                                               lastPart, st);
                   } else {
                     occluded = Occluded(scene, index_, origin, u, kInf, gap, lastOccluder, st);
                   }
                 }
                 if (!occluded) {
-                  L += DirectRadiance(m, n, v, u, lighting.sun->irradiance);
+                  if (!flatGround) L += DirectRadiance(m, n, v, u, lighting.sun->irradiance);
                   inShadow = false;
                 }
               }
@@ -545,10 +753,11 @@ class Shader {
               const double q = glm::dot(glm::normalize(pl.axis), -u);
               const double ind = pl.Indicatrix(q);
               if (!(ind > 0.0)) continue;
-              if (shadows && Occluded(scene, index_, origin, u, r - scene.OffsetAt(smp.p), gap, lastOccluder, st))
+              if (shadows && Occluded(scene, index_, origin, u, r - pp->pad, gap, lastOccluder, st))
                 continue;
               L += DirectRadiance(m, n, v, u, pl.intensity * (ind / r2));
             }
+            if (flatGround) L = inShadow ? groundSky_ : groundLit_;
           }
           sum += L;
           if (s == aov) aovShadow = inShadow;
@@ -561,12 +770,64 @@ class Shader {
   }
 
  private:
+  struct PartShell {
+    ShadowShell shell;
+    int prim;
+    bool neverReentered;
+  };
+  struct ShadowPart {
+    std::int32_t node;
+    std::vector<PartShell> cover;
+  };
+
+  // Appends the parts of object k that a sun ray from `origin` (projection q) may meet: the object's shell
+  // holds q, and so does the shell of one of the primitives covering the part — other than the visible
+  // primitive `self` when the ray leaves that one outwards and cannot come back (`selfOutward`).
+  void AddCasters(int k, const Vec3& origin, const Vec2& q, double pad, int self, bool selfOutward,
+                  std::vector<Caster>& out) const {
+    const ShadowShell& sh = shadowShells_[static_cast<size_t>(k)];
+    if (!(sh.top >= origin.z - pad)) return;
+    if (!covered_[static_cast<size_t>(k)]) {
+      if (sh.Inside(q, pad)) out.push_back({k, scene_.objects()[static_cast<size_t>(k)].csg.root()});
+      return;
+    }
+    // A covered object's parts decide (they lie within the object's shell): only its box here.
+    if (q.x < sh.lo.x - pad || q.x > sh.hi.x + pad || q.y < sh.lo.y - pad || q.y > sh.hi.y + pad) return;
+    for (const ShadowPart& part : shadowParts_[static_cast<size_t>(k)])
+      for (const PartShell& ps : part.cover) {
+        if (ps.prim == self && selfOutward && ps.neverReentered) continue;
+        if (ps.shell.top >= origin.z - pad && ps.shell.Inside(q, pad)) {
+          out.push_back({k, part.node});
+          break;
+        }
+      }
+  }
+
+  // Scene::OffsetAt, inline (the same expression, without the libm fmax calls).
+  double OffsetAt(const Vec3& p) const {
+    const double m = std::max(std::fabs(p.x), std::max(std::fabs(p.y), std::fabs(p.z)));
+    return 1e-9 * scene_.extent() + 1e-10 * m;
+  }
+
+  // The ground point that a sun ray through p projects to (along the sun; needs the sun above the horizon).
+  // (Rounded unlike a division, by far less than the shells' padding.)
+  Vec2 SunProjection(const Vec3& p) const {
+    const Vec3& u = lighting_.sun->dirToSun;
+    const double h = (p.z - scene_.ground->height) * invSunZ_;
+    return {p.x - u.x * h, p.y - u.y * h};
+  }
+
   const Scene& scene_;
   const Lighting& lighting_;
   ObjectIndex index_;
   std::vector<ShadowShell> shadowShells_;
+  std::vector<std::vector<ShadowPart>> shadowParts_;  // per object: its parts and their covers' shells
+  std::vector<char> covered_;                         // per object: shadowParts_ is usable
   bool anyEverywhere_ = false;
   bool sunUp_ = false;
+  bool groundConst_ = false;
+  double invSunZ_ = 0.0;
+  Rgb groundSky_{0.0}, groundLit_{0.0};
 };
 
 }  // namespace
@@ -579,12 +840,15 @@ double AutoExposure(const Lighting& lighting) {
 }
 
 SurfaceSample TraceRay(const Scene& scene, const Ray& ray) {
-  std::vector<int> all(scene.objects().size());
+  const std::vector<PrimaryItem> items = PrimaryItems(scene, false);  // any origin: whole objects
+  std::vector<int> all(items.size());
   for (size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
   std::vector<BoxEntry> scratch(all.size() + 1);
   RenderStats st;
-  const TraceContext ctx{scene, scene.primitives(), scene.joinGap()};
-  return TraceOne(ctx, ray, all.data(), static_cast<int>(all.size()), scratch.data(), st);
+  const TraceContext ctx{scene, scene.primitives(), scene.joinGap(), items};
+  SurfaceSample s;
+  TraceOne(ctx, ray, all.data(), static_cast<int>(all.size()), scratch.data(), st, s);
+  return s;
 }
 
 VisibleSurfaces TraceVisible(const Scene& scene, const RenderWindow& window, const RenderOptions& options) {
@@ -646,10 +910,8 @@ RenderOutput Render(const Scene& scene, const RenderWindow& window, const Render
   std::atomic<std::int64_t> traced[4] = {0, 0, 0, 0}, shaded[4] = {0, 0, 0, 0};
   ParallelTiles(W, H, options.threads, [&](int x0, int y0, int x1, int y1) {
     const int tw = x1 - x0;
-    std::vector<SurfaceSample> buf(static_cast<size_t>(tw * (y1 - y0) * perPixel));
-    auto at = [&](int i, int j, int s) -> SurfaceSample& {
-      return buf[static_cast<size_t>(((i - y0) * tw + (j - x0)) * perPixel + s)];
-    };
+    SurfaceSample* const buf = Grow(Scratch().samples, static_cast<size_t>(tw * (y1 - y0) * perPixel));
+    auto at = [&](int i, int j, int s) -> SurfaceSample& { return buf[((i - y0) * tw + (j - x0)) * perPixel + s]; };
     RenderStats st, sh;
     tracer.TraceTile(x0, y0, x1, y1, at, st);
     shader.ShadeTile(x0, y0, x1, y1, perPixel, aov, at, out.radiance, out.shadow, sh);

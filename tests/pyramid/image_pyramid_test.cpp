@@ -16,7 +16,7 @@ TEST(ImagePyramid, LevelsAreBlockMeans) {
   // Level 2 pixel (0,0) is the mean of receptors [0,4)×[0,4).
   double m = 0;
   for (int i = 0; i < 4; ++i)
-    for (int j = 0; j < 4; ++j) m += img.at<float>(i, j);
+    for (int j = 0; j < 4; ++j) m += double(img.at<float>(i, j));
   EXPECT_FLOAT_EQ(p[2].at<float>(0, 0), static_cast<float>(m / 16));
 }
 

@@ -62,7 +62,7 @@ TEST(RenderReference, SupersampledLevelEqualsAveragedFinerLevel) {
   ASSERT_EQ(avg.size(), yb.size());
   double maxDiff = 0;
   for (int i = 0; i < avg.rows; ++i)
-    for (int j = 0; j < avg.cols; ++j) maxDiff = std::max(maxDiff, std::fabs(double(avg.at<float>(i, j)) - yb.at<float>(i, j)));
+    for (int j = 0; j < avg.cols; ++j) maxDiff = std::max(maxDiff, std::fabs(double(avg.at<float>(i, j)) - double(yb.at<float>(i, j))));
   EXPECT_LT(maxDiff, 1e-6);
 }
 

@@ -19,6 +19,7 @@ struct CsgNode {
   std::vector<std::int32_t> children;  // operands; for kDifference the first minus all the others
   Bounds3 bounds;                      // shell of the node (infinite under a complement)
   Bvh bvh;                             // over the children of a large union (empty otherwise)
+  std::vector<Bounds3> childBoxes;     // union: the children's boxes, side by side (the flat search)
   bool empty = false;                  // the shell is empty (e.g. disjoint operands of an intersection)
 };
 
@@ -51,9 +52,17 @@ class CsgTree {
   std::optional<SpanEnd> FirstHit(const std::vector<Primitive>& prims, const Ray& ray, const RayInv& rinv,
                                   double t0, double t1, double joinGap, bool boxTested = false) const;
 
+  // FirstHit of the solid of one node of the tree (nodes() index), e.g. a part of a top-level union.
+  std::optional<SpanEnd> SubtreeFirstHit(const std::vector<Primitive>& prims, std::int32_t node, const Ray& ray,
+                                         const RayInv& rinv, double t0, double t1, double joinGap,
+                                         bool boxTested = false) const;
+
   // True when any part of the solid lies on the ray within (t0, t1) (shadow rays, §3.3.3).
   bool AnyHit(const std::vector<Primitive>& prims, const Ray& ray, const RayInv& rinv, double t0, double t1,
               double joinGap, bool boxTested = false) const;
+  // AnyHit of the solid of one node of the tree.
+  bool SubtreeAnyHit(const std::vector<Primitive>& prims, std::int32_t node, const Ray& ray, const RayInv& rinv,
+                     double t0, double t1, double joinGap, bool boxTested = false) const;
 
   // φ of the point against the whole solid (§3.2.4), `tol` a distance.
   int Classify(const std::vector<Primitive>& prims, const Vec3& p, double tol) const;

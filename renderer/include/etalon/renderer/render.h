@@ -41,13 +41,14 @@ struct SurfaceSample {
   glm::vec3 n{0.f};       // unit normal facing the viewer
   std::int32_t prim = -1; // primitive index (−1: ground or nothing)
   std::uint16_t id = 0;   // 0 nothing, 1 ground, 2 + i objects[i]
+  std::uint8_t outward = 0;  // 1: n is prim's own outward normal (seen from outside it), or prim is a polygon
   float depth = 0;        // distance along the ray (inf when nothing is hit)
 };
 
 struct RenderStats {
   std::int64_t primaryRays = 0;
   std::int64_t shadowRays = 0;
-  std::int64_t shadowRaysSkipped = 0;  // ground points outside every shadow shell (§5.3)
+  std::int64_t shadowRaysSkipped = 0;  // sun rays whose ground projection is outside every shadow shell (§5.3)
   std::int64_t objectTests = 0;        // receptor × object pairs traced (working receptors, §5.3)
 };
 
