@@ -4,6 +4,8 @@ add_library(etalon_options INTERFACE)
 target_compile_options(etalon_options INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast -Wcast-align
   -Wunused -Woverloaded-virtual -Wnull-dereference -Wdouble-promotion -Wformat=2
+  # errno is never read: sqrt/pow compile to plain instructions and loops over them vectorise.
+  -fno-math-errno
   $<$<BOOL:${ETALON_WERROR}>:-Werror>)
 if(ETALON_SANITIZE)
   target_compile_options(etalon_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer

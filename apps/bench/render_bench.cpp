@@ -494,6 +494,9 @@ int Run(const Args& args) {
                            "CPU-second\n",
                            cores, all.bestMs, all.medianMs, args.runs, all.bestCpuMs, all.stats.primaryRays,
                            all.stats.shadowRays, all.stats.shadowRaysSkipped, raysPerSecPerCore, raysPerCpuSec);
+  std::cout << fmt::format("  etalon  primary rays: {:.3f} part searches per ray (screen-tile candidates whose box the ray "
+                           "enters before the best hit)\n",
+                           static_cast<double>(all.stats.objectTests) / static_cast<double>(all.stats.primaryRays));
   std::cout << fmt::format("  etalon  1 thread:  best {:.1f} ms wall, {:.1f} CPU-ms → {:.3g} rays/s; parallel speed-up "
                            "{:.2f}×\n",
                            one.bestMs, one.bestCpuMs, raysPerSecOneThread, one.bestMs / all.bestMs);
@@ -509,6 +512,7 @@ int Run(const Args& args) {
                        {"primary_rays", all.stats.primaryRays},
                        {"shadow_rays", all.stats.shadowRays},
                        {"shadow_rays_skipped", all.stats.shadowRaysSkipped},
+                       {"object_tests", all.stats.objectTests},
                        {"rays_per_s_per_core", raysPerSecPerCore},
                        {"rays_per_s_one_thread", raysPerSecOneThread},
                        {"scene_build_ms", buildMs}};
