@@ -1,0 +1,260 @@
+#include "etalon/demo/conveyor.h"
+
+#include "demo_common.h"
+#include "etalon/datasets_synth/synth.h"
+#include "etalon/renderer/error.h"
+#include "etalon/renderer/image_io.h"
+#include "etalon/renderer/render.h"
+
+#include <fmt/format.h>
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <ostream>
+
+namespace etalon::demo {
+namespace {
+
+// Random streams of a part (datasets_synth's StreamSeed): the stream index never shifts another's draws.
+enum Stream : std::uint64_t { kPlacement = 0, kNoise = 1 };
+constexpr std::uint64_t kConveyorKind = 0xC0;
+
+// The cell's lighting: a floodlight far enough to act as a distant source (the "sun" key) plus the diffuse
+// light of the hall (the uniform "sky"), and the camera's fixed exposure: a surface of albedo 0.7 facing the
+// floodlight reads 200 of 255.
+constexpr double kLampAzimuth_deg = 135, kLampElevation_deg = 55, kDiffuseRatio = 0.35, kBeltAlbedo = 0.25;
+constexpr double kWhiteLevel = 200, kWhiteAlbedo = 0.7;
+// The lens's PSF as calibrated for the cell (the conditions say it; each photo's true PSF scatters about it),
+// and the sensor's read noise.
+constexpr double kCalibratedPsf_px = 0.8, kPsfScatter_px = 0.1, kNoiseMin = 1.0, kNoiseMax = 2.0;
+constexpr double kExposureFlicker = 0.05;
+constexpr double kSearchStep_deg = 5;
+
+nlohmann::json CellConditions(const ConveyorOptions& o) {
+  const double focal_px = o.cameraHeight_m / (o.mmPerPx * 1e-3);
+  const double hfov = Degrees(2.0 * std::atan(0.5 * o.image_px / focal_px));
+  return {{"_comment", "etalon demo conveyor: the cell's capture conditions (camera straight down, x along the belt)"},
+          {"camera",
+           {{"position", {0.0, 0.0, o.cameraHeight_m}},
+            {"look_at", {0.0, 0.0, 0.0}},
+            {"up", {1.0, 0.0, 0.0}},
+            {"width", o.image_px},
+            {"height", o.image_px},
+            {"hfov_deg", hfov}}},
+          {"sun", {{"azimuth_deg", kLampAzimuth_deg}, {"elevation_deg", kLampElevation_deg}}},
+          {"sky", {{"diffuse_ratio", kDiffuseRatio}}},
+          {"ground", {{"height", 0.0}, {"albedo", kBeltAlbedo}}},
+          {"search", {{"azimuth_step_deg", kSearchStep_deg}}},
+          {"psf", {{"model", "gaussian"}, {"sigma_px", kCalibratedPsf_px}}}};
+}
+
+// The image point of belt point (x, y), rounded to a pixel for drawing.
+cv::Point ImageOf(const Camera& cam, double x, double y) {
+  const auto p = cam.Project(Vec3(x, y, 0.0));
+  return p ? cv::Point(static_cast<int>(std::lround(p->x)), static_cast<int>(std::lround(p->y))) : cv::Point(-1, -1);
+}
+
+// The overlay of one part: the found outline, the grasp point, the gripper's jaw axis and the verdict.
+cv::Mat PartOverlay(const cv::Mat& photo, const Conditions& cond, const Model* found, const ConveyorPart& p) {
+  cv::Mat bgr = DisplayBgr(photo);
+  const Camera cam(cond.scene.camera);
+  const cv::Scalar verdict = p.correct ? cv::Scalar(60, 220, 60) : cv::Scalar(40, 40, 255);
+  if (found) {
+    DrawModelOutline(bgr, cond.scene, *found, Vec3(p.grasp.x_m, p.grasp.y_m, 0.0), p.grasp.azimuth_deg, verdict);
+    // The jaws close across this axis: the gripper azimuth is counter-clockwise from the belt's x axis.
+    const double a = Radians(p.grasp.azimuth_deg), half = 0.035;
+    const cv::Point j0 = ImageOf(cam, p.grasp.x_m - half * std::cos(a), p.grasp.y_m - half * std::sin(a));
+    const cv::Point j1 = ImageOf(cam, p.grasp.x_m + half * std::cos(a), p.grasp.y_m + half * std::sin(a));
+    cv::line(bgr, j0, j1, cv::Scalar(255, 200, 0), 1, cv::LINE_AA);
+    cv::drawMarker(bgr, ImageOf(cam, p.grasp.x_m, p.grasp.y_m), cv::Scalar(0, 0, 255), cv::MARKER_CROSS, 14, 2);
+  }
+  DrawCaption(bgr, fmt::format("#{:02d} {}  az {:.1f}  score {:.3f}", p.index, p.grasp.type, p.grasp.azimuth_deg,
+                               p.grasp.score), 0);
+  DrawCaption(bgr,
+              p.correct ? fmt::format("OK  {:.2f} mm  {:.2f} deg", p.positionError_m * 1e3, p.azimuthError_deg)
+                        : fmt::format("WRONG (truth {})  {:.1f} mm  {:.1f} deg", p.trueType, p.positionError_m * 1e3,
+                                      p.azimuthError_deg),
+              1, 0.5, verdict);
+  return bgr;
+}
+
+// A grid of the overlays, each halved, with a frame in the verdict's colour.
+cv::Mat ContactSheet(const std::vector<cv::Mat>& tiles, const std::vector<bool>& ok) {
+  const int cols = std::min<int>(8, static_cast<int>(tiles.size()));
+  const int rows = (static_cast<int>(tiles.size()) + cols - 1) / cols;
+  const int tw = tiles[0].cols / 2, th = tiles[0].rows / 2, gap = 4;
+  cv::Mat sheet(rows * (th + gap) + gap, cols * (tw + gap) + gap, CV_8UC3, cv::Scalar(40, 40, 40));
+  for (size_t i = 0; i < tiles.size(); ++i) {
+    const int r = static_cast<int>(i) / cols, c = static_cast<int>(i) % cols;
+    const cv::Rect at(gap + c * (tw + gap), gap + r * (th + gap), tw, th);
+    cv::resize(tiles[i], sheet(at), at.size(), 0, 0, cv::INTER_AREA);
+    cv::rectangle(sheet, at, ok[i] ? cv::Scalar(60, 220, 60) : cv::Scalar(40, 40, 255), 2);
+  }
+  return sheet;
+}
+
+}  // namespace
+
+void ValidateConveyorOptions(const ConveyorOptions& o) {
+  if (o.parts < 1 || o.parts > 100000) throw InputError("", "--parts", fmt::format("must be in [1, 100000], got {}", o.parts));
+  if (o.image_px < 64 || o.image_px > 4096)
+    throw InputError("", "--image-px", fmt::format("must be in [64, 4096], got {}", o.image_px));
+  if (!(o.cameraHeight_m >= 0.2 && o.cameraHeight_m <= 10))
+    throw InputError("", "--camera-height", fmt::format("must be in [0.2, 10] m, got {}", o.cameraHeight_m));
+  if (!(o.mmPerPx >= 0.05 && o.mmPerPx <= 5))
+    throw InputError("", "--mm-per-px", fmt::format("must be in [0.05, 5], got {}", o.mmPerPx));
+  if (!(o.triggerJitter_m >= 0 && o.triggerJitter_m <= 1))
+    throw InputError("", "--trigger-jitter", fmt::format("must be in [0, 1] m, got {}", o.triggerJitter_m));
+  if (!(o.lateralRange_m >= 0 && o.lateralRange_m <= 1))
+    throw InputError("", "--lateral-range", fmt::format("must be in [0, 1] m, got {}", o.lateralRange_m));
+}
+
+ConveyorSummary RunConveyor(const ConveyorOptions& o, std::ostream& log) {
+  ValidateConveyorOptions(o);
+  SynthOptions bankOptions;
+  bankOptions.modelFiles = o.modelFiles;
+  std::vector<LoadedModel> models;
+  for (const std::string& f : ResolveModelFiles(bankOptions)) {
+    auto m = std::make_shared<Model>(LoadModel(f));
+    if (!m->bounds.IsBounded() || m->bounds.IsEmpty()) throw InputError(f, "csg", "a conveyor part must be a finite solid");
+    models.push_back({f, std::move(m)});
+  }
+  PrepareOutputDir(o.outDir);
+  const std::filesystem::path out(o.outDir);
+  if (o.pictures) PrepareOutputDir((out / "photos").string());
+
+  const nlohmann::json condJson = CellConditions(o);
+  const Conditions cond = ConditionsFromJson(condJson, "conveyor.conditions.json");
+  const double exposure = AutoExposure(MakeLighting(cond.scene)) * SrgbDecode(kWhiteLevel / 255.0) / kWhiteAlbedo;
+  log << fmt::format("conveyor cell: camera {:.2f} m above the belt, {}x{} px, {:.2f} mm/px; {} part types; {} parts, seed {}\n",
+                     o.cameraHeight_m, o.image_px, o.image_px, o.mmPerPx, models.size(), o.parts, o.seed);
+
+  ConveyorSummary s;
+  std::vector<cv::Mat> tiles;
+  std::vector<bool> tileOk;
+  std::string grasps;
+  const auto tRun = Clock::now();
+  for (int k = 0; k < o.parts; ++k) {
+    ConveyorPart p;
+    p.index = k;
+    // 1. The part arrives: its type, where it lies when the camera fires, and how it is turned.
+    SynthRng place(StreamSeed(o.seed, kConveyorKind, static_cast<std::uint64_t>(k), kPlacement));
+    SynthRng noise(StreamSeed(o.seed, kConveyorKind, static_cast<std::uint64_t>(k), kNoise));
+    const int mi = place.UniformInt(0, static_cast<int>(models.size()) - 1);
+    const Model& truth = *models[static_cast<size_t>(mi)].model;
+    p.trueType = truth.name;
+    p.symmetry_deg = truth.symmetry_deg;
+    p.trueX_m = place.Uniform(-o.triggerJitter_m, o.triggerJitter_m);
+    p.trueY_m = place.Uniform(-o.lateralRange_m, o.lateralRange_m);
+    p.trueAzimuth_deg = place.Uniform(0.0, 360.0);
+    PhotoChain chain;
+    chain.psfSigma_px = kCalibratedPsf_px + place.Uniform(-kPsfScatter_px, kPsfScatter_px);
+    chain.sensor.noiseSigma = place.Uniform(kNoiseMin, kNoiseMax);
+    chain.sensor.exposure = exposure * place.Uniform(1.0 - kExposureFlicker, 1.0 + kExposureFlicker);
+
+    // 2. The camera fires: the photo is simulated.
+    const auto tSynth = Clock::now();
+    SceneDescription scene = cond.scene;
+    scene.objects.push_back(PlacedModel{models[static_cast<size_t>(mi)].model, Vec3(p.trueX_m, p.trueY_m, 0.0),
+                                        p.trueAzimuth_deg});
+    const cv::Mat photo = SimulatePhoto(scene, chain, noise);
+    p.synth_ms = MsSince(tSynth);
+
+    // 3. Recognition and the grasp command: the found image position's ray meets the belt plane
+    // (GroundPointAt), the azimuth is folded into the part's symmetry period.
+    const auto tRec = Clock::now();
+    const RecognitionResult r = Recognize(RecognizerInput(photo), 8, cond, models);
+    const Model* found = r.candidates.empty() ? nullptr : models[static_cast<size_t>(r.best.model)].model.get();
+    if (found) {
+      const auto g = GroundPointAt(Camera(cond.scene.camera), cond.scene.ground->height, r.best.position_px);
+      p.grasp.type = r.best.type;
+      p.grasp.detected = r.detected && g.has_value();
+      if (g) p.grasp.x_m = g->x, p.grasp.y_m = g->y;
+      p.grasp.azimuth_deg = FoldAzimuth(r.best.azimuth_deg, found->symmetry_deg);
+      p.grasp.score = r.best.score;
+    }
+    p.latency_ms = MsSince(tRec);
+
+    // 4. Checked against the truth.
+    p.positionError_m = std::hypot(p.grasp.x_m - p.trueX_m, p.grasp.y_m - p.trueY_m);
+    p.azimuthError_deg = AzimuthError(p.grasp.azimuth_deg, p.trueAzimuth_deg, truth.symmetry_deg);
+    p.correct = p.grasp.detected && p.grasp.type == p.trueType && p.azimuthError_deg <= o.azimuthTolerance_deg &&
+                p.positionError_m <= o.positionTolerance_m;
+    s.correct += p.correct ? 1 : 0;
+
+    nlohmann::json line = {{"part", k},
+                           {"type", p.grasp.detected ? nlohmann::json(p.grasp.type) : nlohmann::json(nullptr)},
+                           {"position_belt_m", {p.grasp.x_m, p.grasp.y_m}},
+                           {"azimuth_deg", p.grasp.azimuth_deg},
+                           {"score", p.grasp.score},
+                           {"symmetry_deg", found ? found->symmetry_deg : 360.0},
+                           {"latency_ms", p.latency_ms},
+                           {"truth",
+                            {{"type", p.trueType},
+                             {"position_belt_m", {p.trueX_m, p.trueY_m}},
+                             {"azimuth_deg", FoldAzimuth(p.trueAzimuth_deg, truth.symmetry_deg)}}},
+                           {"position_error_mm", p.positionError_m * 1e3},
+                           {"azimuth_error_deg", p.azimuthError_deg},
+                           {"correct", p.correct}};
+    grasps += line.dump() + "\n";
+    log << fmt::format("part {:3d}  {:<8} at ({:+.4f}, {:+.4f}) m az {:6.1f}  ->  grasp {:<8} at ({:+.4f}, {:+.4f}) m "
+                       "az {:6.1f}  score {:.3f}  err {:.2f} mm {:.2f} deg  {:5.0f} ms  {}\n",
+                       k, p.trueType, p.trueX_m, p.trueY_m, FoldAzimuth(p.trueAzimuth_deg, truth.symmetry_deg),
+                       p.grasp.type, p.grasp.x_m, p.grasp.y_m, p.grasp.azimuth_deg, p.grasp.score,
+                       p.positionError_m * 1e3, p.azimuthError_deg, p.latency_ms, p.correct ? "OK" : "WRONG")
+        << std::flush;
+
+    if (o.pictures) {
+      const std::string id = fmt::format("part_{:03d}", k);
+      WriteImage((out / "photos" / (id + ".png")).string(), photo);
+      WriteJsonAtomic((out / "photos" / (id + ".conditions.json")).string(), condJson);
+      const cv::Mat overlay = PartOverlay(photo, cond, found, p);
+      WriteBgrPng((out / (id + ".png")).string(), overlay);
+      tiles.push_back(overlay);
+      tileOk.push_back(p.correct);
+    }
+    s.results.push_back(std::move(p));
+  }
+  s.wall_s = MsSince(tRun) * 1e-3;
+  s.parts = o.parts;
+  s.accuracy = static_cast<double>(s.correct) / s.parts;
+  std::vector<double> lat;
+  double sum_ms = 0;
+  for (const ConveyorPart& p : s.results) {
+    lat.push_back(p.latency_ms);
+    sum_ms += p.latency_ms;
+    s.latencyMax_ms = std::max(s.latencyMax_ms, p.latency_ms);
+  }
+  s.latencyMedian_ms = Median(lat);
+  s.partsPerSecond = sum_ms > 0 ? s.parts / (sum_ms * 1e-3) : 0.0;
+
+  WriteTextAtomic((out / "grasps.jsonl").string(), grasps);
+  WriteJsonAtomic((out / "summary.json").string(),
+                  {{"parts", s.parts},
+                   {"correct", s.correct},
+                   {"accuracy", s.accuracy},
+                   {"parts_per_second", s.partsPerSecond},
+                   {"latency_median_ms", s.latencyMedian_ms},
+                   {"latency_max_ms", s.latencyMax_ms},
+                   {"wall_s", s.wall_s},
+                   {"seed", o.seed},
+                   {"tolerances", {{"azimuth_deg", o.azimuthTolerance_deg}, {"position_mm", o.positionTolerance_m * 1e3}}}});
+  if (o.pictures) WriteBgrPng((out / "contact_sheet.png").string(), ContactSheet(tiles, tileOk));
+
+  log << fmt::format("summary: {}/{} grasp commands correct ({:.1f} %; type, azimuth within {:g} deg modulo symmetry, "
+                     "position within {:g} mm)\n",
+                     s.correct, s.parts, 100.0 * s.accuracy, o.azimuthTolerance_deg, o.positionTolerance_m * 1e3);
+  log << fmt::format("throughput: {:.2f} parts/s (recognition), latency median {:.0f} ms, max {:.0f} ms; wall {:.1f} s "
+                     "with the photo simulation\n",
+                     s.partsPerSecond, s.latencyMedian_ms, s.latencyMax_ms, s.wall_s);
+  const std::string where = std::filesystem::absolute(out).lexically_normal().string();
+  log << fmt::format("results: {}/grasps.jsonl, {}/summary.json\n", where, where);
+  if (o.pictures)
+    log << fmt::format("pictures: {}/contact_sheet.png and {}/part_NNN.png (overlays); photos and conditions in {}/photos\n",
+                       where, where, where);
+  return s;
+}
+
+}  // namespace etalon::demo

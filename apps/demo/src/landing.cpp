@@ -1,0 +1,309 @@
+#include "etalon/demo/landing.h"
+
+#include "demo_common.h"
+#include "etalon/datasets_synth/synth.h"
+#include "etalon/renderer/error.h"
+#include "etalon/renderer/image_io.h"
+#include "etalon/renderer/render.h"
+
+#include <fmt/format.h>
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <ostream>
+
+#ifndef ETALON_DEMO_MODELS_DIR
+#define ETALON_DEMO_MODELS_DIR "models"
+#endif
+
+namespace etalon::demo {
+namespace {
+
+enum Stream : std::uint64_t { kTruth = 0, kNoise = 1 };
+constexpr std::uint64_t kLandingKind = 0x1A;
+
+// The airfield and the time of the approach: the sun comes from them through SPA (docs/sun.md).
+constexpr double kLatitude_deg = 55.97, kLongitude_deg = 37.41;
+constexpr const char* kTime = "2026-09-15T15:30:00+03:00";
+constexpr double kGroundAlbedo = 0.22;
+// The forecast haze (what the references are rendered with) and the real one (what the photo sees).
+constexpr double kForecastTau0 = 0.3, kActualTau0 = 0.38;
+// The optics: the camera's nominal PSF (given to the recogniser) and the real one; the read noise.
+constexpr double kNominalPsf_px = 1.0, kActualPsf_px = 1.15, kReadNoise = 2.0;
+constexpr double kWhiteLevel = 200;
+// Where the camera is pointed (the landmark's middle, above its origin) and the plant's width for the zoom.
+const Vec3 kAimOffset(20.0, 35.0, 45.0);
+constexpr double kLandmarkWidth_m = 280;
+constexpr double kRegionMargin_px = 12;
+
+struct Geometry {
+  Vec3 truth, prior;
+  double altitude = 0;
+};
+
+// The camera of a frame, at `position`, with the attitude that points it from `prior` at the aim point.
+nlohmann::json CameraJson(const Vec3& position, const Vec3& prior, const Vec3& aim, int W, int H, double hfov) {
+  const Vec3 look = position + (aim - prior);
+  return {{"position", {position.x, position.y, position.z}},
+          {"look_at", {look.x, look.y, look.z}},
+          {"up", {0.0, 0.0, 1.0}},
+          {"width", W},
+          {"height", H},
+          {"hfov_deg", hfov}};
+}
+
+// The landmark's origin is seen at the pixel whose ray, under the known attitude, leaves the camera at
+// altitude h and meets the ground at the landmark L: L = C + t·d with t = (L.z − C.z)/d.z, so
+// C = L − t·d. (A second camera at the prior position with the same attitude sees the ground point
+// g = P + t·d at that same pixel, so C = P + (L − g): the fix moves the prior by what the match says.)
+std::optional<Vec3> FixFromBearing(const Camera& attitude, const Vec2& px, const Vec3& landmark, double altitude) {
+  const Vec3 d = attitude.Direction(px.x, px.y);
+  if (!(d.z < -1e-9)) return std::nullopt;  // the ray does not go down: no fix
+  const double t = (landmark.z - altitude) / d.z;
+  return landmark - t * d;
+}
+
+// Pixel bounds of the landmark origin's projections over the prior's error box (as seen by the prior
+// camera: a position error e moves the landmark's image like a landmark displaced by −e).
+cv::Rect SearchRegion(const Camera& priorCam, const Vec3& landmark, double alongErr, double crossErr) {
+  double x0 = 1e30, y0 = 1e30, x1 = -1e30, y1 = -1e30;
+  for (int i = 0; i < 9; ++i) {
+    const Vec3 q = landmark + Vec3((i % 3 - 1) * crossErr, (i / 3 - 1) * alongErr, 0.0);
+    const auto p = priorCam.Project(q);
+    if (!p) continue;
+    x0 = std::min(x0, p->x), x1 = std::max(x1, p->x), y0 = std::min(y0, p->y), y1 = std::max(y1, p->y);
+  }
+  const cv::Rect img(0, 0, priorCam.width(), priorCam.height());
+  if (x1 < x0) return img;
+  const cv::Rect r(static_cast<int>(std::floor(x0 - kRegionMargin_px)), static_cast<int>(std::floor(y0 - kRegionMargin_px)),
+                   static_cast<int>(std::ceil(x1 - x0 + 2 * kRegionMargin_px)) + 1,
+                   static_cast<int>(std::ceil(y1 - y0 + 2 * kRegionMargin_px)) + 1);
+  const cv::Rect in = r & img;
+  return in.empty() ? img : in;
+}
+
+// Fix error against the distance to the threshold, drawn with OpenCV: axes, ticks, labels, the acceptance
+// line, and each frame's error in metres beside its point.
+cv::Mat FixErrorPlot(const std::vector<LandingFrame>& frames, double acceptancePct) {
+  const int W = 760, H = 440, left = 80, right = 24, top = 44, bottom = 64;
+  cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
+  double xMin = 1e30, xMax = -1e30, yMax = acceptancePct * 1.5;
+  for (const LandingFrame& f : frames) {
+    xMin = std::min(xMin, f.distance_m * 1e-3), xMax = std::max(xMax, f.distance_m * 1e-3);
+    if (f.found) yMax = std::max(yMax, f.fixErrorPct * 1.15);
+  }
+  xMin = std::floor(xMin * 2) / 2 - 0.25, xMax = std::ceil(xMax * 2) / 2 + 0.25;
+  if (xMax - xMin < 1) xMax = xMin + 1;
+  const double yStep = yMax > 1.5 ? 0.5 : yMax > 0.6 ? 0.1 : 0.05;
+  yMax = std::ceil(yMax / yStep) * yStep;
+  const int pw = W - left - right, ph = H - top - bottom;
+  auto X = [&](double km) { return left + static_cast<int>(std::lround((xMax - km) / (xMax - xMin) * pw)); };  // approach runs left to right
+  auto Y = [&](double pct) { return top + ph - static_cast<int>(std::lround(pct / yMax * ph)); };
+  const cv::Scalar axis(0, 0, 0), grid(225, 225, 225), series(200, 90, 20), limit(40, 40, 220);
+  const int font = cv::FONT_HERSHEY_SIMPLEX;
+  for (double y = 0; y <= yMax + 1e-9; y += yStep) {
+    cv::line(img, {left, Y(y)}, {left + pw, Y(y)}, grid, 1);
+    cv::line(img, {left - 5, Y(y)}, {left, Y(y)}, axis, 1);
+    cv::putText(img, fmt::format("{:.2f}", y), {left - 52, Y(y) + 5}, font, 0.45, axis, 1, cv::LINE_AA);
+  }
+  for (double km = std::ceil(xMin * 2) / 2; km <= xMax + 1e-9; km += 0.5) {
+    cv::line(img, {X(km), top + ph}, {X(km), top + ph + 5}, axis, 1);
+    cv::putText(img, fmt::format("{:.1f}", km), {X(km) - 14, top + ph + 22}, font, 0.45, axis, 1, cv::LINE_AA);
+  }
+  cv::rectangle(img, {left, top}, {left + pw, top + ph}, axis, 1);
+  for (int x = left; x < left + pw; x += 12) cv::line(img, {x, Y(acceptancePct)}, {std::min(x + 6, left + pw), Y(acceptancePct)}, limit, 1);
+  cv::putText(img, fmt::format("acceptance {:.1f} %", acceptancePct), {left + pw - 150, Y(acceptancePct) - 6}, font, 0.45,
+              limit, 1, cv::LINE_AA);
+  cv::Point prev(-1, -1);
+  for (const LandingFrame& f : frames) {
+    if (!f.found) continue;
+    const cv::Point p(X(f.distance_m * 1e-3), Y(f.fixErrorPct));
+    if (prev.x >= 0) cv::line(img, prev, p, series, 1, cv::LINE_AA);
+    cv::circle(img, p, 4, series, cv::FILLED, cv::LINE_AA);
+    cv::putText(img, fmt::format("{:.1f} m", f.fixError_m), {p.x - 16, p.y - 9}, font, 0.38, series, 1, cv::LINE_AA);
+    prev = p;
+  }
+  cv::putText(img, "distance to the runway threshold, km", {left + pw / 2 - 150, H - 18}, font, 0.5, axis, 1, cv::LINE_AA);
+  cv::putText(img, "fix error, % of slant range", {left, top - 24}, font, 0.5, axis, 1, cv::LINE_AA);
+  cv::putText(img, "etalon demo landing: position fix on the power plant, 3 deg glide path", {left, top - 8}, font, 0.45,
+              cv::Scalar(90, 90, 90), 1, cv::LINE_AA);
+  return img;
+}
+
+}  // namespace
+
+std::string DefaultLandmarkFile() { return std::string(ETALON_DEMO_MODELS_DIR) + "/landmarks/power_plant.json"; }
+
+void ValidateLandingOptions(const LandingOptions& o) {
+  if (o.frames < 1 || o.frames > 1000) throw InputError("", "--frames", fmt::format("must be in [1, 1000], got {}", o.frames));
+  if (o.width_px < 160 || o.width_px > 4096)
+    throw InputError("", "--width", fmt::format("must be in [160, 4096] px, got {}", o.width_px));
+  if (!(o.fromDistance_m >= 500 && o.fromDistance_m <= 20000))
+    throw InputError("", "--from-m", fmt::format("must be in [500, 20000] m, got {}", o.fromDistance_m));
+  if (!(o.toDistance_m >= 500 && o.toDistance_m <= o.fromDistance_m))
+    throw InputError("", "--to-m", fmt::format("must be in [500, --from-m = {}] m, got {}", o.fromDistance_m, o.toDistance_m));
+  if (-o.landmarkY_m >= o.toDistance_m - 200)
+    throw InputError("", "--to-m", fmt::format("the last frame must stay at least 200 m before the landmark ({} m from the threshold)", -o.landmarkY_m));
+}
+
+LandingSummary RunLanding(const LandingOptions& o, std::ostream& log) {
+  ValidateLandingOptions(o);
+  const std::string landmarkFile = o.landmarkFile.empty() ? DefaultLandmarkFile() : o.landmarkFile;
+  std::vector<LoadedModel> models{{landmarkFile, std::make_shared<Model>(LoadModel(landmarkFile))}};
+  if (!models[0].model->bounds.IsBounded()) throw InputError(landmarkFile, "csg", "the landmark must be a finite solid");
+  PrepareOutputDir(o.outDir);
+  const std::filesystem::path out(o.outDir);
+  if (o.pictures) PrepareOutputDir((out / "photos").string());
+
+  const int W = o.width_px, H = o.width_px * 3 / 4;
+  const Vec3 landmark(o.landmarkX_m, o.landmarkY_m, 0.0);
+  const Vec3 aim = landmark + kAimOffset;
+  const double tanGlide = std::tan(Radians(o.glideSlope_deg));
+  const nlohmann::json sun = {{"latitude_deg", kLatitude_deg}, {"longitude_deg", kLongitude_deg}, {"time", kTime}};
+  log << fmt::format("landing approach: {} frames from {:.1f} to {:.1f} km, {:g} deg glide path; landmark {} at ({:g}, {:g}) m; "
+                     "sun at {:g} N {:g} E, {}\n",
+                     o.frames, o.fromDistance_m * 1e-3, o.toDistance_m * 1e-3, o.glideSlope_deg, models[0].model->name,
+                     o.landmarkX_m, o.landmarkY_m, kLatitude_deg, kLongitude_deg, kTime);
+
+  LandingSummary s;
+  std::string fixes;
+  std::vector<double> errM, errPct, priorM;
+  for (int k = 0; k < o.frames; ++k) {
+    LandingFrame f;
+    f.index = k;
+    SynthRng truthRng(StreamSeed(o.seed, kLandingKind, static_cast<std::uint64_t>(k), kTruth));
+    SynthRng noise(StreamSeed(o.seed, kLandingKind, static_cast<std::uint64_t>(k), kNoise));
+    // 1. Where the aircraft really is, and where its navigation thinks it is (same known altitude).
+    f.distance_m = o.frames == 1 ? o.fromDistance_m
+                                 : o.fromDistance_m + (o.toDistance_m - o.fromDistance_m) * k / (o.frames - 1.0);
+    f.altitude_m = o.thresholdCrossingHeight_m + f.distance_m * tanGlide;
+    f.trueAlong_m = f.distance_m;
+    f.trueCross_m = truthRng.Uniform(-o.crossTrackSpread_m, o.crossTrackSpread_m);
+    f.priorAlong_m = f.trueAlong_m + truthRng.Uniform(-o.priorAlongError_m, o.priorAlongError_m);
+    f.priorCross_m = f.trueCross_m + truthRng.Uniform(-o.priorCrossError_m, o.priorCrossError_m);
+    const Vec3 truth(f.trueCross_m, -f.trueAlong_m, f.altitude_m), prior(f.priorCross_m, -f.priorAlong_m, f.altitude_m);
+    f.slantRange_m = glm::length(landmark - truth);
+    f.priorError_m = std::hypot(f.priorAlong_m - f.trueAlong_m, f.priorCross_m - f.trueCross_m);
+
+    // 2. The camera is pointed at the landmark from the prior and zoomed so the plant spans the given
+    // fraction of the image; its attitude is known exactly.
+    const double focal_px = o.landmarkSpan_px * W * glm::length(aim - prior) / kLandmarkWidth_m;
+    const double hfov = Degrees(2.0 * std::atan(0.5 * W / focal_px));
+    nlohmann::json condJson = {
+        {"_comment", fmt::format("etalon demo landing, frame {}: the forecast conditions at the prior position", k)},
+        {"camera", CameraJson(prior, prior, aim, W, H, hfov)},
+        {"sun", sun},
+        {"atmosphere", {{"tau0", kForecastTau0}}},
+        {"ground", {{"height", 0.0}, {"albedo", kGroundAlbedo}}},
+        {"psf", {{"model", "gaussian"}, {"sigma_px", kNominalPsf_px}}}};
+    const Camera priorCam(ConditionsFromJson(condJson, "landing.conditions.json").scene.camera);
+    const cv::Rect region = SearchRegion(priorCam, landmark, o.priorAlongError_m * 4.0 / 3.0, o.priorCrossError_m * 4.0 / 3.0);
+    condJson["search"] = {{"azimuth_range_deg", {0.0, 0.0}}, {"region", {region.x, region.y, region.width, region.height}}};
+    const Conditions cond = ConditionsFromJson(condJson, "landing.conditions.json");
+
+    // 3. The photo: the true position, the real haze and optics.
+    nlohmann::json photoJson = condJson;
+    photoJson["camera"] = CameraJson(truth, prior, aim, W, H, hfov);
+    photoJson["atmosphere"] = {{"tau0", kActualTau0}};
+    SceneDescription scene = ConditionsFromJson(photoJson, "landing.photo.json").scene;
+    scene.objects.push_back(PlacedModel{models[0].model, landmark, 0.0});
+    PhotoChain chain;
+    chain.psfSigma_px = kActualPsf_px;
+    chain.sensor.noiseSigma = kReadNoise;
+    const double albedo = std::max(0.05, models[0].model->materials[0].albedo.g);
+    chain.sensor.exposure = AutoExposure(MakeLighting(scene)) * SrgbDecode(kWhiteLevel / 255.0) / albedo;
+    const cv::Mat photo = SimulatePhoto(scene, chain, noise);
+
+    // 4. Recognition with the azimuth fixed, then the fix from the found image position.
+    const auto t0 = Clock::now();
+    const RecognitionResult r = Recognize(RecognizerInput(photo), 8, cond, models);
+    std::optional<Vec3> fix;
+    if (!r.candidates.empty()) fix = FixFromBearing(priorCam, r.best.position_px, landmark, f.altitude_m);
+    f.latency_ms = MsSince(t0);
+    f.score = r.candidates.empty() ? 0.0 : r.best.score;
+    f.found = r.detected && fix.has_value();
+    if (fix) {
+      f.fixAlong_m = -fix->y;
+      f.fixCross_m = fix->x;
+      f.fixError_m = std::hypot(f.fixAlong_m - f.trueAlong_m, f.fixCross_m - f.trueCross_m);
+      f.fixErrorPct = 100.0 * f.fixError_m / f.slantRange_m;
+    }
+    if (f.found) {
+      errM.push_back(f.fixError_m);
+      errPct.push_back(f.fixErrorPct);
+      s.maxFixErrorPct = std::max(s.maxFixErrorPct, f.fixErrorPct);
+    }
+    priorM.push_back(f.priorError_m);
+
+    nlohmann::json line = {{"frame", k},
+                           {"distance_to_threshold_m", f.distance_m},
+                           {"altitude_m", f.altitude_m},
+                           {"slant_range_m", f.slantRange_m},
+                           {"found", f.found},
+                           {"score", f.score},
+                           {"fix", {{"along_track_m", f.fixAlong_m}, {"cross_track_m", f.fixCross_m}}},
+                           {"truth", {{"along_track_m", f.trueAlong_m}, {"cross_track_m", f.trueCross_m}}},
+                           {"prior", {{"along_track_m", f.priorAlong_m}, {"cross_track_m", f.priorCross_m}}},
+                           {"fix_error_m", f.found ? nlohmann::json(f.fixError_m) : nlohmann::json(nullptr)},
+                           {"fix_error_pct_of_range", f.found ? nlohmann::json(f.fixErrorPct) : nlohmann::json(nullptr)},
+                           {"prior_error_m", f.priorError_m},
+                           {"position_px", {r.best.position_px.x, r.best.position_px.y}},
+                           {"search_region_px", {region.x, region.y, region.width, region.height}},
+                           {"latency_ms", f.latency_ms}};
+    fixes += line.dump() + "\n";
+    log << fmt::format("frame {:2d}  {:4.2f} km  alt {:5.1f} m  range {:6.0f} m  prior off {:5.1f} m  ->  fix along {:7.1f} "
+                       "cross {:+6.1f} m  error {:5.2f} m = {:.3f} %  score {:.3f}  {:4.0f} ms{}\n",
+                       k, f.distance_m * 1e-3, f.altitude_m, f.slantRange_m, f.priorError_m, f.fixAlong_m, f.fixCross_m,
+                       f.fixError_m, f.fixErrorPct, f.score, f.latency_ms, f.found ? "" : "  NOT FOUND")
+        << std::flush;
+
+    if (o.pictures) {
+      const std::string id = fmt::format("frame_{:02d}", k);
+      WriteImage((out / "photos" / (id + ".png")).string(), photo);
+      WriteJsonAtomic((out / "photos" / (id + ".conditions.json")).string(), condJson);
+      cv::Mat bgr = DisplayBgr(photo);
+      cv::rectangle(bgr, region, cv::Scalar(0, 200, 255), 1);
+      // Where the prior expects the landmark (orange) and where it was found (green).
+      DrawModelOutline(bgr, cond.scene, *models[0].model, landmark, 0.0, cv::Scalar(0, 140, 255));
+      if (!r.candidates.empty())
+        DrawModelOutline(bgr, cond.scene, *models[0].model, r.best.ground, 0.0,
+                         f.found ? cv::Scalar(60, 220, 60) : cv::Scalar(40, 40, 255));
+      const double scale = std::max(0.4, W / 1600.0);
+      DrawCaption(bgr, fmt::format("{:.2f} km to threshold, alt {:.0f} m, range {:.0f} m", f.distance_m * 1e-3,
+                                   f.altitude_m, f.slantRange_m), 0, scale);
+      DrawCaption(bgr, fmt::format("prior off {:.1f} m (orange) -> fix error {:.2f} m = {:.3f} % (green), score {:.3f}",
+                                   f.priorError_m, f.fixError_m, f.fixErrorPct, f.score), 1, scale);
+      WriteBgrPng((out / (id + ".png")).string(), bgr);
+    }
+    s.results.push_back(f);
+  }
+  s.frames = o.frames;
+  s.medianFixError_m = Median(errM);
+  s.medianFixErrorPct = Median(errPct);
+  s.medianPriorError_m = Median(priorM);
+  const int found = static_cast<int>(errPct.size());
+  s.accepted = found == s.frames && s.medianFixErrorPct <= o.acceptancePct;
+  WriteTextAtomic((out / "fixes.jsonl").string(), fixes);
+  WriteJsonAtomic((out / "summary.json").string(), {{"frames", s.frames},
+                                                     {"found", found},
+                                                     {"median_fix_error_m", s.medianFixError_m},
+                                                     {"median_fix_error_pct_of_range", s.medianFixErrorPct},
+                                                     {"max_fix_error_pct_of_range", s.maxFixErrorPct},
+                                                     {"median_prior_error_m", s.medianPriorError_m},
+                                                     {"acceptance_pct_of_range", o.acceptancePct},
+                                                     {"seed", o.seed}});
+  if (o.pictures) WriteBgrPng((out / "fix_error.png").string(), FixErrorPlot(s.results, o.acceptancePct));
+  log << fmt::format("summary: {}/{} frames fixed; median fix error {:.2f} m = {:.3f} % of slant range (max {:.3f} %, "
+                     "acceptance <= {:.1f} %: {}); the prior was off by {:.1f} m (median)\n",
+                     found, s.frames, s.medianFixError_m, s.medianFixErrorPct, s.maxFixErrorPct, o.acceptancePct,
+                     s.accepted ? "met" : "NOT met", s.medianPriorError_m);
+  const std::string where = std::filesystem::absolute(out).lexically_normal().string();
+  log << fmt::format("results: {}/fixes.jsonl, {}/summary.json\n", where, where);
+  if (o.pictures)
+    log << fmt::format("pictures: {}/fix_error.png (fix error against distance) and {}/frame_NN.png (overlays)\n", where, where);
+  return s;
+}
+
+}  // namespace etalon::demo

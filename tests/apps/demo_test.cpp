@@ -1,0 +1,181 @@
+// The two applications of §6.2 (apps/demo): a tiny stream of each, checked for well-formed outputs and right
+// answers, and the `etalon demo` command on bad input (one line on stderr, exit code 2, no output).
+#include "etalon/demo/conveyor.h"
+#include "etalon/demo/landing.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path FreshDir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("etalon_demo_test_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::vector<nlohmann::json> ReadJsonLines(const fs::path& file) {
+  std::ifstream f(file);
+  std::vector<nlohmann::json> lines;
+  for (std::string line; std::getline(f, line);) lines.push_back(nlohmann::json::parse(line));
+  return lines;
+}
+
+nlohmann::json ReadJson(const fs::path& file) {
+  std::ifstream f(file);
+  return nlohmann::json::parse(f);
+}
+
+struct CliResult {
+  int code = -1;
+  std::string err;
+};
+
+// Runs `etalon ARGS` in `dir`, stderr captured in a file.
+CliResult RunCli(const std::string& args, const fs::path& dir) {
+  const fs::path errFile = dir / "stderr.txt";
+  const std::string cmd = "cd '" + dir.string() + "' && '" + std::string(ETALON_BINARY) + "' " + args + " > /dev/null 2> '" +
+                          errFile.string() + "'";
+  const int status = std::system(cmd.c_str());
+  CliResult r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128;
+  std::ifstream f(errFile);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  r.err = ss.str();
+  fs::remove(errFile);
+  return r;
+}
+
+void ExpectOneLineError(const CliResult& r, const std::string& mentions) {
+  EXPECT_EQ(r.code, 2) << r.err;
+  ASSERT_FALSE(r.err.empty());
+  EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "not exactly one line: " << r.err;
+  EXPECT_NE(r.err.find(mentions), std::string::npos) << r.err;
+}
+
+}  // namespace
+
+TEST(ConveyorDemo, TwoPartsGiveCorrectGraspCommandsAndPictures) {
+  const fs::path out = FreshDir("conveyor");
+  etalon::demo::ConveyorOptions o;
+  o.outDir = out.string();
+  o.parts = 2;
+  o.seed = 5;
+  std::ostringstream log;
+  const etalon::demo::ConveyorSummary s = etalon::demo::RunConveyor(o, log);
+  SCOPED_TRACE("seed 5\n" + log.str());
+  ASSERT_EQ(s.results.size(), 2u);
+  EXPECT_EQ(s.correct, 2);
+
+  const std::vector<nlohmann::json> grasps = ReadJsonLines(out / "grasps.jsonl");
+  ASSERT_EQ(grasps.size(), 2u);
+  for (size_t i = 0; i < grasps.size(); ++i) {
+    const nlohmann::json& g = grasps[i];
+    const etalon::demo::ConveyorPart& p = s.results[i];
+    EXPECT_EQ(g.at("type").get<std::string>(), p.trueType);
+    ASSERT_EQ(g.at("position_belt_m").size(), 2u);
+    EXPECT_NEAR(g["position_belt_m"][0].get<double>(), p.trueX_m, 0.002);
+    EXPECT_NEAR(g["position_belt_m"][1].get<double>(), p.trueY_m, 0.002);
+    EXPECT_LE(g.at("azimuth_error_deg").get<double>(), 3.0);
+    EXPECT_GE(g.at("azimuth_deg").get<double>(), 0.0);
+    const double sym = g.at("symmetry_deg").get<double>();
+    if (sym > 0) {
+      EXPECT_LT(g["azimuth_deg"].get<double>(), sym);  // folded into one symmetry period
+    }
+    EXPECT_GT(g.at("score").get<double>(), 0.55);
+  }
+  const nlohmann::json sum = ReadJson(out / "summary.json");
+  EXPECT_EQ(sum.at("parts").get<int>(), 2);
+  EXPECT_EQ(sum.at("correct").get<int>(), 2);
+  EXPECT_DOUBLE_EQ(sum.at("accuracy").get<double>(), 1.0);
+  EXPECT_GT(sum.at("parts_per_second").get<double>(), 0.0);
+  EXPECT_GT(sum.at("latency_median_ms").get<double>(), 0.0);
+  for (const char* f : {"part_000.png", "part_001.png", "contact_sheet.png", "photos/part_000.png",
+                        "photos/part_000.conditions.json"})
+    EXPECT_TRUE(fs::is_regular_file(out / f)) << f;
+  EXPECT_NE(log.str().find("summary: 2/2"), std::string::npos);
+  fs::remove_all(out);
+}
+
+TEST(LandingDemo, TwoFramesGiveFixesWithinTheAcceptance) {
+  const fs::path out = FreshDir("landing");
+  etalon::demo::LandingOptions o;
+  o.outDir = out.string();
+  o.frames = 2;
+  o.width_px = 400;
+  std::ostringstream log;
+  const etalon::demo::LandingSummary s = etalon::demo::RunLanding(o, log);
+  SCOPED_TRACE("seed 1\n" + log.str());
+  ASSERT_EQ(s.results.size(), 2u);
+  const std::vector<nlohmann::json> fixes = ReadJsonLines(out / "fixes.jsonl");
+  ASSERT_EQ(fixes.size(), 2u);
+  for (size_t i = 0; i < fixes.size(); ++i) {
+    const nlohmann::json& f = fixes[i];
+    EXPECT_TRUE(f.at("found").get<bool>());
+    const double along = f.at("fix").at("along_track_m").get<double>(), cross = f["fix"].at("cross_track_m").get<double>();
+    const double tAlong = f.at("truth").at("along_track_m").get<double>(), tCross = f["truth"].at("cross_track_m").get<double>();
+    const double range = f.at("slant_range_m").get<double>();
+    // The fix is far better than the prior, and within 0.5 % of the range at this small image size.
+    EXPECT_LT(std::hypot(along - tAlong, cross - tCross), 0.005 * range);
+    EXPECT_LT(f.at("fix_error_m").get<double>(), f.at("prior_error_m").get<double>());
+    EXPECT_NEAR(f.at("fix_error_pct_of_range").get<double>(), 100 * f["fix_error_m"].get<double>() / range, 1e-9);
+  }
+  EXPECT_GT(fixes[0]["distance_to_threshold_m"].get<double>(), fixes[1]["distance_to_threshold_m"].get<double>());
+  const nlohmann::json sum = ReadJson(out / "summary.json");
+  EXPECT_EQ(sum.at("frames").get<int>(), 2);
+  EXPECT_GE(sum.at("median_fix_error_m").get<double>(), 0.0);
+  EXPECT_LT(sum.at("median_fix_error_pct_of_range").get<double>(), 0.5);
+  for (const char* f : {"frame_00.png", "frame_01.png", "fix_error.png", "photos/frame_00.png"})
+    EXPECT_TRUE(fs::is_regular_file(out / f)) << f;
+  fs::remove_all(out);
+}
+
+TEST(DemoCli, ConveyorRejectsBadPartCount) {
+  const fs::path dir = FreshDir("cli_parts");
+  for (const char* bad : {"--parts 0", "--parts -3"}) {
+    SCOPED_TRACE(bad);
+    ExpectOneLineError(RunCli(std::string("demo conveyor --out o ") + bad, dir), "--parts");
+  }
+  ExpectOneLineError(RunCli("demo conveyor --out o --parts many", dir), "--parts");
+  EXPECT_FALSE(fs::exists(dir / "o"));
+  fs::remove_all(dir);
+}
+
+TEST(DemoCli, ConveyorRejectsAnUnwritableOutputDirectory) {
+  const fs::path dir = FreshDir("cli_out");
+  std::ofstream(dir / "afile") << "x";
+  ExpectOneLineError(RunCli("demo conveyor --parts 1 --out afile/sub", dir), "--out");
+  fs::remove_all(dir);
+}
+
+TEST(DemoCli, LandingRejectsBadNumbersAndUnknownOptions) {
+  const fs::path dir = FreshDir("cli_landing");
+  ExpectOneLineError(RunCli("demo landing --out o --frames 0", dir), "--frames");
+  ExpectOneLineError(RunCli("demo landing --out o --width -5", dir), "--width");
+  ExpectOneLineError(RunCli("demo landing --out o --to-m 9000", dir), "--to-m");
+  ExpectOneLineError(RunCli("demo landing --out o --altitude 3", dir), "--altitude");
+  ExpectOneLineError(RunCli("demo landing --frames 1 --out afile/sub", (std::ofstream(dir / "afile") << "x", dir)), "--out");
+  EXPECT_FALSE(fs::exists(dir / "o"));
+  fs::remove_all(dir);
+}
+
+TEST(DemoCli, UnknownDemoIsAnError) {
+  const fs::path dir = FreshDir("cli_unknown");
+  const CliResult r = RunCli("demo harbour", dir);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;
+  fs::remove_all(dir);
+}
