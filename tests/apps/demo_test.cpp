@@ -1,6 +1,7 @@
 // The two applications of §6.2 (apps/demo): a tiny stream of each, checked for well-formed outputs and right
 // answers, and the `etalon demo` command on bad input (one line on stderr, exit code 2, no output).
 #include "etalon/demo/conveyor.h"
+#include "etalon/datasets_synth/photo_chain.h"
 #include "etalon/demo/landing.h"
 
 #include <gtest/gtest.h>
@@ -67,6 +68,44 @@ void ExpectOneLineError(const CliResult& r, const std::string& mentions) {
 }
 
 }  // namespace
+
+// The fix inverts the projection: a camera at C that sees the landmark at pixel px is recovered from px,
+// the attitude (a camera elsewhere with the same orientation) and C's altitude, for random poses.
+TEST(LandingFix, RecoversTheCameraFromTheLandmarksPixelAndTheAltitude) {
+  constexpr std::uint64_t kSeed = 20261213;
+  etalon::SynthRng rng(kSeed);
+  for (int i = 0; i < 1000; ++i) {
+    SCOPED_TRACE(::testing::Message() << "seed " << kSeed << ", case " << i);
+    const etalon::Vec3 truth(rng.Uniform(-300, 300), rng.Uniform(-8000, -1000), rng.Uniform(50, 500));
+    const etalon::Vec3 landmark(rng.Uniform(-800, 800), rng.Uniform(-1500, 0), rng.Uniform(-5, 5));
+    const etalon::Vec3 offset(rng.Uniform(-200, 200), rng.Uniform(-200, 200), 0.0);  // the prior's error
+    const etalon::Vec3 aim = landmark + etalon::Vec3(rng.Uniform(-30, 30), rng.Uniform(-30, 30), rng.Uniform(0, 60));
+    etalon::CameraSpec spec;
+    spec.width = 800;
+    spec.height = 600;
+    spec.hfov_deg = rng.Uniform(3, 40);
+    spec.position = truth;
+    spec.lookAt = aim;
+    const etalon::Camera trueCam(spec);
+    spec.position = truth + offset;  // same attitude, elsewhere
+    spec.lookAt = aim + offset;
+    const etalon::Camera attitude(spec);
+    const auto px = trueCam.Project(landmark);
+    ASSERT_TRUE(px.has_value());
+    const auto fix = etalon::demo::FixFromBearing(attitude, *px, landmark, truth.z);
+    ASSERT_TRUE(fix.has_value());
+    // Tolerance: 1e-9 of the range (double rounding of the projection and its inverse).
+    const double tol = 1e-9 * glm::length(landmark - truth);
+    EXPECT_NEAR(fix->x, truth.x, tol);
+    EXPECT_NEAR(fix->y, truth.y, tol);
+    EXPECT_NEAR(fix->z, truth.z, tol);
+  }
+  // A ray that does not go down gives no fix.
+  etalon::CameraSpec up;
+  up.position = etalon::Vec3(0, 0, 100);
+  up.lookAt = etalon::Vec3(0, 1000, 200);
+  EXPECT_FALSE(etalon::demo::FixFromBearing(etalon::Camera(up), etalon::Vec2(320, 240), etalon::Vec3(0, 500, 0), 100).has_value());
+}
 
 TEST(ConveyorDemo, TwoPartsGiveCorrectGraspCommandsAndPictures) {
   const fs::path out = FreshDir("conveyor");

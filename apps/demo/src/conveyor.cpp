@@ -171,7 +171,10 @@ ConveyorSummary RunConveyor(const ConveyorOptions& o, std::ostream& log) {
       const auto g = GroundPointAt(Camera(cond.scene.camera), cond.scene.ground->height, r.best.position_px);
       p.grasp.type = r.best.type;
       p.grasp.detected = r.detected && g.has_value();
-      if (g) p.grasp.x_m = g->x, p.grasp.y_m = g->y;
+      if (g) {
+        p.grasp.x_m = g->x;
+        p.grasp.y_m = g->y;
+      }
       p.grasp.azimuth_deg = FoldAzimuth(r.best.azimuth_deg, found->symmetry_deg);
       p.grasp.score = r.best.score;
     }

@@ -54,17 +54,6 @@ nlohmann::json CameraJson(const Vec3& position, const Vec3& prior, const Vec3& a
           {"hfov_deg", hfov}};
 }
 
-// The landmark's origin is seen at the pixel whose ray, under the known attitude, leaves the camera at
-// altitude h and meets the ground at the landmark L: L = C + t·d with t = (L.z − C.z)/d.z, so
-// C = L − t·d. (A second camera at the prior position with the same attitude sees the ground point
-// g = P + t·d at that same pixel, so C = P + (L − g): the fix moves the prior by what the match says.)
-std::optional<Vec3> FixFromBearing(const Camera& attitude, const Vec2& px, const Vec3& landmark, double altitude) {
-  const Vec3 d = attitude.Direction(px.x, px.y);
-  if (!(d.z < -1e-9)) return std::nullopt;  // the ray does not go down: no fix
-  const double t = (landmark.z - altitude) / d.z;
-  return landmark - t * d;
-}
-
 // Pixel bounds of the landmark origin's projections over the prior's error box (as seen by the prior
 // camera: a position error e moves the landmark's image like a landmark displaced by −e).
 cv::Rect SearchRegion(const Camera& priorCam, const Vec3& landmark, double alongErr, double crossErr) {
@@ -133,6 +122,17 @@ cv::Mat FixErrorPlot(const std::vector<LandingFrame>& frames, double acceptanceP
 }
 
 }  // namespace
+
+// The landmark's origin is seen at the pixel whose ray, under the known attitude, leaves the camera at
+// altitude h and meets the ground at the landmark L: L = C + t·d with t = (L.z − C.z)/d.z, so
+// C = L − t·d. (A second camera at the prior position with the same attitude sees the ground point
+// g = P + t·d at that same pixel, so C = P + (L − g): the fix moves the prior by what the match says.)
+std::optional<Vec3> FixFromBearing(const Camera& attitude, const Vec2& px, const Vec3& landmark, double altitude_m) {
+  const Vec3 d = attitude.Direction(px.x, px.y);
+  if (!(d.z < -1e-9)) return std::nullopt;  // the ray does not go down: no fix
+  const double t = (landmark.z - altitude_m) / d.z;
+  return landmark - t * d;
+}
 
 std::string DefaultLandmarkFile() { return std::string(ETALON_DEMO_MODELS_DIR) + "/landmarks/power_plant.json"; }
 

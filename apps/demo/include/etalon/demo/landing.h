@@ -9,8 +9,11 @@
 // docs/demos.md describes the geometry and the outputs.
 #pragma once
 
+#include "etalon/renderer/camera.h"
+
 #include <cstdint>
 #include <iosfwd>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -55,6 +58,12 @@ struct LandingSummary {
 
 // Throws InputError naming the option for a bad value.
 void ValidateLandingOptions(const LandingOptions& options);
+
+// The position fix (§6.2.1): the landmark's origin `landmark` is seen at full-resolution pixel `px` by a
+// camera with the attitude of `attitude` (its position is not used) at altitude `altitude_m`. The ray's world
+// direction d follows from the attitude; landmark = C + t·d with t = (landmark.z − altitude)/d.z gives the
+// camera position C = landmark − t·d. nullopt when the ray does not go down.
+std::optional<Vec3> FixFromBearing(const Camera& attitude, const Vec2& px, const Vec3& landmark, double altitude_m);
 
 // Default landmark model file (the source tree's models/landmarks/power_plant.json).
 std::string DefaultLandmarkFile();
