@@ -1,14 +1,13 @@
 // `etalon demo conveyor|landing [--out DIR] …`: the two applications of §6.2 on embedded defaults
 // (apps/demo, docs/demos.md).
-#include "commands.h"
-
-#include "etalon/demo/conveyor.h"
-#include "etalon/demo/landing.h"
-#include "etalon/renderer/error.h"
-
 #include <iostream>
 #include <memory>
 #include <sstream>
+
+#include "commands.h"
+#include "etalon/demo/conveyor.h"
+#include "etalon/demo/landing.h"
+#include "etalon/renderer/error.h"
 
 namespace etalon::app {
 namespace {
@@ -41,7 +40,8 @@ void AddDemoCommand(CLI::App& root, Action& action) {
     };
   });
 
-  CLI::App* c = demo->add_subcommand("conveyor", "Conveyor-robot cell: recognise a stream of parts on a belt, print grasp commands");
+  CLI::App* c = demo->add_subcommand(
+      "conveyor", "Conveyor-robot cell: recognise a stream of parts on a belt, print grasp commands");
   demo::ConveyorOptions& co = args->conveyor;
   c->add_option("--out", co.outDir, "Output directory (default out/conveyor; created when missing)");
   c->add_option("--parts", co.parts, "Parts in the stream (default 50)");
@@ -59,7 +59,8 @@ void AddDemoCommand(CLI::App& root, Action& action) {
     };
   });
 
-  CLI::App* l = demo->add_subcommand("landing", "Landing approach: position fixes on a landmark power plant along a 3° glide path");
+  CLI::App* l = demo->add_subcommand(
+      "landing", "Landing approach: position fixes on a landmark power plant along a 3° glide path");
   demo::LandingOptions& lo = args->landing;
   l->add_option("--out", lo.outDir, "Output directory (default out/landing; created when missing)");
   l->add_option("--frames", lo.frames, "Frames along the approach (default 10)");

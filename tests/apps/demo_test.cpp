@@ -1,20 +1,19 @@
 // The two applications of §6.2 (apps/demo): a tiny stream of each, checked for well-formed outputs and right
 // answers, and the `etalon demo` command on bad input (one line on stderr, exit code 2, no output).
-#include "etalon/demo/conveyor.h"
-#include "etalon/datasets_synth/photo_chain.h"
-#include "etalon/demo/landing.h"
-
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
-
 #include <sys/wait.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "etalon/datasets_synth/photo_chain.h"
+#include "etalon/demo/conveyor.h"
+#include "etalon/demo/landing.h"
 
 namespace fs = std::filesystem;
 
@@ -47,8 +46,8 @@ struct CliResult {
 // Runs `etalon ARGS` in `dir`, stderr captured in a file.
 CliResult RunCli(const std::string& args, const fs::path& dir) {
   const fs::path errFile = dir / "stderr.txt";
-  const std::string cmd = "cd '" + dir.string() + "' && '" + std::string(ETALON_BINARY) + "' " + args + " > /dev/null 2> '" +
-                          errFile.string() + "'";
+  const std::string cmd = "cd '" + dir.string() + "' && '" + std::string(ETALON_BINARY) + "' " + args +
+                          " > /dev/null 2> '" + errFile.string() + "'";
   const int status = std::system(cmd.c_str());
   CliResult r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128;
@@ -104,7 +103,8 @@ TEST(LandingFix, RecoversTheCameraFromTheLandmarksPixelAndTheAltitude) {
   etalon::CameraSpec up;
   up.position = etalon::Vec3(0, 0, 100);
   up.lookAt = etalon::Vec3(0, 1000, 200);
-  EXPECT_FALSE(etalon::demo::FixFromBearing(etalon::Camera(up), etalon::Vec2(320, 240), etalon::Vec3(0, 500, 0), 100).has_value());
+  EXPECT_FALSE(etalon::demo::FixFromBearing(etalon::Camera(up), etalon::Vec2(320, 240), etalon::Vec3(0, 500, 0), 100)
+                   .has_value());
 }
 
 TEST(ConveyorDemo, TwoPartsGiveCorrectGraspCommandsAndPictures) {
@@ -142,8 +142,8 @@ TEST(ConveyorDemo, TwoPartsGiveCorrectGraspCommandsAndPictures) {
   EXPECT_DOUBLE_EQ(sum.at("accuracy").get<double>(), 1.0);
   EXPECT_GT(sum.at("parts_per_second").get<double>(), 0.0);
   EXPECT_GT(sum.at("latency_median_ms").get<double>(), 0.0);
-  for (const char* f : {"part_000.png", "part_001.png", "contact_sheet.png", "photos/part_000.png",
-                        "photos/part_000.conditions.json"})
+  for (const char* f :
+       {"part_000.png", "part_001.png", "contact_sheet.png", "photos/part_000.png", "photos/part_000.conditions.json"})
     EXPECT_TRUE(fs::is_regular_file(out / f)) << f;
   EXPECT_NE(log.str().find("summary: 2/2"), std::string::npos);
   fs::remove_all(out);
@@ -164,8 +164,10 @@ TEST(LandingDemo, TwoFramesGiveFixesWithinTheAcceptance) {
   for (size_t i = 0; i < fixes.size(); ++i) {
     const nlohmann::json& f = fixes[i];
     EXPECT_TRUE(f.at("found").get<bool>());
-    const double along = f.at("fix").at("along_track_m").get<double>(), cross = f["fix"].at("cross_track_m").get<double>();
-    const double tAlong = f.at("truth").at("along_track_m").get<double>(), tCross = f["truth"].at("cross_track_m").get<double>();
+    const double along = f.at("fix").at("along_track_m").get<double>(),
+                 cross = f["fix"].at("cross_track_m").get<double>();
+    const double tAlong = f.at("truth").at("along_track_m").get<double>(),
+                 tCross = f["truth"].at("cross_track_m").get<double>();
     const double range = f.at("slant_range_m").get<double>();
     // The fix is far better than the prior, and within 0.5 % of the range at this small image size.
     EXPECT_LT(std::hypot(along - tAlong, cross - tCross), 0.005 * range);
@@ -206,7 +208,8 @@ TEST(DemoCli, LandingRejectsBadNumbersAndUnknownOptions) {
   ExpectOneLineError(RunCli("demo landing --out o --width -5", dir), "--width");
   ExpectOneLineError(RunCli("demo landing --out o --to-m 9000", dir), "--to-m");
   ExpectOneLineError(RunCli("demo landing --out o --altitude 3", dir), "--altitude");
-  ExpectOneLineError(RunCli("demo landing --frames 1 --out afile/sub", (std::ofstream(dir / "afile") << "x", dir)), "--out");
+  ExpectOneLineError(RunCli("demo landing --frames 1 --out afile/sub", (std::ofstream(dir / "afile") << "x", dir)),
+                     "--out");
   EXPECT_FALSE(fs::exists(dir / "o"));
   fs::remove_all(dir);
 }

@@ -1,18 +1,18 @@
 #include "etalon/demo/conveyor.h"
 
+#include <fmt/format.h>
+
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <opencv2/imgproc.hpp>
+#include <ostream>
+
 #include "demo_common.h"
 #include "etalon/datasets_synth/synth.h"
 #include "etalon/renderer/error.h"
 #include "etalon/renderer/image_io.h"
 #include "etalon/renderer/render.h"
-
-#include <fmt/format.h>
-#include <opencv2/imgproc.hpp>
-
-#include <cmath>
-#include <filesystem>
-#include <memory>
-#include <ostream>
 
 namespace etalon::demo {
 namespace {
@@ -70,8 +70,9 @@ cv::Mat PartOverlay(const cv::Mat& photo, const Conditions& cond, const Model* f
     cv::line(bgr, j0, j1, cv::Scalar(255, 200, 0), 1, cv::LINE_AA);
     cv::drawMarker(bgr, ImageOf(cam, p.grasp.x_m, p.grasp.y_m), cv::Scalar(0, 0, 255), cv::MARKER_CROSS, 14, 2);
   }
-  DrawCaption(bgr, fmt::format("#{:02d} {}  az {:.1f}  score {:.3f}", p.index, p.grasp.type, p.grasp.azimuth_deg,
-                               p.grasp.score), 0);
+  DrawCaption(
+      bgr,
+      fmt::format("#{:02d} {}  az {:.1f}  score {:.3f}", p.index, p.grasp.type, p.grasp.azimuth_deg, p.grasp.score), 0);
   DrawCaption(bgr,
               p.correct ? fmt::format("OK  {:.2f} mm  {:.2f} deg", p.positionError_m * 1e3, p.azimuthError_deg)
                         : fmt::format("WRONG (truth {})  {:.1f} mm  {:.1f} deg", p.trueType, p.positionError_m * 1e3,
@@ -98,7 +99,8 @@ cv::Mat ContactSheet(const std::vector<cv::Mat>& tiles, const std::vector<bool>&
 }  // namespace
 
 void ValidateConveyorOptions(const ConveyorOptions& o) {
-  if (o.parts < 1 || o.parts > 100000) throw InputError("", "--parts", fmt::format("must be in [1, 100000], got {}", o.parts));
+  if (o.parts < 1 || o.parts > 100000)
+    throw InputError("", "--parts", fmt::format("must be in [1, 100000], got {}", o.parts));
   if (o.image_px < 64 || o.image_px > 4096)
     throw InputError("", "--image-px", fmt::format("must be in [64, 4096], got {}", o.image_px));
   if (!(o.cameraHeight_m >= 0.2 && o.cameraHeight_m <= 10))
@@ -118,7 +120,8 @@ ConveyorSummary RunConveyor(const ConveyorOptions& o, std::ostream& log) {
   std::vector<LoadedModel> models;
   for (const std::string& f : ResolveModelFiles(bankOptions)) {
     auto m = std::make_shared<Model>(LoadModel(f));
-    if (!m->bounds.IsBounded() || m->bounds.IsEmpty()) throw InputError(f, "csg", "a conveyor part must be a finite solid");
+    if (!m->bounds.IsBounded() || m->bounds.IsEmpty())
+      throw InputError(f, "csg", "a conveyor part must be a finite solid");
     models.push_back({f, std::move(m)});
   }
   PrepareOutputDir(o.outDir);
@@ -128,8 +131,9 @@ ConveyorSummary RunConveyor(const ConveyorOptions& o, std::ostream& log) {
   const nlohmann::json condJson = CellConditions(o);
   const Conditions cond = ConditionsFromJson(condJson, "conveyor.conditions.json");
   const double exposure = AutoExposure(MakeLighting(cond.scene)) * SrgbDecode(kWhiteLevel / 255.0) / kWhiteAlbedo;
-  log << fmt::format("conveyor cell: camera {:.2f} m above the belt, {}x{} px, {:.2f} mm/px; {} part types; {} parts, seed {}\n",
-                     o.cameraHeight_m, o.image_px, o.image_px, o.mmPerPx, models.size(), o.parts, o.seed);
+  log << fmt::format(
+      "conveyor cell: camera {:.2f} m above the belt, {}x{} px, {:.2f} mm/px; {} part types; {} parts, seed {}\n",
+      o.cameraHeight_m, o.image_px, o.image_px, o.mmPerPx, models.size(), o.parts, o.seed);
 
   ConveyorSummary s;
   std::vector<cv::Mat> tiles;
@@ -157,8 +161,8 @@ ConveyorSummary RunConveyor(const ConveyorOptions& o, std::ostream& log) {
     // 2. The camera fires: the photo is simulated.
     const auto tSynth = Clock::now();
     SceneDescription scene = cond.scene;
-    scene.objects.push_back(PlacedModel{models[static_cast<size_t>(mi)].model, Vec3(p.trueX_m, p.trueY_m, 0.0),
-                                        p.trueAzimuth_deg});
+    scene.objects.push_back(
+        PlacedModel{models[static_cast<size_t>(mi)].model, Vec3(p.trueX_m, p.trueY_m, 0.0), p.trueAzimuth_deg});
     const cv::Mat photo = SimulatePhoto(scene, chain, noise);
     p.synth_ms = MsSince(tSynth);
 
@@ -202,11 +206,12 @@ ConveyorSummary RunConveyor(const ConveyorOptions& o, std::ostream& log) {
                            {"azimuth_error_deg", p.azimuthError_deg},
                            {"correct", p.correct}};
     grasps += line.dump() + "\n";
-    log << fmt::format("part {:3d}  {:<8} at ({:+.4f}, {:+.4f}) m az {:6.1f}  ->  grasp {:<8} at ({:+.4f}, {:+.4f}) m "
-                       "az {:6.1f}  score {:.3f}  err {:.2f} mm {:.2f} deg  {:5.0f} ms  {}\n",
-                       k, p.trueType, p.trueX_m, p.trueY_m, FoldAzimuth(p.trueAzimuth_deg, truth.symmetry_deg),
-                       p.grasp.type, p.grasp.x_m, p.grasp.y_m, p.grasp.azimuth_deg, p.grasp.score,
-                       p.positionError_m * 1e3, p.azimuthError_deg, p.latency_ms, p.correct ? "OK" : "WRONG")
+    log << fmt::format(
+               "part {:3d}  {:<8} at ({:+.4f}, {:+.4f}) m az {:6.1f}  ->  grasp {:<8} at ({:+.4f}, {:+.4f}) m "
+               "az {:6.1f}  score {:.3f}  err {:.2f} mm {:.2f} deg  {:5.0f} ms  {}\n",
+               k, p.trueType, p.trueX_m, p.trueY_m, FoldAzimuth(p.trueAzimuth_deg, truth.symmetry_deg), p.grasp.type,
+               p.grasp.x_m, p.grasp.y_m, p.grasp.azimuth_deg, p.grasp.score, p.positionError_m * 1e3,
+               p.azimuthError_deg, p.latency_ms, p.correct ? "OK" : "WRONG")
         << std::flush;
 
     if (o.pictures) {
@@ -234,29 +239,33 @@ ConveyorSummary RunConveyor(const ConveyorOptions& o, std::ostream& log) {
   s.partsPerSecond = sum_ms > 0 ? s.parts / (sum_ms * 1e-3) : 0.0;
 
   WriteTextAtomic((out / "grasps.jsonl").string(), grasps);
-  WriteJsonAtomic((out / "summary.json").string(),
-                  {{"parts", s.parts},
-                   {"correct", s.correct},
-                   {"accuracy", s.accuracy},
-                   {"parts_per_second", s.partsPerSecond},
-                   {"latency_median_ms", s.latencyMedian_ms},
-                   {"latency_max_ms", s.latencyMax_ms},
-                   {"wall_s", s.wall_s},
-                   {"seed", o.seed},
-                   {"tolerances", {{"azimuth_deg", o.azimuthTolerance_deg}, {"position_mm", o.positionTolerance_m * 1e3}}}});
+  WriteJsonAtomic(
+      (out / "summary.json").string(),
+      {{"parts", s.parts},
+       {"correct", s.correct},
+       {"accuracy", s.accuracy},
+       {"parts_per_second", s.partsPerSecond},
+       {"latency_median_ms", s.latencyMedian_ms},
+       {"latency_max_ms", s.latencyMax_ms},
+       {"wall_s", s.wall_s},
+       {"seed", o.seed},
+       {"tolerances", {{"azimuth_deg", o.azimuthTolerance_deg}, {"position_mm", o.positionTolerance_m * 1e3}}}});
   if (o.pictures) WriteBgrPng((out / "contact_sheet.png").string(), ContactSheet(tiles, tileOk));
 
-  log << fmt::format("summary: {}/{} grasp commands correct ({:.1f} %; type, azimuth within {:g} deg modulo symmetry, "
-                     "position within {:g} mm)\n",
-                     s.correct, s.parts, 100.0 * s.accuracy, o.azimuthTolerance_deg, o.positionTolerance_m * 1e3);
-  log << fmt::format("throughput: {:.2f} parts/s (recognition), latency median {:.0f} ms, max {:.0f} ms; wall {:.1f} s "
-                     "with the photo simulation\n",
-                     s.partsPerSecond, s.latencyMedian_ms, s.latencyMax_ms, s.wall_s);
+  log << fmt::format(
+      "summary: {}/{} grasp commands correct ({:.1f} %; type, azimuth within {:g} deg modulo symmetry, "
+      "position within {:g} mm)\n",
+      s.correct, s.parts, 100.0 * s.accuracy, o.azimuthTolerance_deg, o.positionTolerance_m * 1e3);
+  log << fmt::format(
+      "throughput: {:.2f} parts/s (recognition), latency median {:.0f} ms, max {:.0f} ms; wall {:.1f} s "
+      "with the photo simulation\n",
+      s.partsPerSecond, s.latencyMedian_ms, s.latencyMax_ms, s.wall_s);
   const std::string where = std::filesystem::absolute(out).lexically_normal().string();
   log << fmt::format("results: {}/grasps.jsonl, {}/summary.json\n", where, where);
   if (o.pictures)
-    log << fmt::format("pictures: {}/contact_sheet.png and {}/part_NNN.png (overlays); photos and conditions in {}/photos\n",
-                       where, where, where);
+    log << fmt::format(
+        "pictures: {}/contact_sheet.png and {}/part_NNN.png (overlays); photos and conditions in {}/photos\n", where,
+        where, where);
   return s;
 }
 

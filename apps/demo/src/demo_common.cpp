@@ -1,17 +1,17 @@
 #include "demo_common.h"
 
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <opencv2/imgproc.hpp>
+
 #include "etalon/pyramid/reference.h"
 #include "etalon/renderer/error.h"
 #include "etalon/renderer/image_io.h"
 #include "etalon/renderer/json_reader.h"
 #include "etalon/renderer/render.h"
-
-#include <fmt/format.h>
-#include <opencv2/imgproc.hpp>
-
-#include <algorithm>
-#include <filesystem>
-#include <fstream>
 
 namespace etalon::demo {
 
@@ -48,8 +48,9 @@ void PrepareOutputDir(const std::string& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec || !std::filesystem::is_directory(dir))
-    throw InputError("", "--out", fmt::format("cannot create the output directory {}: {}", dir,
-                                              ec ? ec.message() : "a file of that name exists"));
+    throw InputError("", "--out",
+                     fmt::format("cannot create the output directory {}: {}", dir,
+                                 ec ? ec.message() : "a file of that name exists"));
   const std::filesystem::path probe = std::filesystem::path(dir) / ".etalon_write_test";
   {
     std::ofstream f(probe);

@@ -2,17 +2,16 @@
 // photo chain), the output directory, atomic text output, overlays and medians.
 #pragma once
 
+#include <chrono>
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
 #include "etalon/datasets_synth/photo_chain.h"
 #include "etalon/recognition/conditions.h"
 #include "etalon/recognition/recognizer.h"
 #include "etalon/renderer/scene_io.h"
-
-#include <nlohmann/json.hpp>
-#include <opencv2/core.hpp>
-
-#include <chrono>
-#include <string>
-#include <vector>
 
 namespace etalon::demo {
 

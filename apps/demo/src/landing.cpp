@@ -1,18 +1,18 @@
 #include "etalon/demo/landing.h"
 
+#include <fmt/format.h>
+
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <opencv2/imgproc.hpp>
+#include <ostream>
+
 #include "demo_common.h"
 #include "etalon/datasets_synth/synth.h"
 #include "etalon/renderer/error.h"
 #include "etalon/renderer/image_io.h"
 #include "etalon/renderer/render.h"
-
-#include <fmt/format.h>
-#include <opencv2/imgproc.hpp>
-
-#include <cmath>
-#include <filesystem>
-#include <memory>
-#include <ostream>
 
 #ifndef ETALON_DEMO_MODELS_DIR
 #define ETALON_DEMO_MODELS_DIR "models"
@@ -66,7 +66,8 @@ cv::Rect SearchRegion(const Camera& priorCam, const Vec3& landmark, double along
   }
   const cv::Rect img(0, 0, priorCam.width(), priorCam.height());
   if (x1 < x0) return img;
-  const cv::Rect r(static_cast<int>(std::floor(x0 - kRegionMargin_px)), static_cast<int>(std::floor(y0 - kRegionMargin_px)),
+  const cv::Rect r(static_cast<int>(std::floor(x0 - kRegionMargin_px)),
+                   static_cast<int>(std::floor(y0 - kRegionMargin_px)),
                    static_cast<int>(std::ceil(x1 - x0 + 2 * kRegionMargin_px)) + 1,
                    static_cast<int>(std::ceil(y1 - y0 + 2 * kRegionMargin_px)) + 1);
   const cv::Rect in = r & img;
@@ -88,7 +89,9 @@ cv::Mat FixErrorPlot(const std::vector<LandingFrame>& frames, double acceptanceP
   const double yStep = yMax > 1.5 ? 0.5 : yMax > 0.6 ? 0.1 : 0.05;
   yMax = std::ceil(yMax / yStep) * yStep;
   const int pw = W - left - right, ph = H - top - bottom;
-  auto X = [&](double km) { return left + static_cast<int>(std::lround((xMax - km) / (xMax - xMin) * pw)); };  // approach runs left to right
+  auto X = [&](double km) {
+    return left + static_cast<int>(std::lround((xMax - km) / (xMax - xMin) * pw));
+  };  // approach runs left to right
   auto Y = [&](double pct) { return top + ph - static_cast<int>(std::lround(pct / yMax * ph)); };
   const cv::Scalar axis(0, 0, 0), grid(225, 225, 225), series(200, 90, 20), limit(40, 40, 220);
   const int font = cv::FONT_HERSHEY_SIMPLEX;
@@ -102,9 +105,10 @@ cv::Mat FixErrorPlot(const std::vector<LandingFrame>& frames, double acceptanceP
     cv::putText(img, fmt::format("{:.1f}", km), {X(km) - 14, top + ph + 22}, font, 0.45, axis, 1, cv::LINE_AA);
   }
   cv::rectangle(img, {left, top}, {left + pw, top + ph}, axis, 1);
-  for (int x = left; x < left + pw; x += 12) cv::line(img, {x, Y(acceptancePct)}, {std::min(x + 6, left + pw), Y(acceptancePct)}, limit, 1);
-  cv::putText(img, fmt::format("acceptance {:.1f} %", acceptancePct), {left + pw - 150, Y(acceptancePct) - 6}, font, 0.45,
-              limit, 1, cv::LINE_AA);
+  for (int x = left; x < left + pw; x += 12)
+    cv::line(img, {x, Y(acceptancePct)}, {std::min(x + 6, left + pw), Y(acceptancePct)}, limit, 1);
+  cv::putText(img, fmt::format("acceptance {:.1f} %", acceptancePct), {left + pw - 150, Y(acceptancePct) - 6}, font,
+              0.45, limit, 1, cv::LINE_AA);
   cv::Point prev(-1, -1);
   for (const LandingFrame& f : frames) {
     if (!f.found) continue;
@@ -114,10 +118,11 @@ cv::Mat FixErrorPlot(const std::vector<LandingFrame>& frames, double acceptanceP
     cv::putText(img, fmt::format("{:.1f} m", f.fixError_m), {p.x - 16, p.y - 9}, font, 0.38, series, 1, cv::LINE_AA);
     prev = p;
   }
-  cv::putText(img, "distance to the runway threshold, km", {left + pw / 2 - 150, H - 18}, font, 0.5, axis, 1, cv::LINE_AA);
+  cv::putText(img, "distance to the runway threshold, km", {left + pw / 2 - 150, H - 18}, font, 0.5, axis, 1,
+              cv::LINE_AA);
   cv::putText(img, "fix error, % of slant range", {left, top - 24}, font, 0.5, axis, 1, cv::LINE_AA);
-  cv::putText(img, "etalon demo landing: position fix on the power plant, 3 deg glide path", {left, top - 8}, font, 0.45,
-              cv::Scalar(90, 90, 90), 1, cv::LINE_AA);
+  cv::putText(img, "etalon demo landing: position fix on the power plant, 3 deg glide path", {left, top - 8}, font,
+              0.45, cv::Scalar(90, 90, 90), 1, cv::LINE_AA);
   return img;
 }
 
@@ -137,22 +142,28 @@ std::optional<Vec3> FixFromBearing(const Camera& attitude, const Vec2& px, const
 std::string DefaultLandmarkFile() { return std::string(ETALON_DEMO_MODELS_DIR) + "/landmarks/power_plant.json"; }
 
 void ValidateLandingOptions(const LandingOptions& o) {
-  if (o.frames < 1 || o.frames > 1000) throw InputError("", "--frames", fmt::format("must be in [1, 1000], got {}", o.frames));
+  if (o.frames < 1 || o.frames > 1000)
+    throw InputError("", "--frames", fmt::format("must be in [1, 1000], got {}", o.frames));
   if (o.width_px < 160 || o.width_px > 4096)
     throw InputError("", "--width", fmt::format("must be in [160, 4096] px, got {}", o.width_px));
   if (!(o.fromDistance_m >= 500 && o.fromDistance_m <= 20000))
     throw InputError("", "--from-m", fmt::format("must be in [500, 20000] m, got {}", o.fromDistance_m));
   if (!(o.toDistance_m >= 500 && o.toDistance_m <= o.fromDistance_m))
-    throw InputError("", "--to-m", fmt::format("must be in [500, --from-m = {}] m, got {}", o.fromDistance_m, o.toDistance_m));
+    throw InputError("", "--to-m",
+                     fmt::format("must be in [500, --from-m = {}] m, got {}", o.fromDistance_m, o.toDistance_m));
   if (-o.landmarkY_m >= o.toDistance_m - 200)
-    throw InputError("", "--to-m", fmt::format("the last frame must stay at least 200 m before the landmark ({} m from the threshold)", -o.landmarkY_m));
+    throw InputError(
+        "", "--to-m",
+        fmt::format("the last frame must stay at least 200 m before the landmark ({} m from the threshold)",
+                    -o.landmarkY_m));
 }
 
 LandingSummary RunLanding(const LandingOptions& o, std::ostream& log) {
   ValidateLandingOptions(o);
   const std::string landmarkFile = o.landmarkFile.empty() ? DefaultLandmarkFile() : o.landmarkFile;
   std::vector<LoadedModel> models{{landmarkFile, std::make_shared<Model>(LoadModel(landmarkFile))}};
-  if (!models[0].model->bounds.IsBounded()) throw InputError(landmarkFile, "csg", "the landmark must be a finite solid");
+  if (!models[0].model->bounds.IsBounded())
+    throw InputError(landmarkFile, "csg", "the landmark must be a finite solid");
   PrepareOutputDir(o.outDir);
   const std::filesystem::path out(o.outDir);
   if (o.pictures) PrepareOutputDir((out / "photos").string());
@@ -162,10 +173,11 @@ LandingSummary RunLanding(const LandingOptions& o, std::ostream& log) {
   const Vec3 aim = landmark + kAimOffset;
   const double tanGlide = std::tan(Radians(o.glideSlope_deg));
   const nlohmann::json sun = {{"latitude_deg", kLatitude_deg}, {"longitude_deg", kLongitude_deg}, {"time", kTime}};
-  log << fmt::format("landing approach: {} frames from {:.1f} to {:.1f} km, {:g} deg glide path; landmark {} at ({:g}, {:g}) m; "
-                     "sun at {:g} N {:g} E, {}\n",
-                     o.frames, o.fromDistance_m * 1e-3, o.toDistance_m * 1e-3, o.glideSlope_deg, models[0].model->name,
-                     o.landmarkX_m, o.landmarkY_m, kLatitude_deg, kLongitude_deg, kTime);
+  log << fmt::format(
+      "landing approach: {} frames from {:.1f} to {:.1f} km, {:g} deg glide path; landmark {} at ({:g}, {:g}) m; "
+      "sun at {:g} N {:g} E, {}\n",
+      o.frames, o.fromDistance_m * 1e-3, o.toDistance_m * 1e-3, o.glideSlope_deg, models[0].model->name, o.landmarkX_m,
+      o.landmarkY_m, kLatitude_deg, kLongitude_deg, kTime);
 
   LandingSummary s;
   std::string fixes;
@@ -199,8 +211,10 @@ LandingSummary RunLanding(const LandingOptions& o, std::ostream& log) {
         {"ground", {{"height", 0.0}, {"albedo", kGroundAlbedo}}},
         {"psf", {{"model", "gaussian"}, {"sigma_px", kNominalPsf_px}}}};
     const Camera priorCam(ConditionsFromJson(condJson, "landing.conditions.json").scene.camera);
-    const cv::Rect region = SearchRegion(priorCam, landmark, o.priorAlongError_m * 4.0 / 3.0, o.priorCrossError_m * 4.0 / 3.0);
-    condJson["search"] = {{"azimuth_range_deg", {0.0, 0.0}}, {"region", {region.x, region.y, region.width, region.height}}};
+    const cv::Rect region =
+        SearchRegion(priorCam, landmark, o.priorAlongError_m * 4.0 / 3.0, o.priorCrossError_m * 4.0 / 3.0);
+    condJson["search"] = {{"azimuth_range_deg", {0.0, 0.0}},
+                          {"region", {region.x, region.y, region.width, region.height}}};
     const Conditions cond = ConditionsFromJson(condJson, "landing.conditions.json");
 
     // 3. The photo: the true position, the real haze and optics.
@@ -237,26 +251,28 @@ LandingSummary RunLanding(const LandingOptions& o, std::ostream& log) {
     }
     priorM.push_back(f.priorError_m);
 
-    nlohmann::json line = {{"frame", k},
-                           {"distance_to_threshold_m", f.distance_m},
-                           {"altitude_m", f.altitude_m},
-                           {"slant_range_m", f.slantRange_m},
-                           {"found", f.found},
-                           {"score", f.score},
-                           {"fix", {{"along_track_m", f.fixAlong_m}, {"cross_track_m", f.fixCross_m}}},
-                           {"truth", {{"along_track_m", f.trueAlong_m}, {"cross_track_m", f.trueCross_m}}},
-                           {"prior", {{"along_track_m", f.priorAlong_m}, {"cross_track_m", f.priorCross_m}}},
-                           {"fix_error_m", f.found ? nlohmann::json(f.fixError_m) : nlohmann::json(nullptr)},
-                           {"fix_error_pct_of_range", f.found ? nlohmann::json(f.fixErrorPct) : nlohmann::json(nullptr)},
-                           {"prior_error_m", f.priorError_m},
-                           {"position_px", {r.best.position_px.x, r.best.position_px.y}},
-                           {"search_region_px", {region.x, region.y, region.width, region.height}},
-                           {"latency_ms", f.latency_ms}};
+    nlohmann::json line = {
+        {"frame", k},
+        {"distance_to_threshold_m", f.distance_m},
+        {"altitude_m", f.altitude_m},
+        {"slant_range_m", f.slantRange_m},
+        {"found", f.found},
+        {"score", f.score},
+        {"fix", {{"along_track_m", f.fixAlong_m}, {"cross_track_m", f.fixCross_m}}},
+        {"truth", {{"along_track_m", f.trueAlong_m}, {"cross_track_m", f.trueCross_m}}},
+        {"prior", {{"along_track_m", f.priorAlong_m}, {"cross_track_m", f.priorCross_m}}},
+        {"fix_error_m", f.found ? nlohmann::json(f.fixError_m) : nlohmann::json(nullptr)},
+        {"fix_error_pct_of_range", f.found ? nlohmann::json(f.fixErrorPct) : nlohmann::json(nullptr)},
+        {"prior_error_m", f.priorError_m},
+        {"position_px", {r.best.position_px.x, r.best.position_px.y}},
+        {"search_region_px", {region.x, region.y, region.width, region.height}},
+        {"latency_ms", f.latency_ms}};
     fixes += line.dump() + "\n";
-    log << fmt::format("frame {:2d}  {:4.2f} km  alt {:5.1f} m  range {:6.0f} m  prior off {:5.1f} m  ->  fix along {:7.1f} "
-                       "cross {:+6.1f} m  error {:5.2f} m = {:.3f} %  score {:.3f}  {:4.0f} ms{}\n",
-                       k, f.distance_m * 1e-3, f.altitude_m, f.slantRange_m, f.priorError_m, f.fixAlong_m, f.fixCross_m,
-                       f.fixError_m, f.fixErrorPct, f.score, f.latency_ms, f.found ? "" : "  NOT FOUND")
+    log << fmt::format(
+               "frame {:2d}  {:4.2f} km  alt {:5.1f} m  range {:6.0f} m  prior off {:5.1f} m  ->  fix along {:7.1f} "
+               "cross {:+6.1f} m  error {:5.2f} m = {:.3f} %  score {:.3f}  {:4.0f} ms{}\n",
+               k, f.distance_m * 1e-3, f.altitude_m, f.slantRange_m, f.priorError_m, f.fixAlong_m, f.fixCross_m,
+               f.fixError_m, f.fixErrorPct, f.score, f.latency_ms, f.found ? "" : "  NOT FOUND")
         << std::flush;
 
     if (o.pictures) {
@@ -271,10 +287,14 @@ LandingSummary RunLanding(const LandingOptions& o, std::ostream& log) {
         DrawModelOutline(bgr, cond.scene, *models[0].model, r.best.ground, 0.0,
                          f.found ? cv::Scalar(60, 220, 60) : cv::Scalar(40, 40, 255));
       const double scale = std::max(0.4, W / 1600.0);
-      DrawCaption(bgr, fmt::format("{:.2f} km to threshold, alt {:.0f} m, range {:.0f} m", f.distance_m * 1e-3,
-                                   f.altitude_m, f.slantRange_m), 0, scale);
-      DrawCaption(bgr, fmt::format("prior off {:.1f} m (orange) -> fix error {:.2f} m = {:.3f} % (green), score {:.3f}",
-                                   f.priorError_m, f.fixError_m, f.fixErrorPct, f.score), 1, scale);
+      DrawCaption(bgr,
+                  fmt::format("{:.2f} km to threshold, alt {:.0f} m, range {:.0f} m", f.distance_m * 1e-3, f.altitude_m,
+                              f.slantRange_m),
+                  0, scale);
+      DrawCaption(bgr,
+                  fmt::format("prior off {:.1f} m (orange) -> fix error {:.2f} m = {:.3f} % (green), score {:.3f}",
+                              f.priorError_m, f.fixError_m, f.fixErrorPct, f.score),
+                  1, scale);
       WriteBgrPng((out / (id + ".png")).string(), bgr);
     }
     s.results.push_back(f);
@@ -287,22 +307,24 @@ LandingSummary RunLanding(const LandingOptions& o, std::ostream& log) {
   s.accepted = found == s.frames && s.medianFixErrorPct <= o.acceptancePct;
   WriteTextAtomic((out / "fixes.jsonl").string(), fixes);
   WriteJsonAtomic((out / "summary.json").string(), {{"frames", s.frames},
-                                                     {"found", found},
-                                                     {"median_fix_error_m", s.medianFixError_m},
-                                                     {"median_fix_error_pct_of_range", s.medianFixErrorPct},
-                                                     {"max_fix_error_pct_of_range", s.maxFixErrorPct},
-                                                     {"median_prior_error_m", s.medianPriorError_m},
-                                                     {"acceptance_pct_of_range", o.acceptancePct},
-                                                     {"seed", o.seed}});
+                                                    {"found", found},
+                                                    {"median_fix_error_m", s.medianFixError_m},
+                                                    {"median_fix_error_pct_of_range", s.medianFixErrorPct},
+                                                    {"max_fix_error_pct_of_range", s.maxFixErrorPct},
+                                                    {"median_prior_error_m", s.medianPriorError_m},
+                                                    {"acceptance_pct_of_range", o.acceptancePct},
+                                                    {"seed", o.seed}});
   if (o.pictures) WriteBgrPng((out / "fix_error.png").string(), FixErrorPlot(s.results, o.acceptancePct));
-  log << fmt::format("summary: {}/{} frames fixed; median fix error {:.2f} m = {:.3f} % of slant range (max {:.3f} %, "
-                     "acceptance <= {:.1f} %: {}); the prior was off by {:.1f} m (median)\n",
-                     found, s.frames, s.medianFixError_m, s.medianFixErrorPct, s.maxFixErrorPct, o.acceptancePct,
-                     s.accepted ? "met" : "NOT met", s.medianPriorError_m);
+  log << fmt::format(
+      "summary: {}/{} frames fixed; median fix error {:.2f} m = {:.3f} % of slant range (max {:.3f} %, "
+      "acceptance <= {:.1f} %: {}); the prior was off by {:.1f} m (median)\n",
+      found, s.frames, s.medianFixError_m, s.medianFixErrorPct, s.maxFixErrorPct, o.acceptancePct,
+      s.accepted ? "met" : "NOT met", s.medianPriorError_m);
   const std::string where = std::filesystem::absolute(out).lexically_normal().string();
   log << fmt::format("results: {}/fixes.jsonl, {}/summary.json\n", where, where);
   if (o.pictures)
-    log << fmt::format("pictures: {}/fix_error.png (fix error against distance) and {}/frame_NN.png (overlays)\n", where, where);
+    log << fmt::format("pictures: {}/fix_error.png (fix error against distance) and {}/frame_NN.png (overlays)\n",
+                       where, where);
   return s;
 }
 

@@ -21,11 +21,11 @@ struct ConveyorOptions {
   bool pictures = true;                 // overlays, contact sheet and photos
 
   // Cell geometry. The belt frame: x along the travel, y across, z up, origin under the camera.
-  int image_px = 384;              // square image
-  double cameraHeight_m = 0.6;     // the camera looks straight down; image "up" is the travel direction
-  double mmPerPx = 0.5;            // ground sampling distance on the belt at the image centre
-  double triggerJitter_m = 0.02;   // the part's along-belt offset from the optical axis at the exposure: U(±this)
-  double lateralRange_m = 0.02;    // its across-belt position: U(±this)
+  int image_px = 384;             // square image
+  double cameraHeight_m = 0.6;    // the camera looks straight down; image "up" is the travel direction
+  double mmPerPx = 0.5;           // ground sampling distance on the belt at the image centre
+  double triggerJitter_m = 0.02;  // the part's along-belt offset from the optical axis at the exposure: U(±this)
+  double lateralRange_m = 0.02;   // its across-belt position: U(±this)
 
   // Acceptance of a grasp command (issue 6).
   double azimuthTolerance_deg = 3;
@@ -56,7 +56,7 @@ struct ConveyorSummary {
   double accuracy = 0;
   double partsPerSecond = 0;  // parts / summed latency (the camera's simulation excluded)
   double latencyMedian_ms = 0, latencyMax_ms = 0;
-  double wall_s = 0;          // the whole run, photo simulation and pictures included
+  double wall_s = 0;  // the whole run, photo simulation and pictures included
   std::vector<ConveyorPart> results;
 };
 

@@ -9,13 +9,13 @@
 // docs/demos.md describes the geometry and the outputs.
 #pragma once
 
-#include "etalon/renderer/camera.h"
-
 #include <cstdint>
 #include <iosfwd>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "etalon/renderer/camera.h"
 
 namespace etalon::demo {
 
@@ -30,10 +30,10 @@ struct LandingOptions {
 
   // Approach geometry: runway threshold at the origin, runway heading north (+Y), X east, Z up.
   double glideSlope_deg = 3, thresholdCrossingHeight_m = 15;
-  double landmarkX_m = -500, landmarkY_m = -800;  // the landmark's origin (chimney foot) on the ground
-  double crossTrackSpread_m = 40;                 // the true cross-track deviation: U(±this)
+  double landmarkX_m = -500, landmarkY_m = -800;           // the landmark's origin (chimney foot) on the ground
+  double crossTrackSpread_m = 40;                          // the true cross-track deviation: U(±this)
   double priorAlongError_m = 150, priorCrossError_m = 60;  // navigation prior error: U(±these)
-  double landmarkSpan_px = 0.5;                   // the plant's width in the image, as a fraction of the image width
+  double landmarkSpan_px = 0.5;  // the plant's width in the image, as a fraction of the image width
 
   double acceptancePct = 0.2;  // median fix error, % of slant range (issue 6)
 };
@@ -41,7 +41,7 @@ struct LandingOptions {
 struct LandingFrame {
   int index = 0;
   double distance_m = 0, altitude_m = 0, slantRange_m = 0;
-  double trueAlong_m = 0, trueCross_m = 0;    // along-track distance to the threshold, cross-track (east +)
+  double trueAlong_m = 0, trueCross_m = 0;  // along-track distance to the threshold, cross-track (east +)
   double priorAlong_m = 0, priorCross_m = 0;
   double fixAlong_m = 0, fixCross_m = 0;
   double priorError_m = 0, fixError_m = 0, fixErrorPct = 0;
