@@ -7,6 +7,7 @@ etalon_add_module(NAME renderer
     src/error.cpp
     src/image_io.cpp
     src/json_reader.cpp
+    src/patch.cpp
     src/primitive.cpp
     src/render.cpp
     src/scene.cpp

@@ -50,6 +50,10 @@ void Primitive::Intersect(const Ray& rayIn, double t0, double t1, SpanList& out)
   // Directions far from unit length are rescaled by a power of two (exact: every t scales back exactly)
   // so that the squares of d in the quadric neither underflow nor overflow. Rays of the renderer are unit.
   if (!IsFinite(rayIn.d) || !IsFinite(rayIn.o)) return;  // NaN or infinite: no ray (NaN would pass every test)
+  if (kind == PrimitiveKind::kPatch) {
+    patch->Intersect(rayIn, t0, t1, index, out);
+    return;
+  }
   const double dMax = MaxAbsComponent(rayIn.d);
   if (dMax > 0.0 && !(dMax >= 0x1p-200 && dMax <= 0x1p200)) {
     const int e = std::ilogb(dMax);
@@ -188,6 +192,7 @@ void Primitive::IntersectScaled(const Ray& ray, double t0, double t1, SpanList& 
 
 Vec3 Primitive::OutwardNormal(int surf, const Vec3& p) const {
   if (kind == PrimitiveKind::kPolygon) return support.n;
+  if (kind == PrimitiveKind::kPatch) return patch->Normal(surf, p);
   if (surf < static_cast<int>(planes.size())) return -planes[static_cast<size_t>(surf)].n;
   const Vec3 g = quadric.Gradient(p);
   const double len = glm::length(g);
@@ -196,6 +201,7 @@ Vec3 Primitive::OutwardNormal(int surf, const Vec3& p) const {
 }
 
 int Primitive::Classify(const Vec3& p, double tol) const {
+  if (kind == PrimitiveKind::kPatch) return patch->Classify(p, tol);
   if (kind == PrimitiveKind::kPolygon) {
     if (std::fabs(support.Eval(p)) > tol) return -1;
     for (const Plane& e : planes)
@@ -217,6 +223,12 @@ int Primitive::Classify(const Vec3& p, double tol) const {
 }
 
 void Primitive::Transform(const Affine& w) {
+  if (kind == PrimitiveKind::kPatch) {
+    // §3.4.4: the control points move with the surface (Bézier patches are affine invariant).
+    patch = std::make_shared<const PatchSurface>(patch->Transformed(w.L, w.t));
+    bounds = patch->bounds();
+    return;
+  }
   for (Plane& pl : planes) pl = TransformPlane(pl, w);
   if (kind == PrimitiveKind::kQuadric) quadric = TransformQuadric(quadric, w);
   if (kind == PrimitiveKind::kPolygon) support = TransformPlane(support, w);
@@ -256,6 +268,10 @@ std::vector<Vec3> PolytopeVertices(const std::vector<Plane>& planes, double tol)
 
 void Primitive::ComputeBounds(const std::optional<Bounds3>& hint) {
   Bounds3 b = hint ? *hint : Bounds3::Infinite();
+  if (kind == PrimitiveKind::kPatch) {
+    bounds = etalon::Intersect(b, patch->bounds());  // the control points' box (convex hull property)
+    return;
+  }
   if (kind != PrimitiveKind::kPolygon && planes.size() >= 4) {
     double scale = 1.0;
     for (const Plane& pl : planes) scale = std::fmax(scale, std::fabs(pl.d));

@@ -581,6 +581,7 @@ std::optional<std::vector<int>> Cover(const CsgTree& tree, const std::vector<Pri
 // primitive (a polyhedron; a quadric with f concave, A negative semidefinite: ellipsoids, cylinders) or a
 // polygon (a ray leaving its plane does not return).
 bool NeverReentered(const Primitive& p) {
+  if (p.kind == PrimitiveKind::kPatch) return false;  // a curved free-form surface may fold back
   if (p.kind != PrimitiveKind::kQuadric) return true;
   const Mat3& A = p.quadric.A;
   double scale = 0.0;

@@ -123,7 +123,12 @@ class ModelBuilder {
       node.op = CsgOp::kPrimitive;
       if (!body.json().is_object()) body.Fail(fmt::format("must be an object, got {}", body.Describe()));
       Primitive p = MakePrimitiveAt(kind, body);
-      p.Transform(chain);
+      try {
+        p.Transform(chain);
+      } catch (const InputError& e) {  // a patch whose moved control points are not representable
+        if (!e.file().empty() || !e.jsonPath().empty()) throw;
+        body.Fail(e.problem());
+      }
       if (!IsFiniteSurfaces(p))
         body.Fail("out of the representable range: after the transforms its surface equations are not finite (a "
                   "size, scale or coordinate too large or too small)");
@@ -166,6 +171,62 @@ class ModelBuilder {
   static void CheckAxis(const JsonReader& b) {
     if (!(glm::length(b["top"].Vec3Value() - b["base"].Vec3Value()) > 0))
       b["top"].Fail("must differ from base (the axis has zero length)");
+  }
+
+  // 16 points, row-major 4×4 (rows along s).
+  static PatchGrid ReadGrid16(const JsonReader& v) {
+    if (v.Size() != 16) v.Fail(fmt::format("must hold 16 points (a row-major 4×4 grid), got {}", v.Describe()));
+    PatchGrid g{};
+    for (size_t i = 0; i < 16; ++i) g[i / 4][i % 4] = v.At(i).Vec3Value();
+    return g;
+  }
+
+  // {"control_points": [16 points]} (the contract), or several patches, other forms, a B-spline grid.
+  static Primitive MakePatchPrimitive(const JsonReader& b) {
+    b.CheckKeys({"control_points", "patches", "grid", "form", "closed", "wrap"});
+    PatchForm form = PatchForm::kBezier;
+    if (b.Has("form")) {
+      const std::string f = b["form"].String();
+      if (f == "bezier") form = PatchForm::kBezier;
+      else if (f == "hermite") form = PatchForm::kHermite;
+      else if (f == "bspline") form = PatchForm::kBSpline;
+      else b["form"].Fail(fmt::format("must be \"bezier\", \"hermite\" or \"bspline\", got \"{}\"", f));
+    }
+    const int given = int(b.Has("control_points")) + int(b.Has("patches")) + int(b.Has("grid"));
+    if (given != 1) b.Fail("needs exactly one of \"control_points\", \"patches\" or \"grid\"");
+    std::vector<PatchGrid> patches;
+    if (b.Has("control_points")) patches.push_back(ReadGrid16(b["control_points"]));
+    if (b.Has("patches")) {
+      const JsonReader ps = b["patches"];
+      if (ps.Size() == 0) ps.Fail("must hold at least one patch");
+      for (size_t k = 0; k < ps.Size(); ++k) patches.push_back(ReadGrid16(ps.At(k)));
+    }
+    if (b.Has("grid")) {
+      if (form != PatchForm::kBSpline) b["grid"].Fail("a control grid needs \"form\": \"bspline\"");
+      const JsonReader g = b["grid"];
+      std::vector<std::vector<Vec3>> rows;
+      for (size_t i = 0; i < g.Size(); ++i) {
+        const JsonReader row = g.At(i);
+        std::vector<Vec3> r;
+        for (size_t j = 0; j < row.Size(); ++j) r.push_back(row.At(j).Vec3Value());
+        rows.push_back(std::move(r));
+      }
+      bool wrapS = false, wrapT = false;
+      if (b.Has("wrap")) {
+        const JsonReader w = b["wrap"];
+        if (w.Size() != 2) w.Fail(fmt::format("must be [wrap_s, wrap_t], got {}", w.Describe()));
+        wrapS = w.At(0).Bool();
+        wrapT = w.At(1).Bool();
+      }
+      try {
+        patches = BSplineGridPatches(rows, wrapS, wrapT);
+      } catch (const InputError& e) {
+        g.Fail(e.problem());
+      }
+    } else if (b.Has("wrap")) {
+      b["wrap"].Fail("applies only to a \"grid\"");
+    }
+    return MakePatchSurface(form, patches, b.Bool("closed", false));
   }
 
   static Primitive MakePrimitive(const std::string& kind, const JsonReader& b) {
@@ -235,9 +296,7 @@ class ModelBuilder {
       for (size_t i = 0; i < v.Size(); ++i) verts.push_back(v.At(i).Vec3Value());
       return MakePolygon(verts);
     }
-    // bezier_patch
-    if (kind == "bezier_patch")
-      b.Fail("bezier_patch primitives are not supported by this version of etalon yet");
+    if (kind == "bezier_patch") return MakePatchPrimitive(b);
     b.Fail(fmt::format("unknown primitive \"{}\"", kind));
   }
 

@@ -246,4 +246,34 @@ Primitive MakePolygon(const std::vector<Vec3>& v) {
   return p;
 }
 
+Primitive MakePatchSurface(PatchForm form, const std::vector<PatchGrid>& patches, bool closed) {
+  std::vector<PatchGrid> bezier;
+  bezier.reserve(patches.size());
+  for (const PatchGrid& g : patches) bezier.push_back(ToBezier(form, g));
+  Primitive p;
+  p.kind = PrimitiveKind::kPatch;
+  p.patch = std::make_shared<const PatchSurface>(std::move(bezier), closed);
+  p.bounds = p.patch->bounds();
+  return p;
+}
+
+std::vector<PatchGrid> BSplineGridPatches(const std::vector<std::vector<Vec3>>& grid, bool wrapS, bool wrapT) {
+  const int m = static_cast<int>(grid.size());
+  const int n = m > 0 ? static_cast<int>(grid[0].size()) : 0;
+  for (const auto& row : grid)
+    if (static_cast<int>(row.size()) != n) Bad("the control grid's rows differ in length");
+  if (m < 4 || n < 4) Bad("a B-spline control grid needs at least 4×4 points");
+  const int ps = wrapS ? m : m - 3, pt = wrapT ? n : n - 3;
+  std::vector<PatchGrid> out;
+  for (int a = 0; a < ps; ++a)
+    for (int b = 0; b < pt; ++b) {
+      PatchGrid g{};
+      for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 4; ++j)
+          g[static_cast<size_t>(i)][static_cast<size_t>(j)] = grid[static_cast<size_t>((a + i) % m)][static_cast<size_t>((b + j) % n)];
+      out.push_back(g);
+    }
+  return out;
+}
+
 }  // namespace etalon

@@ -5,6 +5,7 @@ etalon_add_test(NAME renderer_tests
     datetime_test.cpp
     primitive_test.cpp
     render_test.cpp
+    patch_test.cpp
     span_test.cpp
     sun_position_test.cpp
   DEPS etalon::renderer nlohmann_json::nlohmann_json)

@@ -315,6 +315,61 @@ TEST(SceneIo, ErrorInAModelFileNamesTheModelFile) {
   EXPECT_EQ(e.problem(), "must be >= 0, got -1 (model of " + scene + ": objects[0].model)");
 }
 
+// --- bicubic patches (bezier_patch) -------------------------------------------------------------------------
+
+std::string Grid16(double bump) {
+  std::string s = "[";
+  for (int i = 0; i < 16; ++i)
+    s += fmt::format("{}[{}, {}, {}]", i ? ", " : "", i / 4, i % 4, (i == 5 || i == 6 || i == 9 || i == 10) ? bump : 0.0);
+  return s + "]";
+}
+
+TEST(SceneIo, BezierPatchOfTheContractParsesAndTransforms) {
+  const Model m = ModelFromText(R"({"csg": {"bezier_patch": {"control_points": )" + Grid16(1.0) +
+                                R"(}, "transform": {"translate": [10, 0, 0]}}})");
+  ASSERT_EQ(m.primitives.size(), 1u);
+  const Primitive& p = m.primitives[0];
+  ASSERT_EQ(p.kind, PrimitiveKind::kPatch);
+  EXPECT_FALSE(p.patch->closed());
+  ExpectNear(p.bounds.lo, Vec3(10, 0, 0), 1e-12);
+  ExpectNear(p.bounds.hi, Vec3(13, 3, 1), 1e-12);
+  // The corner control points are on the surface (Bézier interpolates its corners).
+  SpanList spans;
+  p.Intersect(Ray{Vec3(13, 3, 5), Vec3(0, 0, -1)}, 0.0, kInf, spans);
+  ASSERT_EQ(spans.size(), 1);
+  EXPECT_NEAR(spans[0].in.t, 5.0, 1e-9);
+}
+
+TEST(SceneIo, BezierPatchFormsGridsAndBadInput) {
+  const Model h = ModelFromText(R"({"csg": {"bezier_patch": {"form": "hermite", "patches": [)" + Grid16(0.5) + "]}}}");
+  EXPECT_EQ(h.primitives[0].patch->size(), 1);
+  const Model g = ModelFromText(R"({"csg": {"bezier_patch": {"form": "bspline", "grid": [
+      [[0,0,0],[1,0,0],[2,0,0],[3,0,0],[4,0,0]], [[0,1,0],[1,1,1],[2,1,1],[3,1,0],[4,1,0]],
+      [[0,2,0],[1,2,1],[2,2,1],[3,2,0],[4,2,0]], [[0,3,0],[1,3,0],[2,3,0],[3,3,0],[4,3,0]]]}}})");
+  EXPECT_EQ(g.primitives[0].patch->size(), 2);  // 4 × 5 points: 1 × 2 patches
+  struct Case {
+    std::string body, path, problem;
+  };
+  const std::vector<Case> cases = {
+      {R"({"control_points": [[0,0,0]]})", "csg.bezier_patch.control_points", "must hold 16 points (a row-major 4×4 grid), got an array of 1"},
+      {R"({"control_points": )" + Grid16(0) + R"(, "form": "nurbs"})", "csg.bezier_patch.form",
+       "must be \"bezier\", \"hermite\" or \"bspline\", got \"nurbs\""},
+      {R"({"form": "bspline"})", "csg.bezier_patch", "needs exactly one of \"control_points\", \"patches\" or \"grid\""},
+      {R"({"grid": [[[0,0,0]]]})", "csg.bezier_patch.grid", "a control grid needs \"form\": \"bspline\""},
+      {R"({"form": "bspline", "grid": [[[0,0,0],[1,0,0]],[[0,1,0],[1,1,0]]]})", "csg.bezier_patch.grid",
+       "a B-spline control grid needs at least 4×4 points"},
+      {R"({"control_points": [)" + std::string("[1,2,3], [1,2,3], [1,2,3], [1,2,3], [1,2,3], [1,2,3], [1,2,3], [1,2,3], ") +
+           "[1,2,3], [1,2,3], [1,2,3], [1,2,3], [1,2,3], [1,2,3], [1,2,3], [1,2,3]]}",
+       "csg.bezier_patch", "the bicubic patch surface is degenerate (all its control points coincide)"},
+      {R"({"control_points": )" + Grid16(0) + R"(, "wrap": [true, true]})", "csg.bezier_patch.wrap", "applies only to a \"grid\""},
+  };
+  for (const Case& c : cases) {
+    const InputError e = ErrorOf([&] { ModelFromText(R"({"csg": {"bezier_patch": )" + c.body + "}}"); });
+    EXPECT_EQ(e.jsonPath(), c.path) << c.body;
+    EXPECT_EQ(e.problem(), c.problem) << c.body;
+  }
+}
+
 TEST(SceneIo, BundledModelsAndSceneParse) {
   for (const auto& e : fs::directory_iterator(fs::path(ETALON_SOURCE_DIR) / "models/parts")) {
     SCOPED_TRACE(e.path().string());

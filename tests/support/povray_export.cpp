@@ -311,6 +311,17 @@ std::string ExportPovPrimitive(const Primitive& p, bool nativeShapes, bool bound
       for (const Plane& pl : p.planes) s << " " << PovPlane(pl);
       s << bound << " }";
       return s.str();
+    case PrimitiveKind::kPatch:
+      // POV-Ray's bicubic_patch is tessellated: type 1, u/v_steps 6 = 64×64 quads per patch.
+      s << "union {";
+      for (int k = 0; k < p.patch->size(); ++k) {
+        s << " bicubic_patch { type 1 flatness 0 u_steps 6 v_steps 6";
+        for (const auto& row : p.patch->patch(k))
+          for (const Vec3& x : row) s << ", " << V(x);
+        s << " }";
+      }
+      s << " }";
+      return s.str();
   }
   return kEmptySolid;
 }

@@ -5,14 +5,18 @@
 //  - a convex polyhedron: K planes (box, prism, tetrahedron, …);
 //  - a quadric bounded by planes: ellipsoid/sphere alone, capped cylinder, cone frustum, double cone,
 //    or the general 10-coefficient quadric with any bounding planes;
-//  - a thin convex planar polygon (§3.4.1): zero thickness, point-in-polygon by in-plane edge functions.
+//  - a thin convex planar polygon (§3.4.1): zero thickness, point-in-polygon by in-plane edge functions;
+//  - a bicubic patch surface (§3.4.4, patch.h): thin, or the closed boundary of a solid.
 // Planes are stored in the frame where they were baked (world); a quadric keeps its own frame and origin
 // (see Quadric) so that scenes far from the world origin and rotated thin shapes lose no precision in f.
 #pragma once
 
 #include "etalon/renderer/bounds.h"
 #include "etalon/renderer/math.h"
+#include "etalon/renderer/patch.h"
 #include "etalon/renderer/span.h"
+
+#include <memory>
 
 #include <optional>
 #include <vector>
@@ -65,13 +69,14 @@ struct Affine {
 Plane TransformPlane(const Plane& pl, const Affine& w);
 Quadric TransformQuadric(const Quadric& q, const Affine& w);
 
-enum class PrimitiveKind : std::uint8_t { kPolyhedron, kQuadric, kPolygon };
+enum class PrimitiveKind : std::uint8_t { kPolyhedron, kQuadric, kPolygon, kPatch };
 
 struct Primitive {
   PrimitiveKind kind = PrimitiveKind::kPolyhedron;
   std::vector<Plane> planes;  // bounding planes; for a polygon: the in-plane edge planes
   Quadric quadric;            // kQuadric only; its surface index is planes.size()
   Plane support{};            // kPolygon only: the polygon's plane (surface index 0)
+  std::shared_ptr<const PatchSurface> patch;  // kPatch only (surface index: the patch); shared by copies
   Bounds3 bounds;             // world-space box around the primitive (may be infinite)
   std::int32_t index = 0;     // scene-wide id, stored in span ends
   std::int32_t material = 0;  // index into the scene's material table

@@ -26,5 +26,12 @@ Primitive MakePolyhedron(const std::vector<std::array<double, 4>>& planes);
 Primitive MakeQuadric(const std::array<double, 10>& k, const std::vector<std::array<double, 4>>& bounds);
 // A planar convex polygon of zero thickness (§3.4.1).
 Primitive MakePolygon(const std::vector<Vec3>& vertices);
+// A bicubic patch surface (§3.4.4): the patches' 16 values in `form`, a thin surface or (closed) the
+// boundary of a solid.
+Primitive MakePatchSurface(PatchForm form, const std::vector<PatchGrid>& patches, bool closed);
+// The patches of a uniform bicubic B-spline surface over an m×n grid of control points (rows along s): (m − 3)
+// × (n − 3) patches, C² across their seams; a wrapped direction (a closed tube, a torus) gives m (or n)
+// patches along it.
+std::vector<PatchGrid> BSplineGridPatches(const std::vector<std::vector<Vec3>>& grid, bool wrapS, bool wrapT);
 
 }  // namespace etalon
