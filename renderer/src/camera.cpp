@@ -16,7 +16,10 @@ Camera::Camera(const CameraSpec& spec) : spec_(spec), width_(spec.width), height
   if (glm::length(glm::cross(forward_, up)) < 1e-9) up = Vec3(1, 0, 0);
   right_ = glm::normalize(glm::cross(forward_, up));
   up_ = glm::cross(right_, forward_);
-  if (spec.hfov_deg) {
+  if (spec.hfov_deg && spec.model == CameraModel::kPanoramic) {
+    // Columns are linear in azimuth: the full width spans the sweep, φ = (x − cx)/f.
+    focal_px_ = width_ / Radians(*spec.hfov_deg);
+  } else if (spec.hfov_deg) {
     // The full width spans W pixels (edges at −0.5 and W − 0.5).
     focal_px_ = 0.5 * width_ / std::tan(0.5 * Radians(*spec.hfov_deg));
   } else {
@@ -24,20 +27,62 @@ Camera::Camera(const CameraSpec& spec) : spec_(spec), width_(spec.width), height
   }
   cx_ = 0.5 * (width_ - 1);
   cy_ = 0.5 * (height_ - 1);
+  if (spec.model == CameraModel::kOrthographic) {
+    ETALON_CHECK(spec.viewWidth_m > 0, "an orthographic camera needs a positive view width");
+    pixel_m_ = spec.viewWidth_m / width_;
+  }
+  if (spec.model == CameraModel::kPushbroom) ETALON_CHECK(spec.lineSpacing_m > 0, "a push-broom camera needs a line spacing");
 }
 
 std::optional<Vec2> Camera::Project(const Vec3& pWorld) const {
   const Vec3 v = pWorld - position_;
   const double z = glm::dot(v, forward_);
+  switch (spec_.model) {
+    case CameraModel::kPerspective:
+      break;
+    case CameraModel::kOrthographic:
+      if (!(z > 0)) return std::nullopt;
+      return Vec2(cx_ + glm::dot(v, right_) / pixel_m_, cy_ - glm::dot(v, up_) / pixel_m_);
+    case CameraModel::kPushbroom: {
+      // The row whose scan plane (through its position, spanned by forward and right) holds the point.
+      const double y = cy_ - glm::dot(v, up_) / spec_.lineSpacing_m;
+      if (!(z > 0)) return std::nullopt;
+      return Vec2(cx_ + focal_px_ * glm::dot(v, right_) / z, y);
+    }
+    case CameraModel::kPanoramic: {
+      const double fx = z, rx = glm::dot(v, right_);
+      const double h = std::hypot(fx, rx);
+      if (!(h > 0)) return std::nullopt;
+      const double phi = std::atan2(rx, fx);
+      return Vec2(cx_ + focal_px_ * phi, cy_ - focal_px_ * glm::dot(v, up_) / h);
+    }
+  }
   if (!(z > 0)) return std::nullopt;
   return Vec2(cx_ + focal_px_ * glm::dot(v, right_) / z, cy_ - focal_px_ * glm::dot(v, up_) / z);
+}
+
+Vec3 Camera::ViewVector(const Vec3& p) const {
+  switch (spec_.model) {
+    case CameraModel::kPerspective:
+    case CameraModel::kPanoramic:
+      break;
+    case CameraModel::kOrthographic:
+      return -forward_;
+    case CameraModel::kPushbroom: {
+      const double row = glm::dot(p - position_, up_) / spec_.lineSpacing_m;  // = cy − y
+      return glm::normalize(position_ + row * spec_.lineSpacing_m * up_ - p);
+    }
+  }
+  return glm::normalize(position_ - p);
 }
 
 Camera Camera::Resized(int width, int height) const {
   CameraSpec s = spec_;
   s.width = width;
   s.height = height;
-  if (s.hfov_deg) s.hfov_deg = Degrees(2.0 * std::atan(0.5 * width / focal_px_));
+  if (s.hfov_deg && s.model == CameraModel::kPanoramic) s.hfov_deg = Degrees(width / focal_px_);
+  else if (s.hfov_deg) s.hfov_deg = Degrees(2.0 * std::atan(0.5 * width / focal_px_));
+  if (s.model == CameraModel::kOrthographic) s.viewWidth_m = pixel_m_ * width;  // the same pixel size
   return Camera(s);
 }
 

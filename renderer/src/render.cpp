@@ -134,7 +134,7 @@ struct ScreenShell {
 
 ScreenShell ProjectShell(const Camera& cam, const RenderWindow& w, const Bounds3& b) {
   const int W = w.OutWidth(), H = w.OutHeight();
-  if (!b.IsBounded()) return {0, 0, W - 1, H - 1};
+  if (!b.IsBounded() || !cam.CornerBoundedProjection()) return {0, 0, W - 1, H - 1};
   double lx = kInf, ly = kInf, hx = -kInf, hy = -kInf;
   for (int i = 0; i < 8; ++i) {
     auto px = cam.Project(b.Corner(i));
@@ -252,7 +252,8 @@ std::vector<PrimaryItem> PrimaryItems(const Scene& scene, bool splitUnions) {
   for (size_t k = 0; k < scene.objects().size(); ++k) {
     const SceneObject& o = scene.objects()[k];
     const CsgNode& root = o.csg.nodes()[static_cast<size_t>(o.csg.root())];
-    bool split = splitUnions && root.op == CsgOp::kUnion && !root.empty && o.bounds.IsBounded() &&
+    bool split = splitUnions && scene.camera.SingleCentre() && root.op == CsgOp::kUnion && !root.empty &&
+                 o.bounds.IsBounded() &&
                  !o.bounds.Expanded(scene.OffsetAt(eye) + scene.joinGap()).Contains(eye);
     if (split)
       for (std::int32_t c : root.children) split = split && o.csg.nodes()[static_cast<size_t>(c)].bounds.IsBounded();
@@ -665,7 +666,6 @@ class Shader {
     const double gap = scene.joinGap();
     const std::vector<Material>& mats = scene.materials();
     const std::vector<Primitive>& prims = scene.primitives();
-    const Vec3 eye = scene.camera.position();
 
     // Per sample: the shadow-ray origin (offset along the normal) and, for sun rays tested by shadow shells
     // (all visible points; needs a ground plane to project on), its projection along the sun.
@@ -717,7 +717,7 @@ class Shader {
                                                                      : prims[static_cast<size_t>(smp.prim)].material)];
             const Vec3 n(smp.n);
             const bool flatGround = smp.id == 1 && groundConst_;  // radiance groundLit_ or groundSky_
-            const Vec3 v = flatGround ? n : glm::normalize(eye - smp.p);
+            const Vec3 v = flatGround ? n : scene.camera.ViewVector(smp.p);
             if (lighting.sky.IsOn() && !flatGround) L += SkyRadiance(m, n, lighting.sky);
             const Vec3& origin = pp->origin;
             inShadow = true;

@@ -380,7 +380,8 @@ std::optional<SunSpec> ParseSun(const JsonReader& j) {
 namespace {
 
 CameraSpec ParseCamera(const JsonReader& j) {
-  j.CheckKeys({"position", "look_at", "up", "width", "height", "focal_length_mm", "pixel_pitch_um", "hfov_deg"});
+  j.CheckKeys({"position", "look_at", "up", "width", "height", "focal_length_mm", "pixel_pitch_um", "hfov_deg",
+               "projection", "view_width_m", "line_spacing_m"});
   CameraSpec c;
   c.position = j["position"].Vec3Value();
   c.lookAt = j["look_at"].Vec3Value();
@@ -393,11 +394,45 @@ CameraSpec ParseCamera(const JsonReader& j) {
   }
   c.width = j["width"].IntIn(1, 32768);
   c.height = j["height"].IntIn(1, 32768);
+  std::string projection = "perspective";
+  if (j.Has("projection")) {
+    projection = j["projection"].String();
+    if (projection == "orthographic" || projection == "isometric") c.model = CameraModel::kOrthographic;
+    else if (projection == "pushbroom") c.model = CameraModel::kPushbroom;
+    else if (projection == "panoramic") c.model = CameraModel::kPanoramic;
+    else if (projection != "perspective")
+      j["projection"].Fail(fmt::format("must be \"perspective\", \"orthographic\", \"isometric\", \"pushbroom\" or "
+                                       "\"panoramic\", got \"{}\"", projection));
+  }
+  if (projection == "isometric") {
+    // §1.5.1: the view along a cube diagonal, so that X, Y and Z appear at 120° with equal scale; the
+    // octant is the one the given position lies in (seen from look_at).
+    const Vec3 v = c.position - c.lookAt;
+    const Vec3 diag(v.x < 0 ? -1 : 1, v.y < 0 ? -1 : 1, v.z < 0 ? -1 : 1);
+    c.position = c.lookAt + glm::length(v) * diag / std::sqrt(3.0);
+  }
+  const bool ortho = c.model == CameraModel::kOrthographic;
+  if (j.Has("view_width_m") != ortho)
+    ortho ? j.Fail("an orthographic or isometric camera needs view_width_m (the width of the view in metres)")
+          : j["view_width_m"].Fail("applies only to an orthographic or isometric camera");
+  if (j.Has("line_spacing_m") != (c.model == CameraModel::kPushbroom))
+    c.model == CameraModel::kPushbroom
+        ? j.Fail("a pushbroom camera needs line_spacing_m (the platform's travel between image rows, metres)")
+        : j["line_spacing_m"].Fail("applies only to a pushbroom camera");
+  if (ortho) {
+    if (j.Has("hfov_deg") || j.Has("focal_length_mm") || j.Has("pixel_pitch_um"))
+      j.Fail("an orthographic camera has no field of view: give view_width_m only");
+    c.viewWidth_m = j["view_width_m"].Positive();
+    return c;
+  }
+  if (c.model == CameraModel::kPushbroom) c.lineSpacing_m = j["line_spacing_m"].Positive();
   if (j.Has("hfov_deg")) {
     if (j.Has("focal_length_mm") || j.Has("pixel_pitch_um"))
       j.Fail("give either hfov_deg or focal_length_mm + pixel_pitch_um, not both");
     const double f = j["hfov_deg"].Number();
-    if (!(f > 0 && f < 180)) j["hfov_deg"].Fail(fmt::format("must be in (0, 180) degrees, got {}", f));
+    const double maxFov = c.model == CameraModel::kPanoramic ? 360.0 : 180.0;
+    const bool ok = c.model == CameraModel::kPanoramic ? (f > 0 && f <= maxFov) : (f > 0 && f < maxFov);
+    if (!ok) j["hfov_deg"].Fail(fmt::format("must be in (0, {}{} degrees, got {}", maxFov, c.model == CameraModel::kPanoramic ? "]" : ")", f));
     c.hfov_deg = f;
   } else {
     if (!j.Has("focal_length_mm") && !j.Has("pixel_pitch_um"))

@@ -282,6 +282,15 @@ TEST_F(PovrayCrossCheck, CameraLookingStraightDown) {
   Compare(BuildFromJson(j, "top_down"), "top_down");
 }
 
+TEST_F(PovrayCrossCheck, OrthographicAndIsometricCameras) {
+  nlohmann::json j = nlohmann::json::parse(kCsgOperations);
+  j["camera"] = {{"projection", "orthographic"}, {"position", {10, -12, 9}}, {"look_at", {0, 0, 0.8}},
+                 {"view_width_m", 11}, {"width", 240}, {"height", 180}};
+  Compare(BuildFromJson(j, "ortho"), "orthographic");
+  j["camera"]["projection"] = "isometric";
+  Compare(BuildFromJson(j, "iso"), "isometric");
+}
+
 TEST_F(PovrayCrossCheck, FarFromTheOrigin) {
   Compare(BuildFromJson(Shifted(nlohmann::json::parse(kCsgOperations), Vec3(1e4, -1e4, 0)), "far"), "far_1e4");
   Compare(BuildFromJson(Shifted(nlohmann::json::parse(kCylindersAndCones), Vec3(-1e4, 1e4, 25)), "far2"), "far_1e4_cones");

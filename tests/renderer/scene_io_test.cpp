@@ -370,6 +370,36 @@ TEST(SceneIo, BezierPatchFormsGridsAndBadInput) {
   }
 }
 
+TEST(SceneIo, OtherCameraProjectionsAndTheirBadInput) {
+  const std::string objs = R"(, "objects": []})";
+  auto cam = [&](const std::string& c) { return SceneFromText(R"({"camera": {"position": [0, -5, 2], "look_at": [0, 0, 0], "width": 64, "height": 48, )" + c + "}" + objs); };
+  EXPECT_EQ(cam(R"("projection": "orthographic", "view_width_m": 4)").camera.model, CameraModel::kOrthographic);
+  const SceneDescription iso = cam(R"("projection": "isometric", "view_width_m": 4)");
+  ExpectNear(glm::normalize(iso.camera.position - iso.camera.lookAt), glm::normalize(Vec3(1, -1, 1)), 1e-12);
+  EXPECT_EQ(cam(R"("projection": "pushbroom", "line_spacing_m": 0.1, "hfov_deg": 30)").camera.model, CameraModel::kPushbroom);
+  EXPECT_EQ(cam(R"("projection": "panoramic", "hfov_deg": 360)").camera.model, CameraModel::kPanoramic);
+  struct Case {
+    std::string camera, path, problem;
+  };
+  const std::vector<Case> cases = {
+      {R"("projection": "fisheye", "hfov_deg": 30)", "camera.projection",
+       "must be \"perspective\", \"orthographic\", \"isometric\", \"pushbroom\" or \"panoramic\", got \"fisheye\""},
+      {R"("projection": "orthographic")", "camera", "an orthographic or isometric camera needs view_width_m (the width of the view in metres)"},
+      {R"("projection": "orthographic", "view_width_m": 4, "hfov_deg": 30)", "camera",
+       "an orthographic camera has no field of view: give view_width_m only"},
+      {R"("hfov_deg": 30, "view_width_m": 4)", "camera.view_width_m", "applies only to an orthographic or isometric camera"},
+      {R"("projection": "pushbroom", "hfov_deg": 30)", "camera",
+       "a pushbroom camera needs line_spacing_m (the platform's travel between image rows, metres)"},
+      {R"("projection": "orthographic", "view_width_m": -1)", "camera.view_width_m", "must be > 0, got -1"},
+      {R"("projection": "panoramic", "hfov_deg": 400)", "camera.hfov_deg", "must be in (0, 360] degrees, got 400"},
+  };
+  for (const Case& c : cases) {
+    const InputError e = ErrorOf([&] { cam(c.camera); });
+    EXPECT_EQ(e.jsonPath(), c.path) << c.camera;
+    EXPECT_EQ(e.problem(), c.problem) << c.camera;
+  }
+}
+
 TEST(SceneIo, BundledModelsAndSceneParse) {
   for (const auto& e : fs::directory_iterator(fs::path(ETALON_SOURCE_DIR) / "models/parts")) {
     SCOPED_TRACE(e.path().string());

@@ -230,9 +230,16 @@ struct Writer {
     }
     // POV: ray = direction + x0·right + y0·up with x0 = (x − (W−1)/2)/W, y0 = ((H−1)/2 − y)/H;
     // etalon: f·forward + (x − cx)·right − (y − cy)·up.
-    out << fmt::format("camera {{ perspective location {} direction {} right {} up {} }}\n", V(cam.position()),
-                       V(cam.focal_px() * cam.forward()), V(static_cast<double>(cam.width()) * cam.right()),
-                       V(static_cast<double>(cam.height()) * cam.up()));
+    if (cam.model() == CameraModel::kOrthographic) {
+      // POV's orthographic camera: right and up span the view.
+      const double px = cam.spec().viewWidth_m / cam.width();
+      out << fmt::format("camera {{ orthographic location {} direction {} right {} up {} }}\n", V(cam.position()),
+                         V(cam.forward()), V(px * cam.width() * cam.right()), V(px * cam.height() * cam.up()));
+    } else {
+      out << fmt::format("camera {{ perspective location {} direction {} right {} up {} }}\n", V(cam.position()),
+                         V(cam.focal_px() * cam.forward()), V(static_cast<double>(cam.width()) * cam.right()),
+                         V(static_cast<double>(cam.height()) * cam.up()));
+    }
     const bool sunUp = L.sun && (!scene.ground || L.sun->dirToSun.z > 0.0);
     if (sunUp && opt.mode != PovMode::kId) {
       Bounds3 b;

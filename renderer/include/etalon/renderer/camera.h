@@ -2,16 +2,29 @@
 // from the centre of projection. Pixel (0,0) is top-left, x right, y down, pixel centres at integer
 // coordinates; the principal point is the image centre ((W−1)/2, (H−1)/2), which is the book's
 // x_ij = −c′(j − J/2 − 1/2), y_ij = d′(I/2 − i + 1/2) written 0-based.
+//
+// Besides the frame (central-projection) camera, the book's other image geometries (§1.5, and the
+// scanning systems of aerial survey): the parallel (orthographic) projection and its isometric view,
+// the slit (push-broom) camera — one line of receptors, each image row taken from the next position of a
+// moving platform — and the panoramic camera, whose columns sweep an azimuth angle about the image's up
+// axis (a cylindrical image surface).
 #pragma once
 
 #include "etalon/renderer/bounds.h"
 #include "etalon/renderer/math.h"
 
+#include <cmath>
+#include <cstdint>
 #include <optional>
 
 namespace etalon {
 
+enum class CameraModel : std::uint8_t { kPerspective, kOrthographic, kPushbroom, kPanoramic };
+
 struct CameraSpec {
+  CameraModel model = CameraModel::kPerspective;
+  double viewWidth_m = 0;    // orthographic: the width of the view (the pixel size is viewWidth_m / width)
+  double lineSpacing_m = 0;  // push-broom: platform travel between successive rows (along the image up)
   Vec3 position{0, 0, 10};
   Vec3 lookAt{0, 0, 0};
   Vec3 up{0, 0, 1};
@@ -36,14 +49,42 @@ class Camera {
   double focal_px() const { return focal_px_; }
   const CameraSpec& spec() const { return spec_; }
 
+  CameraModel model() const { return spec_.model; }
+  // True for the central projection through one point (screen shells and the view vector rely on it).
+  bool IsPerspective() const { return spec_.model == CameraModel::kPerspective; }
+  // True when the image of a box in front of the camera lies within the rectangle of its corners' images:
+  // x and y are linear or linear-fractional in the point (perspective, orthographic, push-broom), whose
+  // extremes over a polytope are at its vertices. Not for the panoramic camera's azimuth.
+  bool CornerBoundedProjection() const { return spec_.model != CameraModel::kPanoramic; }
+  // True when every primary ray starts at position() (perspective and panoramic).
+  bool SingleCentre() const { return IsPerspective() || spec_.model == CameraModel::kPanoramic; }
+
   // Unit direction of the ray through the (continuous) pixel position (x, y).
   Vec3 Direction(double x, double y) const {
-    return glm::normalize(focal_px_ * forward_ + (x - cx_) * right_ - (y - cy_) * up_);
+    if (IsPerspective()) return glm::normalize(focal_px_ * forward_ + (x - cx_) * right_ - (y - cy_) * up_);
+    return PrimaryRay(x, y).d;
   }
-  Ray PrimaryRay(double x, double y) const { return Ray{position_, Direction(x, y)}; }
+  Ray PrimaryRay(double x, double y) const {
+    switch (spec_.model) {
+      case CameraModel::kPerspective: break;
+      case CameraModel::kOrthographic:
+        return Ray{position_ + ((x - cx_) * right_ - (y - cy_) * up_) * pixel_m_, forward_};
+      case CameraModel::kPushbroom:
+        return Ray{position_ - (y - cy_) * spec_.lineSpacing_m * up_, glm::normalize(focal_px_ * forward_ + (x - cx_) * right_)};
+      case CameraModel::kPanoramic: {
+        const double phi = (x - cx_) / focal_px_;
+        return Ray{position_, glm::normalize(focal_px_ * (std::cos(phi) * forward_ + std::sin(phi) * right_) - (y - cy_) * up_)};
+      }
+    }
+    return Ray{position_, glm::normalize(focal_px_ * forward_ + (x - cx_) * right_ - (y - cy_) * up_)};
+  }
 
-  // Pixel coordinates of a world point; nullopt when it is not in front of the camera.
+  // Pixel coordinates of a world point; nullopt when it is not in front of the camera (or, for a
+  // panoramic camera, outside its sweep of ±π).
   std::optional<Vec2> Project(const Vec3& pWorld) const;
+
+  // Unit vector from a visible point towards the receptor that sees it (the V of (1.4.9)).
+  Vec3 ViewVector(const Vec3& p) const;
 
   // The camera with the same pose and focal length but another image size (the principal point moves
   // to the new centre, the field of view scales with the size).
@@ -54,6 +95,7 @@ class Camera {
   int width_, height_;
   Vec3 position_, forward_, right_, up_;
   double focal_px_, cx_, cy_;
+  double pixel_m_ = 0;  // orthographic pixel size
 };
 
 // §5.1 auto-framing: the pixel pitch d = E / (m (I − 1)) that makes an object of bounding diameter E,
