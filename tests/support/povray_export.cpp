@@ -230,9 +230,16 @@ struct Writer {
     }
     // POV: ray = direction + x0·right + y0·up with x0 = (x − (W−1)/2)/W, y0 = ((H−1)/2 − y)/H;
     // etalon: f·forward + (x − cx)·right − (y − cy)·up.
-    out << fmt::format("camera {{ perspective location {} direction {} right {} up {} }}\n", V(cam.position()),
-                       V(cam.focal_px() * cam.forward()), V(static_cast<double>(cam.width()) * cam.right()),
-                       V(static_cast<double>(cam.height()) * cam.up()));
+    if (cam.model() == CameraModel::kOrthographic) {
+      // POV's orthographic camera: right and up span the view.
+      const double px = cam.spec().viewWidth_m / cam.width();
+      out << fmt::format("camera {{ orthographic location {} direction {} right {} up {} }}\n", V(cam.position()),
+                         V(cam.forward()), V(px * cam.width() * cam.right()), V(px * cam.height() * cam.up()));
+    } else {
+      out << fmt::format("camera {{ perspective location {} direction {} right {} up {} }}\n", V(cam.position()),
+                         V(cam.focal_px() * cam.forward()), V(static_cast<double>(cam.width()) * cam.right()),
+                         V(static_cast<double>(cam.height()) * cam.up()));
+    }
     const bool sunUp = L.sun && (!scene.ground || L.sun->dirToSun.z > 0.0);
     if (sunUp && opt.mode != PovMode::kId) {
       Bounds3 b;
@@ -310,6 +317,17 @@ std::string ExportPovPrimitive(const Primitive& p, bool nativeShapes, bool bound
       s << "intersection { " << PovQuadric(p.quadric);
       for (const Plane& pl : p.planes) s << " " << PovPlane(pl);
       s << bound << " }";
+      return s.str();
+    case PrimitiveKind::kPatch:
+      // POV-Ray's bicubic_patch is tessellated: type 1, u/v_steps 6 = 64×64 quads per patch.
+      s << "union {";
+      for (int k = 0; k < p.patch->size(); ++k) {
+        s << " bicubic_patch { type 1 flatness 0 u_steps 6 v_steps 6";
+        for (const auto& row : p.patch->patch(k))
+          for (const Vec3& x : row) s << ", " << V(x);
+        s << " }";
+      }
+      s << " }";
       return s.str();
   }
   return kEmptySolid;
