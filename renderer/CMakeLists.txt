@@ -1,7 +1,9 @@
 etalon_add_module(NAME renderer
   SOURCES
+    src/atmosphere.cpp
     src/bvh.cpp
     src/camera.cpp
+    src/camera_physics.cpp
     src/csg.cpp
     src/datetime.cpp
     src/error.cpp

@@ -248,7 +248,7 @@ class ModelBuilder {
 
 Material ParseMaterial(const JsonReader& j, const Material& base) {
   j.CheckKeys({"albedo", "specular", "shininess", "retro", "retro_exponent", "mirror", "transparency", "ior",
-               "absorption"});
+               "absorption", "fresnel"});
   Material m = base;
   if (j.Has("albedo")) {
     m.albedo = j["albedo"].RgbValue();
@@ -263,6 +263,15 @@ Material ParseMaterial(const JsonReader& j, const Material& base) {
   if (j.Has("transparency")) m.transparency = j["transparency"].NumberIn(0, 1);
   if (j.Has("ior")) m.ior = j["ior"].Positive();
   if (j.Has("absorption")) m.absorption = j["absorption"].NonNegative();
+  if (j.Has("fresnel")) {
+    const std::string f = j["fresnel"].String();
+    if (f == "none") m.fresnel = Fresnel::kNone;
+    else if (f == "schlick") m.fresnel = Fresnel::kSchlick;
+    else if (f == "dielectric") m.fresnel = Fresnel::kDielectric;
+    else j["fresnel"].Fail(fmt::format("must be \"none\", \"schlick\" or \"dielectric\", got \"{}\"", f));
+    // A Fresnel lobe of a smooth surface: ρ_s(θ) itself unless `specular` scales it.
+    if (m.fresnel != Fresnel::kNone && !j.Has("specular") && !(m.specular > 0.0)) m.specular = 1.0;
+  }
   return m;
 }
 
@@ -321,7 +330,8 @@ std::optional<SunSpec> ParseSun(const JsonReader& j) {
 namespace {
 
 CameraSpec ParseCamera(const JsonReader& j) {
-  j.CheckKeys({"position", "look_at", "up", "width", "height", "focal_length_mm", "pixel_pitch_um", "hfov_deg"});
+  j.CheckKeys({"position", "look_at", "up", "width", "height", "focal_length_mm", "pixel_pitch_um", "hfov_deg",
+               "optics"});
   CameraSpec c;
   c.position = j["position"].Vec3Value();
   c.lookAt = j["look_at"].Vec3Value();
@@ -351,6 +361,60 @@ CameraSpec ParseCamera(const JsonReader& j) {
     c.pixelPitch_um = j["pixel_pitch_um"].Positive();
   }
   return c;
+}
+
+CameraOptics ParseOptics(const JsonReader& j) {
+  j.CheckKeys({"f_number", "transmittance", "exposure_s", "cos4", "vignetting"});
+  CameraOptics o;
+  if (j.Has("f_number")) o.fNumber = j["f_number"].NumberIn(0.5, 1000);
+  if (j.Has("transmittance")) {
+    o.transmittance = j["transmittance"].NumberIn(0, 1);
+    if (!(o.transmittance > 0)) j["transmittance"].Fail("must be > 0 (no light would reach the image)");
+  }
+  if (j.Has("exposure_s")) o.exposure_s = j["exposure_s"].NumberIn(0, 1e6);
+  o.cos4 = j.Bool("cos4", true);
+  if (j.Has("vignetting")) {
+    o.vignetting = j["vignetting"].NumberIn(0, 1);
+    if (!(o.vignetting < 1)) j["vignetting"].Fail("must be < 1 (1 would black out the image corners)");
+  }
+  return o;
+}
+
+// An extended source sampled as points (§1.2.3): `lights[i]` with `shape` {"rectangle": {"u", "v"}} (a
+// parallelogram centred on `position` with edge vectors u, v) or {"disc": {"radius"}} (normal to `axis`),
+// and `samples` points sharing I₀ equally. Rectangles use a √N × √N grid of cell centres; discs the
+// equal-area Vogel spiral r_k = R √((k + ½)/N), φ_k = k·137.5°.
+void AppendExtendedSource(const JsonReader& l, const PointLight& p, std::vector<PointLight>& out) {
+  const JsonReader shape = l["shape"];
+  shape.CheckKeys({"rectangle", "disc"});
+  const int n = l.Has("samples") ? l["samples"].IntIn(1, 4096) : 16;
+  if (shape.Has("rectangle") == shape.Has("disc")) shape.Fail("give one of \"rectangle\" or \"disc\"");
+  std::vector<Vec3> offsets;
+  if (shape.Has("rectangle")) {
+    const JsonReader r = shape["rectangle"];
+    r.CheckKeys({"u", "v"});
+    const Vec3 u = r["u"].Vec3Value(), v = r["v"].Vec3Value();
+    if (!(glm::length(glm::cross(u, v)) > 0)) r.Fail("u and v must be non-zero and not parallel");
+    const int k = static_cast<int>(std::lround(std::sqrt(n)));
+    if (k * k != n) l["samples"].Fail(fmt::format("a rectangle's samples form a k x k grid: give a square number, got {}", n));
+    for (int a = 0; a < k; ++a)
+      for (int b = 0; b < k; ++b) offsets.push_back(((a + 0.5) / k - 0.5) * u + ((b + 0.5) / k - 0.5) * v);
+  } else {
+    const JsonReader d = shape["disc"];
+    d.CheckKeys({"radius"});
+    const double radius = d["radius"].Positive();
+    const Vec3 e1 = AnyPerpendicular(p.axis), e2 = glm::cross(p.axis, e1);
+    for (int k = 0; k < n; ++k) {
+      const double r = radius * std::sqrt((k + 0.5) / n), phi = Radians(137.50776405003785) * k;
+      offsets.push_back(r * (std::cos(phi) * e1 + std::sin(phi) * e2));
+    }
+  }
+  for (const Vec3& o : offsets) {
+    PointLight q = p;
+    q.position = p.position + o;
+    q.intensity = p.intensity / static_cast<double>(offsets.size());
+    out.push_back(q);
+  }
 }
 
 // `objects[i].model` as a file path: resolved against the scene file's directory; a file shared by several
@@ -400,23 +464,63 @@ SceneDescription ParseSceneDescription(const JsonReader& j, std::initializer_lis
   SceneDescription d;
   d.file = j.file();
   d.camera = ParseCamera(j["camera"]);
+  if (j["camera"].Has("optics")) d.optics = ParseOptics(j["camera"]["optics"]);
   if (j.Has("sun")) d.sun = ParseSun(j["sun"]);
   if (j.Has("sky") && !j["sky"].IsNull()) {
     const JsonReader s = j["sky"];
-    s.CheckKeys({"diffuse_ratio"});
+    s.CheckKeys({"diffuse_ratio", "distribution", "color_temperature_k", "cloud_cover"});
     if (s.Has("diffuse_ratio")) d.diffuseRatio = s["diffuse_ratio"].NumberIn(0, 100);
+    if (s.Has("distribution")) {
+      const JsonReader t = s["distribution"];
+      if (t.json().is_number()) {
+        d.cieSkyType = t.IntIn(1, 15);
+      } else {
+        const std::string name = t.String();
+        if (name == "cie_overcast") d.cieSkyType = 1;
+        else if (name == "cie_intermediate") d.cieSkyType = 7;
+        else if (name == "cie_clear") d.cieSkyType = 12;
+        else if (name != "uniform")
+          t.Fail(fmt::format("must be \"uniform\", \"cie_overcast\", \"cie_intermediate\", \"cie_clear\" or a CIE "
+                             "standard sky type 1 ... 15, got \"{}\"", name));
+      }
+    }
+    if (s.Has("color_temperature_k")) d.skyTemperatureK = s["color_temperature_k"].NumberIn(1000, 100000);
+    if (s.Has("cloud_cover")) d.cloudCover = s["cloud_cover"].NumberIn(0, 1);
   }
   if (j.Has("atmosphere") && !j["atmosphere"].IsNull()) {
     const JsonReader a = j["atmosphere"];
-    a.CheckKeys({"tau0"});
+    a.CheckKeys({"tau0", "spectral", "sun_temperature_k", "pressure_hpa", "ozone_cm", "water_cm", "extinction_per_km",
+                 "visibility_km", "airlight", "length_unit_m"});
     if (a.Has("tau0")) d.tau0 = a["tau0"].NumberIn(0, 5);
+    d.spectral = a.Bool("spectral", false);
+    if (a.Has("sun_temperature_k")) d.sunTemperatureK = a["sun_temperature_k"].NumberIn(1000, 100000);
+    if (a.Has("pressure_hpa")) d.clearSky.pressure_hpa = a["pressure_hpa"].NumberIn(1, 1100);
+    if (a.Has("ozone_cm")) d.clearSky.ozone_cm = a["ozone_cm"].NumberIn(0, 1);
+    if (a.Has("water_cm")) d.clearSky.water_cm = a["water_cm"].NumberIn(0, 10);
+    if (a.Has("extinction_per_km") && a.Has("visibility_km"))
+      a.Fail("give extinction_per_km or visibility_km, not both");
+    if (a.Has("extinction_per_km")) {
+      const Rgb b = a["extinction_per_km"].RgbValue();
+      for (int c = 0; c < 3; ++c)
+        if (!(b[c] >= 0 && b[c] <= 1000)) a["extinction_per_km"].Fail(fmt::format("must be in [0, 1000], got {}", b[c]));
+      d.extinctionPerKm = b;
+    }
+    if (a.Has("visibility_km")) d.extinctionPerKm = Rgb(3.912 / a["visibility_km"].NumberIn(1e-3, 1e4));  // Koschmieder
+    if (a.Has("airlight")) {
+      const Rgb l = a["airlight"].RgbValue();
+      for (int c = 0; c < 3; ++c)
+        if (!(l[c] >= 0)) a["airlight"].Fail("must be >= 0");
+      d.airlight = l;
+    }
+    if (a.Has("length_unit_m")) d.lengthUnit_m = a["length_unit_m"].Positive();
   }
   if (j.Has("ground")) {
     const JsonReader g = j["ground"];
     if (g.IsNull()) {
       d.ground.reset();
     } else {
-      g.CheckKeys({"height", "albedo", "material"});
+      g.CheckKeys({"height", "albedo", "material", "reflected_light"});
+      d.groundReflection = g.Bool("reflected_light", false);
       Ground gr;
       gr.material.albedo = Rgb(0.3);
       if (g.Has("material")) gr.material = ParseMaterial(g["material"], gr.material);
@@ -433,7 +537,7 @@ SceneDescription ParseSceneDescription(const JsonReader& j, std::initializer_lis
     const JsonReader L = j["lights"];
     for (size_t i = 0; i < L.Size(); ++i) {
       const JsonReader l = L.At(i);
-      l.CheckKeys({"position", "intensity", "axis", "exponent"});
+      l.CheckKeys({"position", "intensity", "axis", "exponent", "shape", "samples"});
       PointLight p;
       p.position = l["position"].Vec3Value();
       if (l.Has("intensity")) {
@@ -447,7 +551,9 @@ SceneDescription ParseSceneDescription(const JsonReader& j, std::initializer_lis
         p.axis = glm::normalize(p.axis);
       }
       if (l.Has("exponent")) p.exponent = l["exponent"].NonNegative();
-      d.lights.push_back(p);
+      if (l.Has("shape")) AppendExtendedSource(l, p, d.lights);
+      else if (l.Has("samples")) l["samples"].Fail("needs a \"shape\" (an extended source)");
+      else d.lights.push_back(p);
     }
   }
   if (j.Has("render")) {
@@ -491,31 +597,49 @@ SceneDescription LoadSceneDescription(const std::string& file) {
   return ParseSceneDescription(JsonReader(j, file, ""));
 }
 
-double KastenYoungAirMass(double elevation_deg) {
-  const double h = std::fmax(elevation_deg, 0.0);
-  return 1.0 / (std::sin(Radians(h)) + 0.50572 * std::pow(h + 6.07995, -1.6364));
-}
-
-double EstimateDiffuseRatio(double tau0, double sunElevation_deg) {
-  if (sunElevation_deg <= 0.0) return 0.0;
-  const double tb = std::exp(-tau0 * KastenYoungAirMass(sunElevation_deg));
-  const double td = std::fmax(0.271 - 0.294 * tb, 0.0);
-  return td * std::sin(Radians(sunElevation_deg)) / std::fmax(tb, 1e-6);
-}
-
 Lighting MakeLighting(const SceneDescription& d) {
   Lighting L;
   const bool sunUp = d.sun && d.sun->elevation_deg > 0.0;
-  if (d.sun) L.sun = SunLight{d.sun->dirToSun, Rgb(1.0)};
-  // Horizontal sky irradiance, in units of the sun's normal irradiance. Without a direct sun the scale
-  // is arbitrary (exposure normalises it), so the sky alone is given unit irradiance.
+  // The sun's irradiance normal to the beam: 1 in relative units, or (atmosphere.spectral) the Planck
+  // colour of a 5770 K blackbody attenuated by exp(−τ(λ) m) per band, with the extraterrestrial G band = 1.
+  Rgb sunIrr(1.0);
+  if (d.spectral && d.sun) sunIrr = PlanckBandWeights(d.sunTemperatureK) * DirectBeamTransmittance(d.tau0, d.sun->elevation_deg);
+  // Horizontal sky irradiance, as a fraction of the sun's (G band) normal irradiance. Without a direct sun
+  // the scale is arbitrary (exposure normalises it), so the sky alone is given unit irradiance.
   double eSky;
   if (d.diffuseRatio) eSky = *d.diffuseRatio;
   else if (sunUp) eSky = EstimateDiffuseRatio(d.tau0, d.sun->elevation_deg);
   else eSky = 1.0;
   if (!sunUp && d.diffuseRatio && *d.diffuseRatio == 0.0 && d.lights.empty()) eSky = 0.0;
-  L.sky.radiance = Rgb(eSky / kPi);
+  if (d.spectral && sunUp) eSky *= sunIrr.g;
+  if (d.cloudCover > 0.0 && sunUp) {
+    const ClearSkyIrradiance clear{sunIrr.g, eSky};
+    const ClearSkyIrradiance cloudy = CloudCorrected(clear, d.cloudCover, d.sun->elevation_deg);
+    sunIrr *= clear.directNormal > 0.0 ? cloudy.directNormal / clear.directNormal : 0.0;
+    eSky = cloudy.diffuseHorizontal;
+  }
+  if (d.sun) L.sun = SunLight{d.sun->dirToSun, sunIrr};
+  Rgb skyColour(1.0);
+  if (d.skyTemperatureK) skyColour = PlanckBandWeights(*d.skyTemperatureK);
+  else if (d.spectral) skyColour = PlanckBandWeights(12000.0);
+  L.sky.radiance = skyColour * (eSky / kPi);
+  if (d.cieSkyType && L.sky.IsOn()) {
+    // A sun below the horizon still orients the sky's brightness (twilight); no sun: the zenith.
+    const Vec3 toSun = d.sun ? d.sun->dirToSun : Vec3(0, 0, 1);
+    L.sky.distribution = std::make_shared<const SkyDistribution>(CieStandardSky(*d.cieSkyType), toSun);
+  }
   L.points = d.lights;
+  if (d.groundReflection && d.ground) {
+    // The ground's unshadowed horizontal irradiance: the beam on the horizontal plus the whole sky.
+    Rgb eg = kPi * L.sky.radiance;
+    if (sunUp) eg += sunIrr * d.sun->dirToSun.z;
+    L.groundRadiance = d.ground->material.albedo * eg / kPi;
+  }
+  if (d.extinctionPerKm) {
+    L.haze.beta = *d.extinctionPerKm * (d.lengthUnit_m / 1000.0);
+    if (d.airlight) L.haze.airlight = *d.airlight;
+    else L.haze.airlight = L.sky.radiance * (L.sky.distribution ? L.sky.distribution->HorizonScale() : 1.0);
+  }
   return L;
 }
 
@@ -525,6 +649,7 @@ Scene BuildScene(const SceneDescription& d) {
   s.lighting = MakeLighting(d);
   s.ground = d.ground;
   s.settings = d.settings;
+  s.optics = d.optics;
   for (const PlacedModel& pm : d.objects) s.AddObject(*pm.model, pm.position, pm.azimuth_deg);
   s.Finalize();
   return s;

@@ -3,7 +3,14 @@
 
 #include "etalon/renderer/math.h"
 
+#include <cstdint>
+
 namespace etalon {
+
+// Angular dependence of the specular lobe (§1.4, (1.4.13)): none (the constant peak coefficient r_s of
+// (1.4.9)), or Fresnel's reflectance of a smooth dielectric of refractive index `ior`, exact for unpolarised
+// light or Schlick's approximation, as ρ_s(θ) in r_s = ½ (n + 1) ρ_s / cos θ.
+enum class Fresnel : std::uint8_t { kNone, kSchlick, kDielectric };
 
 struct Material {
   Rgb albedo{0.7};            // r_d, diffuse brightness coefficient (also r_a for sky light)
@@ -15,6 +22,7 @@ struct Material {
   double transparency = 0.0;  // fraction transmitted (§3.5)
   double ior = 1.5;           // index of refraction
   double absorption = 0.0;    // Bouguer–Lambert coefficient α, 1/m
+  Fresnel fresnel = Fresnel::kNone;  // with Fresnel, `specular` scales ρ_s(θ) (1 = a smooth surface)
 
   bool HasSpecular() const { return specular > 0.0; }
   bool HasRetro() const { return retro > 0.0; }

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "etalon/renderer/camera.h"
+#include "etalon/renderer/camera_physics.h"
 #include "etalon/renderer/csg.h"
 #include "etalon/renderer/lighting.h"
 #include "etalon/renderer/material.h"
@@ -47,6 +48,7 @@ class Scene {
   Lighting lighting;
   std::optional<Ground> ground = Ground{};
   RenderSettings settings;
+  std::optional<CameraOptics> optics;  // camera.optics: output image irradiance / exposure (1.7.4)
 
   // Places a model: rotate by azimuth about +Z (counter-clockwise seen from above), then translate.
   // Returns the object's index (its id image value is index + 2).

@@ -1,6 +1,8 @@
 // Model and scene files (../shared/contract.md, docs/file-formats.md): JSON → Model / Scene.
 #pragma once
 
+#include "etalon/renderer/atmosphere.h"
+#include "etalon/renderer/camera_physics.h"
 #include "etalon/renderer/json_reader.h"
 #include "etalon/renderer/scene.h"
 
@@ -38,6 +40,18 @@ struct SceneDescription {
   std::optional<SunSpec> sun;
   std::optional<double> diffuseRatio;  // sky.diffuse_ratio; absent: computed from atmosphere + sun
   double tau0 = 0.3;                   // atmosphere.tau0
+  // Physics extensions (docs/physics.md, docs/file-formats.md); each is off when its key is absent.
+  std::optional<int> cieSkyType;        // sky.distribution: a CIE standard general sky type 1…15; absent: uniform
+  std::optional<double> skyTemperatureK;  // sky.color_temperature_k (spectral: 12000 K by default)
+  double cloudCover = 0;                // sky.cloud_cover, 0…1
+  bool spectral = false;                // atmosphere.spectral: Planck colours and τ(λ) attenuation of the sun
+  double sunTemperatureK = kSunTemperatureK;  // atmosphere.sun_temperature_k
+  ClearSkyOptions clearSky;             // atmosphere.pressure_hpa, ozone_cm, water_cm
+  std::optional<Rgb> extinctionPerKm;   // atmosphere.extinction_per_km (or 3.912 / visibility_km)
+  std::optional<Rgb> airlight;          // atmosphere.airlight; absent: the horizon sky radiance
+  double lengthUnit_m = 1;              // atmosphere.length_unit_m: metres per scene unit
+  bool groundReflection = false;        // ground.reflected_light
+  std::optional<CameraOptics> optics;   // camera.optics
   std::optional<Ground> ground = Ground{};
   std::vector<PointLight> lights;
   RenderSettings settings;
@@ -53,12 +67,8 @@ SceneDescription LoadSceneDescription(const std::string& file);
 // sky from diffuse_ratio (or from τ₀ and the sun elevation), and the point sources.
 Lighting MakeLighting(const SceneDescription& d);
 
-// Diffuse-sky ratio estimate used when sky.diffuse_ratio is absent: direct-beam transmittance
-// T_b = exp(−τ₀ m) with the Kasten–Young air mass m, diffuse transmittance T_d = 0.271 − 0.294 T_b
-// (Liu & Jordan), ratio = T_d sin h / T_b. 0 when the sun is below the horizon.
-double EstimateDiffuseRatio(double tau0, double sunElevation_deg);
-// Kasten & Young (1989) relative optical air mass.
-double KastenYoungAirMass(double elevation_deg);
+// EstimateDiffuseRatio (the Bird & Hulstrom clear sky used when sky.diffuse_ratio is absent) and
+// KastenYoungAirMass are declared in atmosphere.h.
 
 // Builds the scene: camera, lighting, ground, and the objects placed.
 Scene BuildScene(const SceneDescription& d);
