@@ -189,7 +189,10 @@ int RunRender(const RenderArgs& a) {
   if (ext == ".exr") {
     staged.Write(a.out, r.radiance);
   } else {
-    const double exposure = scene.settings.exposure > 0 ? scene.settings.exposure : AutoExposure(scene.lighting);
+    // With camera optics the output is image irradiance (or exposure): the automatic scale follows (1.7.4).
+    const double exposure = scene.settings.exposure > 0 ? scene.settings.exposure
+                            : scene.optics             ? AutoExposure(scene.lighting) / OpticsGain(*scene.optics)
+                                                       : AutoExposure(scene.lighting);
     staged.Write(a.out, EncodeDisplay(r.radiance, exposure, a.bits > 0 ? a.bits : 8));
   }
   if (!a.id.empty()) staged.Write(a.id, r.id);

@@ -322,7 +322,10 @@ void TraceOne(const TraceContext& ctx, const Ray& ray, const int* cand, int nCan
       }
     }
   }
-  if (s.id == 0 && !best) return;
+  if (s.id == 0 && !best) {
+    s.p = ray.d;  // a miss: the ray's direction (what a non-uniform sky needs)
+    return;
+  }
   s.p = ray.At(tBest);
   s.depth = static_cast<float>(tBest * glm::length(ray.d));
   Vec3 n(0, 0, 1);
@@ -638,6 +641,10 @@ class Shader {
     // A sun below the horizon lights nothing above an opaque ground; without a ground it is still traced.
     sunUp_ = lighting.sun && (!scene.ground || lighting.sun->dirToSun.z > 0.0);
     if (lighting.sun) invSunZ_ = 1.0 / lighting.sun->dirToSun.z;
+    // Optional physics (docs/physics.md), each tested once per sample only when the scene uses it.
+    skyDist_ = lighting.sky.distribution != nullptr;
+    groundLight_ = lighting.HasGroundLight();
+    haze_ = lighting.haze.IsOn();
     // A matte ground under sun and sky alone has two radiances, lit and shadowed (the same sums as below).
     if (scene.ground && lighting.points.empty()) {
       const Material& gm = scene.materials()[static_cast<size_t>(scene.groundMaterial())];
@@ -710,7 +717,7 @@ class Shader {
           Rgb L(0.0);
           bool inShadow = false;
           if (smp.id == 0) {
-            L = lighting.sky.radiance;  // the uniform sky seen directly
+            L = skyDist_ ? SkyBackground(lighting.sky, smp.p) : lighting.sky.radiance;  // the sky seen directly
           } else {
             const Material& m = mats[static_cast<size_t>(smp.id == 1 ? scene.groundMaterial()
                                                                      : prims[static_cast<size_t>(smp.prim)].material)];
@@ -718,6 +725,7 @@ class Shader {
             const bool flatGround = smp.id == 1 && groundConst_;  // radiance groundLit_ or groundSky_
             const Vec3 v = flatGround ? n : glm::normalize(eye - smp.p);
             if (lighting.sky.IsOn() && !flatGround) L += SkyRadiance(m, n, lighting.sky);
+            if (groundLight_) L += GroundReflectedRadiance(m, n, lighting);
             const Vec3& origin = pp->origin;
             inShadow = true;
             if (sunUp_) {
@@ -758,6 +766,7 @@ class Shader {
               L += DirectRadiance(m, n, v, u, pl.intensity * (ind / r2));
             }
             if (flatGround) L = inShadow ? groundSky_ : groundLit_;
+            if (haze_) L = lighting.haze.Apply(L, smp.depth);  // extinction and airlight (§1.7)
           }
           sum += L;
           if (s == aov) aovShadow = inShadow;
@@ -825,6 +834,7 @@ class Shader {
   std::vector<char> covered_;                         // per object: shadowParts_ is usable
   bool anyEverywhere_ = false;
   bool sunUp_ = false;
+  bool skyDist_ = false, groundLight_ = false, haze_ = false;
   bool groundConst_ = false;
   double invSunZ_ = 0.0;
   Rgb groundSky_{0.0}, groundLit_{0.0};
@@ -890,6 +900,7 @@ ShadedImage Shade(const Scene& scene, const Lighting& lighting, const VisibleSur
     Accumulate(counters, st);
   });
   img.stats = Collect(counters);
+  if (scene.optics) ApplyCameraOptics(img.radiance, scene.camera, vs.window, *scene.optics);
   return img;
 }
 
@@ -929,6 +940,7 @@ RenderOutput Render(const Scene& scene, const RenderWindow& window, const Render
   const RenderStats s = Collect(shaded);
   out.stats.shadowRays = s.shadowRays;
   out.stats.shadowRaysSkipped = s.shadowRaysSkipped;
+  if (scene.optics) ApplyCameraOptics(out.radiance, scene.camera, window, *scene.optics);
   return out;
 }
 

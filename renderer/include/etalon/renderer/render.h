@@ -37,7 +37,7 @@ struct RenderOptions {
 
 // What one sample ray sees.
 struct SurfaceSample {
-  Vec3 p{0.0};            // visible point (world)
+  Vec3 p{0.0};            // visible point (world); for a miss (id 0) the ray direction
   glm::vec3 n{0.f};       // unit normal facing the viewer
   std::int32_t prim = -1; // primitive index (−1: ground or nothing)
   std::uint16_t id = 0;   // 0 nothing, 1 ground, 2 + i objects[i]
