@@ -95,16 +95,17 @@ cv::Mat ExposeEncodeQuantise(const cv::Mat& radiance, const SensorParams& sensor
   cv::Mat out(radiance.size(), CV_8UC3);
   if (clean) clean->create(radiance.size(), CV_32FC3);
   for (int y = 0; y < radiance.rows; ++y) {
+    const double lineOffset = sensor.lineNoiseSigma > 0.0 ? sensor.lineNoiseSigma * rng.Normal() : 0.0;
     const float* src = radiance.ptr<float>(y);
     std::uint8_t* dst = out.ptr<std::uint8_t>(y);
     float* cl = clean ? clean->ptr<float>(y) : nullptr;
     for (int i = 0; i < radiance.cols * 3; ++i) {
       double x = static_cast<double>(src[i]) * sensor.exposure;
       x = std::isfinite(x) ? std::clamp(x, 0.0, 1.0) : 0.0;  // the sensor saturates
-      const double e = 255.0 * SrgbEncode(x);
+      const double e = 255.0 * sensor.response.Apply(x);
       if (cl) cl[i] = static_cast<float>(e);
       // Draw the noise even when sigma is 0, so the stream (and the other cases' noise) never depends on it.
-      const double v = e + sensor.noiseSigma * rng.Normal();
+      const double v = e + lineOffset + sensor.noiseSigma * rng.Normal();
       dst[i] = static_cast<std::uint8_t>(std::clamp(std::round(v), 0.0, 255.0));
     }
   }

@@ -1,4 +1,5 @@
 etalon_add_test(NAME datasets_synth_tests
   SOURCES
+    photo_chain_test.cpp
     synth_test.cpp
   DEPS etalon::datasets_synth etalon::renderer nlohmann_json::nlohmann_json)

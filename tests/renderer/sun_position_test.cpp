@@ -219,6 +219,25 @@ TEST(SunPosition, SameInstantWithDifferentOffsetsIsBitIdentical) {
   }
 }
 
+TEST(SunPosition, DateLineOffsetsAndAutumnDstFallback) {
+  // Across the date line the local dates differ by a day for one instant: Kiribati (+14:00) and Baker
+  // Island (-12:00) at the same UTC instant give the same sun, bit for bit.
+  const SunObserver pacific = Observer(1.87, -157.4);
+  const SunPosition kiribati = ComputeSunPosition(ParseIso8601("2021-06-22T02:00:00+14:00"), pacific);
+  const SunPosition baker = ComputeSunPosition(ParseIso8601("2021-06-21T00:00:00-12:00"), pacific);
+  const SunPosition utc = ComputeSunPosition(ParseIso8601("2021-06-21T12:00:00Z"), pacific);
+  EXPECT_EQ(kiribati.zenith_deg, utc.zenith_deg);
+  EXPECT_EQ(baker.azimuth_deg, utc.azimuth_deg);
+  EXPECT_EQ(baker.julian_day, kiribati.julian_day);
+  // The autumn DST fallback repeats 02:30 local time: CEST (+02:00) and CET (+01:00) are one hour apart.
+  const SunObserver munich = Observer(48.1372, 11.5756);
+  const SunPosition cest = ComputeSunPosition(ParseIso8601("2021-10-31T02:30:00+02:00"), munich);
+  const SunPosition cet = ComputeSunPosition(ParseIso8601("2021-10-31T02:30:00+01:00"), munich);
+  EXPECT_NEAR((cet.julian_day - cest.julian_day) * 24.0, 1.0, 1e-9);
+  EXPECT_LT(cest.elevation_deg, 0.0);  // night either way
+  EXPECT_LT(cet.elevation_deg, 0.0);
+}
+
 TEST(SunPosition, LeapDaysAndTheEndsOf1900To2100) {
   EXPECT_NO_THROW(ComputeSunPosition(ParseIso8601("2000-02-29T12:00:00Z"), Observer(0, 0)));
   EXPECT_THROW(ParseIso8601("1900-02-29T12:00:00Z"), InputError);

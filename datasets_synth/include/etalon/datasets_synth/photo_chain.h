@@ -4,6 +4,8 @@
 // and the result is quantised to 8 bits.
 #pragma once
 
+#include "etalon/renderer/camera_physics.h"
+
 #include <opencv2/core.hpp>
 
 #include <cstdint>
@@ -43,10 +45,15 @@ cv::Mat GaussianBlurLinear(const cv::Mat& image, double sigma_px);
 
 struct SensorParams {
   double exposure = 1;    // linear radiance → [0, 1] display scale (saturates at 1)
-  double noiseSigma = 0;  // read noise, 8-bit units, added after sRGB encoding
+  double noiseSigma = 0;  // read noise, 8-bit units, added after the response curve
+  // The camera's response (renderer camera_physics.h): sRGB by default; linear, gamma or a film's D(lg H).
+  ResponseCurve response;
+  // Line-correlated noise of a scanning (push-broom) sensor, 8-bit units: one N(0, σ_line) offset per image
+  // row, shared by its pixels and channels, drawn before the row's pixel noise. 0: none (no draws).
+  double lineNoiseSigma = 0;
 };
 
-// radiance: CV_32FC3 linear. Returns CV_8UC3: round(clamp(255·sRGB(min(1, exposure·L)) + noise, 0, 255)).
+// radiance: CV_32FC3 linear. Returns CV_8UC3: round(clamp(255·response(min(1, exposure·L)) + noise, 0, 255)).
 // The noise is i.i.d. normal per pixel and channel, drawn in row-major (y, x, channel) order from `rng`.
 // clean (optional): CV_32FC3, the 255·sRGB(...) values before noise and quantisation.
 cv::Mat ExposeEncodeQuantise(const cv::Mat& radiance, const SensorParams& sensor, SynthRng& rng,
