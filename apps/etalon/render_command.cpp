@@ -193,7 +193,9 @@ int RunRender(const RenderArgs& a) {
     const double exposure = scene.settings.exposure > 0 ? scene.settings.exposure
                             : scene.optics             ? AutoExposure(scene.lighting) / OpticsGain(*scene.optics)
                                                        : AutoExposure(scene.lighting);
-    staged.Write(a.out, EncodeDisplay(r.radiance, exposure, a.bits > 0 ? a.bits : 8));
+    const int bits = a.bits > 0 ? a.bits : 8;
+    staged.Write(a.out, scene.settings.response ? EncodeWithResponse(r.radiance, exposure, bits, *scene.settings.response)
+                                                : EncodeDisplay(r.radiance, exposure, bits));
   }
   if (!a.id.empty()) staged.Write(a.id, r.id);
   if (!a.shadow.empty()) staged.Write(a.shadow, r.shadow);

@@ -158,20 +158,27 @@ double SkyDistribution::TiltFactorBruteForce(const CieSkyParams& p, const Vec3& 
 }
 
 SkyDistribution::SkyDistribution(const CieSkyParams& p, const Vec3& toSun) : p_(p), toSun_(glm::normalize(toSun)) {
-  // One pass of 48 × 192 sky cells (1.875°) against every table normal.
+  // One pass of 48 × 192 sky cells (1.875°) against every table normal; structure-of-arrays so the
+  // inner product loop vectorises.
   constexpr int kTheta = 48;
-  std::vector<Vec3> dirs;
-  std::vector<double> weights;
-  dirs.reserve(4 * kTheta * kTheta);
-  weights.reserve(4 * kTheta * kTheta);
+  std::vector<double> wx, wy, wz, wl;
+  const size_t cells = 4 * kTheta * kTheta;
+  for (auto* v : {&wx, &wy, &wz, &wl}) v->reserve(cells);
   double eh = 0.0;
   ForSkyCells(p_, toSun_, kTheta, [&](const Vec3& w, double lw) {
-    dirs.push_back(w);
-    weights.push_back(lw);
+    wx.push_back(w.x);
+    wy.push_back(w.y);
+    wz.push_back(w.z);
+    wl.push_back(lw);
     eh += lw * w.z;
   });
   ETALON_CHECK(eh > 0.0, "the sky distribution has no irradiance");
   invMean_ = kPi / eh;
+  const double* px = wx.data();
+  const double* py = wy.data();
+  const double* pz = wz.data();
+  const double* pl = wl.data();
+  const size_t nCells = wl.size();
   for (int iz = 0; iz < kZen; ++iz)
     for (int ia = 0; ia < kAz; ++ia) {
       if ((iz == 0 || iz == kZen - 1) && ia > 0) {  // the poles: one normal for every azimuth
@@ -180,10 +187,7 @@ SkyDistribution::SkyDistribution(const CieSkyParams& p, const Vec3& toSun) : p_(
       }
       const Vec3 n = NormalAt(iz, ia);
       double e = 0.0;
-      for (size_t k = 0; k < dirs.size(); ++k) {
-        const double c = glm::dot(n, dirs[k]);
-        if (c > 0.0) e += weights[k] * c;
-      }
+      for (size_t k = 0; k < nCells; ++k) e += pl[k] * std::max(0.0, n.x * px[k] + n.y * py[k] + n.z * pz[k]);
       table_[iz][ia] = e / eh;
     }
   double h = 0.0;

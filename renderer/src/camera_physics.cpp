@@ -1,6 +1,7 @@
 #include "etalon/renderer/camera_physics.h"
 
 #include "etalon/renderer/camera.h"
+#include "etalon/renderer/error.h"
 #include "etalon/renderer/image_io.h"
 #include "etalon/renderer/render.h"
 
@@ -59,6 +60,23 @@ double ResponseCurve::Apply(double x) const {
       return std::clamp((Density(x) - dFog) / (dMax - dFog), 0.0, 1.0);
   }
   return 0.0;
+}
+
+cv::Mat EncodeWithResponse(const cv::Mat& linear, double exposure, int bits, const ResponseCurve& curve) {
+  ETALON_CHECK(linear.type() == CV_32FC3, "EncodeWithResponse expects CV_32FC3");
+  ETALON_CHECK(bits == 8 || bits == 16, "bits must be 8 or 16");
+  const double maxv = bits == 8 ? 255.0 : 65535.0;
+  cv::Mat out(linear.size(), bits == 8 ? CV_8UC3 : CV_16UC3);
+  for (int i = 0; i < linear.rows; ++i) {
+    const float* src = linear.ptr<float>(i);
+    for (int j = 0; j < linear.cols * 3; ++j) {
+      const double x = static_cast<double>(src[j]) * exposure;
+      const double q = std::round((std::isfinite(x) ? curve.Apply(x) : 0.0) * maxv);
+      if (bits == 8) out.ptr<std::uint8_t>(i)[j] = static_cast<std::uint8_t>(q);
+      else out.ptr<std::uint16_t>(i)[j] = static_cast<std::uint16_t>(q);
+    }
+  }
+  return out;
 }
 
 double PsfChain::TotalSigma() const {

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <mutex>
 
 namespace etalon {
 namespace {
@@ -558,7 +559,34 @@ SceneDescription ParseSceneDescription(const JsonReader& j, std::initializer_lis
   }
   if (j.Has("render")) {
     const JsonReader r = j["render"];
-    r.CheckKeys({"shadows", "samples_per_pixel", "exposure"});
+    r.CheckKeys({"shadows", "samples_per_pixel", "exposure", "response"});
+    if (r.Has("response")) {
+      const JsonReader c = r["response"];
+      ResponseCurve curve;
+      if (c.json().is_string()) {
+        const std::string k = c.String();
+        if (k == "srgb") curve.kind = ResponseCurve::Kind::kSrgb;
+        else if (k == "linear") curve.kind = ResponseCurve::Kind::kLinear;
+        else c.Fail(fmt::format("must be \"srgb\", \"linear\", {{\"gamma\": g}} or {{\"film\": {{...}}}}, got \"{}\"", k));
+      } else {
+        c.CheckKeys({"gamma", "film"});
+        if (c.Has("gamma") == c.Has("film")) c.Fail("give one of \"gamma\" or \"film\"");
+        if (c.Has("gamma")) {
+          curve.kind = ResponseCurve::Kind::kGamma;
+          curve.gamma = c["gamma"].NumberIn(0.1, 10);
+        } else {
+          const JsonReader f = c["film"];
+          f.CheckKeys({"d_fog", "d_max", "gamma", "lg_h_mid"});
+          curve.kind = ResponseCurve::Kind::kFilm;
+          if (f.Has("d_fog")) curve.dFog = f["d_fog"].NumberIn(0, 10);
+          if (f.Has("d_max")) curve.dMax = f["d_max"].NumberIn(0, 10);
+          if (!(curve.dMax > curve.dFog)) f.Fail("d_max must exceed d_fog");
+          if (f.Has("gamma")) curve.filmGamma = f["gamma"].NumberIn(0.01, 10);
+          if (f.Has("lg_h_mid")) curve.lgHMid = f["lg_h_mid"].NumberIn(-20, 20);
+        }
+      }
+      d.settings.response = curve;
+    }
     d.settings.shadows = r.Bool("shadows", true);
     if (r.Has("samples_per_pixel")) {
       const int spp = r["samples_per_pixel"].IntIn(1, 1024);
@@ -597,6 +625,32 @@ SceneDescription LoadSceneDescription(const std::string& file) {
   return ParseSceneDescription(JsonReader(j, file, ""));
 }
 
+namespace {
+
+// The CIE sky tables of the last few (type, sun) pairs: recognition builds one scene per hypothesis under
+// the same conditions, and a table costs ~2.5·10⁷ multiply-adds. Immutable once built, so shared freely.
+std::shared_ptr<const SkyDistribution> CachedSkyDistribution(int type, const Vec3& toSun) {
+  struct Entry {
+    int type;
+    Vec3 sun;
+    std::shared_ptr<const SkyDistribution> dist;
+  };
+  static std::mutex mutex;
+  static std::vector<Entry> cache;
+  {
+    const std::lock_guard<std::mutex> lock(mutex);
+    for (const Entry& e : cache)
+      if (e.type == type && e.sun == toSun) return e.dist;
+  }
+  auto dist = std::make_shared<const SkyDistribution>(CieStandardSky(type), toSun);
+  const std::lock_guard<std::mutex> lock(mutex);
+  if (cache.size() >= 8) cache.erase(cache.begin());
+  cache.push_back({type, toSun, dist});
+  return dist;
+}
+
+}  // namespace
+
 Lighting MakeLighting(const SceneDescription& d) {
   Lighting L;
   const bool sunUp = d.sun && d.sun->elevation_deg > 0.0;
@@ -626,7 +680,7 @@ Lighting MakeLighting(const SceneDescription& d) {
   if (d.cieSkyType && L.sky.IsOn()) {
     // A sun below the horizon still orients the sky's brightness (twilight); no sun: the zenith.
     const Vec3 toSun = d.sun ? d.sun->dirToSun : Vec3(0, 0, 1);
-    L.sky.distribution = std::make_shared<const SkyDistribution>(CieStandardSky(*d.cieSkyType), toSun);
+    L.sky.distribution = CachedSkyDistribution(*d.cieSkyType, toSun);
   }
   L.points = d.lights;
   if (d.groundReflection && d.ground) {

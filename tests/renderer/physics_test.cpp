@@ -512,3 +512,22 @@ TEST(Physics, BadPhysicsKeysAreReported) {
 
 }  // namespace
 }  // namespace etalon
+
+namespace etalon {
+namespace {
+
+TEST(Physics, RenderResponseKeySelectsTheDisplayCurve) {
+  nlohmann::json j = {{"camera", Camera({0, -10, 1}, {0, 0, 0})}, {"render", {{"response", {{"gamma", 2.0}}}}}};
+  const SceneDescription d = Describe(j);
+  ASSERT_TRUE(d.settings.response.has_value());
+  cv::Mat img(1, 2, CV_32FC3, cv::Scalar(0.25, 0.25, 0.25));
+  const cv::Mat enc = EncodeWithResponse(img, 1.0, 8, *d.settings.response);
+  EXPECT_EQ(enc.at<cv::Vec3b>(0, 0)[0], 128);
+  j["render"]["response"] = {{"film", {{"d_fog", 0.2}, {"d_max", 3.0}, {"gamma", 1.2}, {"lg_h_mid", -0.5}}}};
+  EXPECT_EQ(Describe(j).settings.response->kind, ResponseCurve::Kind::kFilm);
+  j["render"]["response"] = "log";
+  EXPECT_THROW(Describe(j), InputError);
+}
+
+}  // namespace
+}  // namespace etalon

@@ -233,7 +233,7 @@ TEST(SunPosition, DateLineOffsetsAndAutumnDstFallback) {
   const SunObserver munich = Observer(48.1372, 11.5756);
   const SunPosition cest = ComputeSunPosition(ParseIso8601("2021-10-31T02:30:00+02:00"), munich);
   const SunPosition cet = ComputeSunPosition(ParseIso8601("2021-10-31T02:30:00+01:00"), munich);
-  EXPECT_NEAR((cet.julian_day - cest.julian_day) * 24.0, 1.0, 1e-9);
+  EXPECT_NEAR((cet.julian_day - cest.julian_day) * 24.0, 1.0, 1e-7);  // the ulp of a Julian day is 5e-10 d
   EXPECT_LT(cest.elevation_deg, 0.0);  // night either way
   EXPECT_LT(cet.elevation_deg, 0.0);
 }

@@ -46,6 +46,10 @@ struct ResponseCurve {
   double Apply(double x) const;    // x ≥ 0 (negatives clamp to 0), result in [0, 1]
 };
 
+// Encodes a CV_32FC3 linear image for display through `curve` (the image × exposure is the curve's x):
+// CV_8UC3 or CV_16UC3 (bits 8 or 16). Non-finite values encode as 0.
+cv::Mat EncodeWithResponse(const cv::Mat& linear, double exposure, int bits, const ResponseCurve& curve);
+
 // The total σ of a chain of Gaussian PSFs (1.8.3): σ² = Σ σ_i² (the variances of convolved kernels add). A
 // uniform motion smear of length ℓ and a sensor cell of width w add ℓ²/12 and w²/12 (their second moments:
 // exact for the variance, the shape becomes Gaussian only approximately).

@@ -40,6 +40,7 @@ struct RenderSettings {
   bool shadows = true;
   int samplesPerPixel = 1;
   double exposure = 0;  // display scale: 0 = automatic (a white surface facing the sun and sky maps to 1)
+  std::optional<ResponseCurve> response;  // render.response: the display curve of .png/.tif output (absent: sRGB)
 };
 
 class Scene {
