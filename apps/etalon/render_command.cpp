@@ -189,8 +189,13 @@ int RunRender(const RenderArgs& a) {
   if (ext == ".exr") {
     staged.Write(a.out, r.radiance);
   } else {
-    const double exposure = scene.settings.exposure > 0 ? scene.settings.exposure : AutoExposure(scene.lighting);
-    staged.Write(a.out, EncodeDisplay(r.radiance, exposure, a.bits > 0 ? a.bits : 8));
+    // With camera optics the output is image irradiance (or exposure): the automatic scale follows (1.7.4).
+    const double exposure = scene.settings.exposure > 0 ? scene.settings.exposure
+                            : scene.optics             ? AutoExposure(scene.lighting) / OpticsGain(*scene.optics)
+                                                       : AutoExposure(scene.lighting);
+    const int bits = a.bits > 0 ? a.bits : 8;
+    staged.Write(a.out, scene.settings.response ? EncodeWithResponse(r.radiance, exposure, bits, *scene.settings.response)
+                                                : EncodeDisplay(r.radiance, exposure, bits));
   }
   if (!a.id.empty()) staged.Write(a.id, r.id);
   if (!a.shadow.empty()) staged.Write(a.shadow, r.shadow);
