@@ -21,8 +21,10 @@ struct EvaluateArgs {
   std::string set, out, outcomes;
   std::vector<std::string> models;
   int limit = 0;
-  bool flat = false, noPsf = false, quiet = false;
+  bool flat = false, noPsf = false, quiet = false, compareFlat = false;
   double threshold = -1;
+  int finalSamples = 0;
+  double scaleChange = 0;
 };
 
 Truth ReadTruth(const std::string& file) {
@@ -40,6 +42,37 @@ Truth ReadTruth(const std::string& file) {
   return t;
 }
 
+nlohmann::json TimingJson(const RecognitionTiming& t) {
+  return {{"total", t.total_ms}, {"psf", t.psf_ms}, {"render", t.render_ms}, {"correlate", t.correlate_ms},
+          {"sweep", t.sweep_ms}, {"refine", t.refine_ms}, {"azimuth", t.azimuth_ms}};
+}
+
+nlohmann::json MetricsJson(const Metrics& m) {
+  return {{"photos", m.photos},
+          {"object_photos", m.objectPhotos},
+          {"object_free_photos", m.objectFreePhotos},
+          {"type_accuracy", m.typeAccuracy},
+          {"azimuth_median_deg", m.azimuthMedian_deg},
+          {"azimuth_p95_deg", m.azimuthP95_deg},
+          {"position_median_px", m.positionMedian_px},
+          {"position_p95_px", m.positionP95_px},
+          {"false_alarm_rate", m.falseAlarmRate},
+          {"miss_rate", m.missRate},
+          {"latency_median_ms", m.latencyMedian_ms},
+          {"latency_p95_ms", m.latencyP95_ms}};
+}
+
+// Two searches give the same answer: both reject, or both detect the same type at azimuths within 2° (modulo
+// the type's symmetry) and positions within 1.5 px.
+bool SameAnswer(const RecognitionResult& a, const RecognitionResult& b, const std::vector<LoadedModel>& models) {
+  if (a.detected != b.detected) return false;
+  if (!a.detected) return true;
+  if (a.best.type != b.best.type) return false;
+  const double sym = models[static_cast<size_t>(a.best.model)].model->symmetry_deg;
+  return AzimuthError(a.best.azimuth_deg, b.best.azimuth_deg, sym) <= 2.0 &&
+         glm::length(a.best.position_px - b.best.position_px) <= 1.5;
+}
+
 int RunEvaluate(const EvaluateArgs& a) {
   namespace fs = std::filesystem;
   const std::string indexFile = (fs::path(a.set) / "index.json").string();
@@ -54,11 +87,18 @@ int RunEvaluate(const EvaluateArgs& a) {
   opt.pyramid = !a.flat;
   opt.psfAdaptation = !a.noPsf;
   if (a.threshold >= 0) opt.detectThreshold = a.threshold;
+  if (a.finalSamples > 0) opt.finalSamplesPerSide = a.finalSamples;
+  if (a.scaleChange > 0) opt.maxScaleChange = a.scaleChange;
 
   const JsonReader cases = idx["cases"];
   const size_t n = a.limit > 0 ? std::min<size_t>(static_cast<size_t>(a.limit), cases.Size()) : cases.Size();
-  std::vector<Outcome> outcomes;
+  std::vector<Outcome> outcomes, flatOutcomes;
+  std::vector<RecognitionTiming> timings;
+  std::vector<double> flatMs;
+  int agree = 0, compared = 0;
   nlohmann::json lines = nlohmann::json::array();
+  RecognizeOptions flatOpt = opt;
+  flatOpt.pyramid = false;
   for (size_t i = 0; i < n; ++i) {
     const JsonReader c = cases.At(i);
     const fs::path dir(a.set);
@@ -71,28 +111,61 @@ int RunEvaluate(const EvaluateArgs& a) {
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     const Outcome o = Score(r, truth, ms);
     outcomes.push_back(o);
+    timings.push_back(r.timing);
     nlohmann::json line = {{"id", c["id"].String()}, {"object_free", truth.objectFree}, {"true_type", truth.type},
                            {"detected", o.detected}, {"type", o.type}, {"score", o.score},
                            {"true_azimuth_deg", truth.azimuth_deg}, {"azimuth_deg", o.azimuth_deg},
                            {"azimuth_error_deg", o.azimuthError_deg}, {"position_error_px", o.positionError_px},
-                           {"type_correct", o.typeCorrect}, {"latency_ms", ms}};
+                           {"type_correct", o.typeCorrect}, {"latency_ms", ms}, {"timing_ms", TimingJson(r.timing)}};
+    if (a.compareFlat) {
+      // The same photo by the flat full-resolution search (§6.2.3's baseline): do both give the same answer?
+      const auto f0 = std::chrono::steady_clock::now();
+      const RecognitionResult rf = Recognize(photo, bits, cond, models, flatOpt);
+      const double fms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - f0).count();
+      const Outcome of = Score(rf, truth, fms);
+      flatOutcomes.push_back(of);
+      flatMs.push_back(fms);
+      const bool same = SameAnswer(r, rf, models);
+      agree += same;
+      ++compared;
+      line["flat"] = {{"detected", of.detected}, {"type", of.type}, {"azimuth_deg", of.azimuth_deg},
+                      {"position_px", {rf.best.position_px.x, rf.best.position_px.y}}, {"latency_ms", fms},
+                      {"same_answer", same}};
+    }
     lines.push_back(line);
     if (!a.quiet) std::cerr << fmt::format("\r[{}/{}] {}   ", i + 1, n, c["id"].String()) << std::flush;
   }
   if (!a.quiet) std::cerr << "\n";
-  const Metrics m = Summarize(outcomes);
-  nlohmann::json j = {{"photos", m.photos},
-                      {"object_photos", m.objectPhotos},
-                      {"object_free_photos", m.objectFreePhotos},
-                      {"type_accuracy", m.typeAccuracy},
-                      {"azimuth_median_deg", m.azimuthMedian_deg},
-                      {"azimuth_p95_deg", m.azimuthP95_deg},
-                      {"position_median_px", m.positionMedian_px},
-                      {"position_p95_px", m.positionP95_px},
-                      {"false_alarm_rate", m.falseAlarmRate},
-                      {"miss_rate", m.missRate},
-                      {"latency_median_ms", m.latencyMedian_ms},
-                      {"latency_p95_ms", m.latencyP95_ms}};
+  nlohmann::json j = MetricsJson(Summarize(outcomes));
+  // Median of every phase of the time breakdown (docs/recognition.md).
+  auto median = [&](auto field) {
+    std::vector<double> v;
+    for (const RecognitionTiming& t : timings) v.push_back(static_cast<double>(field(t)));
+    return Quantile(v, 0.5);
+  };
+  j["timing_median_ms"] = {{"total", median([](const RecognitionTiming& t) { return t.total_ms; })},
+                           {"psf", median([](const RecognitionTiming& t) { return t.psf_ms; })},
+                           {"render", median([](const RecognitionTiming& t) { return t.render_ms; })},
+                           {"correlate", median([](const RecognitionTiming& t) { return t.correlate_ms; })},
+                           {"sweep", median([](const RecognitionTiming& t) { return t.sweep_ms; })},
+                           {"refine", median([](const RecognitionTiming& t) { return t.refine_ms; })},
+                           {"azimuth", median([](const RecognitionTiming& t) { return t.azimuth_ms; })}};
+  j["work_median"] = {{"references", median([](const RecognitionTiming& t) { return t.references; })},
+                      {"rays", median([](const RecognitionTiming& t) { return t.rays; })},
+                      {"rays_saved_by_reuse", median([](const RecognitionTiming& t) { return t.raysSavedByReuse; })}};
+  if (a.compareFlat) {
+    nlohmann::json f = MetricsJson(Summarize(flatOutcomes));
+    f["same_answer"] = agree;
+    f["compared"] = compared;
+    f["agreement"] = compared ? double(agree) / compared : 0.0;
+    const double pm = Quantile([&] {
+      std::vector<double> v;
+      for (const Outcome& o : outcomes) v.push_back(o.latency_ms);
+      return v;
+    }(), 0.5);
+    f["speedup_median"] = pm > 0 ? Quantile(flatMs, 0.5) / pm : 0.0;
+    j["flat"] = f;
+  }
   if (!a.outcomes.empty()) {
     std::ofstream f(a.outcomes);
     if (!f) throw InputError(a.outcomes, "", "cannot write the file");
@@ -119,6 +192,12 @@ void AddEvaluateCommand(CLI::App& root, Action& action) {
   c->add_option("--outcomes", args->outcomes, "Write one JSON line per case here");
   c->add_option("--threshold", args->threshold, "Detection threshold")->check(CLI::Range(-1.0, 1.0));
   c->add_flag("--flat", args->flat, "No pyramid (the flat full-resolution baseline)");
+  c->add_option("--final-samples", args->finalSamples, "n×n sensor-area samples of the full-resolution references (default 1)")
+      ->check(CLI::Range(1, 8));
+  c->add_option("--max-scale-change", args->scaleChange, "Hypothesis cells split until the part's scale varies less than this (default 0.25)")
+      ->check(CLI::Range(0.01, 10.0));
+  c->add_flag("--compare-flat", args->compareFlat,
+              "Also run the flat full-resolution search on every photo: print both runs' agreement and the speed-up");
   c->add_flag("--no-psf", args->noPsf, "References without PSF adaptation");
   c->add_flag("-q,--quiet", args->quiet, "No progress line");
   c->callback([args, &action] { action = [args] { return RunEvaluate(*args); }; });

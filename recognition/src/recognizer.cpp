@@ -72,7 +72,7 @@ std::vector<Match> MatchReference(const Reference& ref, const cv::Mat& photoLeve
   // The cut template must still hold most of the object and its shadow, else the placements near the
   // border are simply not searched.
   const int maskAll = cv::countNonZero(ref.mask);
-  if (keep.area() < ref.image.total() &&
+  if (static_cast<size_t>(keep.area()) < ref.image.total() &&
       (keep.width < 4 || keep.height < 4 || cv::countNonZero(ref.mask(keep)) < 0.6 * maskAll)) {
     u0 -= cutL;
     u1 -= cutL;
@@ -264,11 +264,13 @@ RecognitionResult Recognize(const cv::Mat& photo, int bitDepth, const Conditions
   const auto tSweep = Clock::now();
 
   // 6. Coarse sweep over types × azimuths × hypothesis cells (§6.2.2: rotate the model, not the image).
-  auto runSweep = [&](const std::vector<Cell>& cs, int pass) {
+  auto runSweep = [&](const std::vector<Cell>& cs, int pass, double stepFactor) {
     struct Task { int model; double azimuth; int cell; };
     std::vector<Task> tasks;
+    SearchSpec spec = cond.search;
+    spec.azimuthStep_deg *= stepFactor;
     for (size_t m = 0; m < models.size(); ++m)
-      for (double a : AzimuthSweep(cond.search, models[m].model->symmetry_deg).azimuths)
+      for (double a : AzimuthSweep(spec, models[m].model->symmetry_deg).azimuths)
         for (size_t c = 0; c < cs.size(); ++c) tasks.push_back({static_cast<int>(m), a, static_cast<int>(c)});
     std::vector<std::vector<Match>> taskMatches(tasks.size());
     tbb::parallel_for(size_t(0), tasks.size(), [&](size_t i) {
@@ -300,7 +302,10 @@ RecognitionResult Recognize(const cv::Mat& photo, int bitDepth, const Conditions
     std::stable_sort(out.begin(), out.end(), [](const Candidate& x, const Candidate& y) { return x.score > y.score; });
     return out;
   };
-  std::vector<Candidate> pool = runSweep(cells, 1);
+  // The first pass only localises: it sweeps in `localiseStepFactor` times the azimuth step (a coarse level cannot resolve a 5° step of a
+  // part a few tens of pixels wide anyway); the second pass sweeps in the full step at the places found.
+  const bool localiseCoarsely = opt.pyramid && opt.localiseStepFactor > 1;
+  std::vector<Candidate> pool = runSweep(cells, 1, localiseCoarsely ? opt.localiseStepFactor : 1.0);
 
   // Second pass (re-render at the found ground position): the appearance of a part depends on where it
   // stands — perspective changes its scale and the side it shows. The first pass localises; the sweep
@@ -311,6 +316,8 @@ RecognitionResult Recognize(const cv::Mat& photo, int bitDepth, const Conditions
     const double objectPx = std::max(8.0, 0.5 * maxDiamPx);
     for (const Candidate& c : pool) {
       if (second.size() >= 2) break;
+      // A second place is only worth a full sweep when it competes with the best one.
+      if (!second.empty() && c.score < pool[0].score - opt.secondPlaceMargin) break;
       bool near = false;
       for (const Cell& s2 : second)
         near = near || glm::length(Vec2(s2.rect.x + 0.5 * s2.rect.width, s2.rect.y + 0.5 * s2.rect.height) - c.position_px) < objectPx;
@@ -328,8 +335,8 @@ RecognitionResult Recognize(const cv::Mat& photo, int bitDepth, const Conditions
         best = std::min(best, Degrees(std::acos(std::clamp(glm::dot(dNew, glm::normalize(c1.ground - camera.position())), -1.0, 1.0))));
       differs = differs || best > opt.reSweepAngle_deg;
     }
-    if (differs && !second.empty()) {
-      std::vector<Candidate> p2 = runSweep(second, 2);
+    if ((differs || localiseCoarsely) && !second.empty()) {
+      std::vector<Candidate> p2 = runSweep(second, 2, 1.0);
       pool.insert(pool.end(), p2.begin(), p2.end());
       res.secondPass = true;
     }
@@ -428,6 +435,7 @@ RecognitionResult Recognize(const cv::Mat& photo, int bitDepth, const Conditions
       }
       delta *= 0.5;
     }
+    if (!b.levelScores.empty()) b.levelScores.back() = b.score;
   };
   const int lastCoarse = L > 0 ? 1 : 0;
   for (int level = L - 1; level >= lastCoarse; --level) {
@@ -444,18 +452,26 @@ RecognitionResult Recognize(const cv::Mat& photo, int bitDepth, const Conditions
   }
   res.timing.refine_ms = Ms(tRefine, Clock::now());
   const auto tAz = Clock::now();
-  // The finest level: the survivors re-rendered and re-matched at full resolution, the best one's azimuth
-  // refined there, then a final supersampled render at the refined azimuth and position.
-  if (L > 0) {
-    tbb::parallel_for(size_t(0), keep.size(), [&](size_t i) { refineAt(keep[i], 0, 1, 3.0); });
-    for (Candidate& c : keep) c.levelScores.push_back(c.score);
-    sortByScore(keep);
-  }
+  // Azimuth refinement at the last coarse level (level 1: a quarter of the full-resolution rays, and the
+  // part still spans tens of pixels there), for the best survivors of distinct types; then the full-
+  // resolution confirmation: the survivors re-rendered at level 0 with the final sensor-area sampling, at
+  // their refined azimuths and the positions their matches imply.
   if (!keep.empty()) {
-    refineAzimuth(keep[0], 0, 1);
-    refineAt(keep[0], 0, opt.finalSamplesPerSide, 2.0);
-    if (L > 0) keep[0].levelScores.back() = keep[0].score;
-    else keep[0].levelScores.push_back(keep[0].score);
+    std::vector<size_t> climb = {0};
+    for (size_t i = 1; i < keep.size() && climb.size() < 2; ++i)
+      if (keep[i].model != keep[0].model && keep[i].score >= keep[0].score - opt.pruneMargin) climb.push_back(i);
+    tbb::parallel_for(size_t(0), climb.size(), [&](size_t i) { refineAzimuth(keep[climb[i]], lastCoarse, 1); });
+    if (L > 0) {
+      // Only the survivors close to the best reach full resolution (never only one).
+      size_t k = std::min<size_t>(keep.size(), 2);
+      for (size_t i : climb) k = std::max(k, i + 1);
+      keep.resize(k);
+      tbb::parallel_for(size_t(0), keep.size(), [&](size_t i) { refineAt(keep[i], 0, opt.finalSamplesPerSide, 3.0); });
+      for (Candidate& c : keep) c.levelScores.push_back(c.score);
+    } else {
+      refineAt(keep[0], 0, opt.finalSamplesPerSide, 2.0);
+      keep[0].levelScores.push_back(keep[0].score);
+    }
     sortByScore(keep);
   }
   res.timing.azimuth_ms = Ms(tAz, Clock::now());

@@ -25,9 +25,11 @@ struct RecognizeOptions {
   double earlyStopScore = 0.97;   // a coarse maximum this high, clearly ahead of other types, keeps 2 candidates
   double detectThreshold = 0.55;  // below: detected = false (calibrated on object-free photos, docs/recognition.md)
   bool psfAdaptation = true;      // false: references are not blurred (the §6.2.4 baseline)
-  int finalSamplesPerSide = 2;    // sensor-area samples of the finest references (n×n)
+  int finalSamplesPerSide = 1;    // sensor-area samples of the full-resolution references (n×n; 2 costs 4× the rays for no measured gain)
   bool refineAzimuth = true;
   double reSweepAngle_deg = 4;    // the sweep is repeated at the found place when it is seen this much off the first hypothesis
+  int localiseStepFactor = 3;     // the first (localising) pass sweeps in this multiple of the azimuth step (1: full step)
+  double secondPlaceMargin = 0.1; // a second place gets the full sweep when its first-pass score is this close to the best
   double maxScaleChange = 0.25;   // hypothesis cells are split until the object's scale varies less than this
   std::string dumpDir;            // when set, correlation maps of the coarse sweep are written there (EXR)
 };
@@ -47,7 +49,8 @@ struct RecognitionTiming {
   double total_ms = 0, psf_ms = 0, render_ms = 0, correlate_ms = 0;  // render/correlate: summed over threads
   double sweep_ms = 0, refine_ms = 0, azimuth_ms = 0;                // wall time of the phases
   std::int64_t references = 0;
-  std::int64_t rays = 0;
+  std::int64_t rays = 0;               // primary + shadow rays traced for references
+  std::int64_t raysSavedByReuse = 0;   // rays a finer level did not trace thanks to the coarser level's samples
 };
 
 struct RecognitionResult {
