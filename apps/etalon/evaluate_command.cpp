@@ -1,5 +1,6 @@
 // `etalon evaluate --set DIR`: runs `recognize` over a generated set (etalon synth) and scores it.
 #include "commands.h"
+#include "photo_input.h"
 
 #include "etalon/recognition/evaluation.h"
 #include "etalon/renderer/image_io.h"
@@ -106,7 +107,7 @@ int RunEvaluate(const EvaluateArgs& a) {
     const Conditions cond = LoadConditions((dir / c["conditions"].String()).string());
     int bits = 8;
     const auto t0 = std::chrono::steady_clock::now();
-    const cv::Mat photo = ReadImage((dir / c["photo"].String()).string(), &bits);
+    const cv::Mat photo = ReadPhoto((dir / c["photo"].String()).string(), &bits);
     const RecognitionResult r = Recognize(photo, bits, cond, models, opt);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     const Outcome o = Score(r, truth, ms);

@@ -1,5 +1,6 @@
 // `etalon psf --photo P [--roi x,y,w,h]`: the photo's blur and noise (§6.2.4).
 #include "commands.h"
+#include "photo_input.h"
 
 #include "etalon/recognition/photometry.h"
 #include "etalon/recognition/psf.h"
@@ -22,7 +23,7 @@ struct PsfArgs {
 
 int RunPsf(const PsfArgs& a) {
   int bits = 8;
-  const cv::Mat photo = ReadImage(a.photo, &bits);
+  const cv::Mat photo = ReadPhoto(a.photo, &bits);
   std::optional<cv::Rect> roi;
   if (!a.roi.empty()) {
     const cv::Rect r(a.roi[0], a.roi[1], a.roi[2], a.roi[3]);

@@ -1,5 +1,6 @@
 // `etalon recognize --photo P --conditions C.json --models M1.json …`: type and pose of the object (§6.2).
 #include "commands.h"
+#include "photo_input.h"
 
 #include "etalon/pyramid/reference.h"
 #include "etalon/recognition/recognizer.h"
@@ -104,7 +105,7 @@ int RunRecognize(const RecognizeArgs& a) {
   std::vector<LoadedModel> models;
   for (const std::string& f : a.models) models.push_back({f, std::make_shared<Model>(LoadModel(f))});
   int bits = 8;
-  const cv::Mat photo = ReadImage(a.photo, &bits);
+  const cv::Mat photo = ReadPhoto(a.photo, &bits);
   if (photo.cols != cond.scene.camera.width || photo.rows != cond.scene.camera.height)
     throw InputError(a.photo, "", fmt::format("the photo is {}x{} but {} says camera {}x{}", photo.cols, photo.rows,
                                               a.conditions, cond.scene.camera.width, cond.scene.camera.height));

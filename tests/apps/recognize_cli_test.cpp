@@ -1,0 +1,154 @@
+// `etalon recognize` on bad input (issue 3, acceptance 4): an unreadable, corrupt or empty photo, a photo
+// whose size differs from the camera's, conditions without a camera, no models, a model that fails to
+// parse — each one line on stderr naming the file (or flag) and the problem, exit code 2, no output file —
+// and a sun below the horizon, which is legitimate: the part is still recognised on sky light alone.
+#include "cli_run.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+namespace {
+
+using etalon::test::Listing;
+using etalon::test::RunEtalon;
+using etalon::test::RunResult;
+using etalon::test::WriteFile;
+namespace fs = std::filesystem;
+
+const std::string kParts = std::string(ETALON_SOURCE_DIR) + "/models/parts/";
+
+// A small camera over the belt (160×120 keeps every run well under a second).
+std::string Conditions(double sunElevation_deg, int width = 160, int height = 120, bool camera = true) {
+  const std::string cam = R"("camera": { "position": [0.08, -0.3, 0.42], "look_at": [0, 0, 0], "width": )" +
+                          std::to_string(width) + R"(, "height": )" + std::to_string(height) +
+                          R"(, "hfov_deg": 40 }, )";
+  return "{ " + (camera ? cam : std::string()) + R"("sun": { "azimuth_deg": 200, "elevation_deg": )" +
+         std::to_string(sunElevation_deg) + R"( }, "ground": { "height": 0, "albedo": 0.3 },
+  "search": { "azimuth_step_deg": 10 } })";
+}
+
+// The same conditions as a scene with a bracket at azimuth 120°, for `etalon render` to make the photo.
+std::string PhotoScene(double sunElevation_deg, int width = 160, int height = 120) {
+  nlohmann::json s = nlohmann::json::parse(Conditions(sunElevation_deg, width, height));
+  s.erase("search");
+  s["objects"] = {{{"model", kParts + "bracket.json"}, {"position", {0, 0, 0}}, {"azimuth_deg", 120}}};
+  s["render"] = {{"samples_per_pixel", 4}};
+  return s.dump();
+}
+
+class RecognizeCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    char tmpl[] = "/tmp/etalon-recognize-cli-XXXXXX";
+    ASSERT_NE(::mkdtemp(tmpl), nullptr);
+    dir_ = tmpl;
+  }
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+  void Write(const std::string& name, const std::string& text) { WriteFile(dir_ / name, text); }
+  // Renders photo.png from a scene (the setup of a test, not under test).
+  void MakePhoto(const std::string& scene) {
+    Write("scene.json", scene);
+    const RunResult r = RunEtalon({"render", "scene.json", "-o", "photo.png"}, dir_);
+    ASSERT_EQ(r.code, 0) << r.err;
+    fs::remove(dir_ / "scene.json");
+  }
+  RunResult Recognize(const std::vector<std::string>& models = {kParts + "cube.json", kParts + "bracket.json"},
+                      const std::string& photo = "photo.png") {
+    std::vector<std::string> args = {"recognize", "--photo", photo, "--conditions", "cond.json", "-o", "out.json", "-q"};
+    if (!models.empty()) {
+      args.push_back("--models");
+      args.insert(args.end(), models.begin(), models.end());
+    }
+    before_ = Listing(dir_);
+    return RunEtalon(args, dir_);
+  }
+  // Exit code 2, exactly one line on stderr, nothing on stdout, no file created; returns the line.
+  std::string BadInput(const RunResult& r) {
+    EXPECT_EQ(r.code, 2) << "stderr: " << r.err;
+    EXPECT_TRUE(r.out.empty()) << "stdout: " << r.out;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "stderr is not one line: " << r.err;
+    EXPECT_EQ(r.err.rfind("etalon: ", 0), 0u) << r.err;
+    EXPECT_EQ(Listing(dir_), before_) << "files were created or removed";
+    EXPECT_FALSE(fs::exists(dir_ / "out.json"));
+    return r.err;
+  }
+
+  fs::path dir_;
+  std::set<std::string> before_;
+};
+
+#define EXPECT_CONTAINS(text, part) EXPECT_NE((text).find(part), std::string::npos) << "in: " << (text)
+
+TEST_F(RecognizeCli, UnreadablePhoto) {
+  Write("cond.json", Conditions(40));
+  const std::string msg = BadInput(Recognize({kParts + "cube.json"}, "gone.png"));
+  EXPECT_CONTAINS(msg, "gone.png");
+}
+
+TEST_F(RecognizeCli, CorruptPhoto) {
+  Write("cond.json", Conditions(40));
+  Write("bad.png", std::string("\x89PNG\r\n\x1a\n", 8) + "this is not image data at all");
+  const std::string msg = BadInput(Recognize({kParts + "cube.json"}, "bad.png"));
+  EXPECT_CONTAINS(msg, "bad.png");
+}
+
+TEST_F(RecognizeCli, EmptyPhoto) {
+  Write("cond.json", Conditions(40));
+  Write("empty.png", "");
+  const std::string msg = BadInput(Recognize({kParts + "cube.json"}, "empty.png"));
+  EXPECT_CONTAINS(msg, "empty.png");
+}
+
+TEST_F(RecognizeCli, PhotoSizeDiffersFromCamera) {
+  MakePhoto(PhotoScene(40));
+  Write("cond.json", Conditions(40, 200, 150));
+  const std::string msg = BadInput(Recognize());
+  EXPECT_CONTAINS(msg, "photo.png");
+  EXPECT_CONTAINS(msg, "160x120");
+  EXPECT_CONTAINS(msg, "200x150");
+}
+
+TEST_F(RecognizeCli, ConditionsWithoutCamera) {
+  MakePhoto(PhotoScene(40));
+  Write("cond.json", Conditions(40, 160, 120, false));
+  const std::string msg = BadInput(Recognize());
+  EXPECT_CONTAINS(msg, "cond.json");
+  EXPECT_CONTAINS(msg, "camera");
+}
+
+TEST_F(RecognizeCli, NoModels) {
+  MakePhoto(PhotoScene(40));
+  Write("cond.json", Conditions(40));
+  const std::string msg = BadInput(Recognize({}));
+  EXPECT_CONTAINS(msg, "--models");
+}
+
+TEST_F(RecognizeCli, ModelFailsToParse) {
+  MakePhoto(PhotoScene(40));
+  Write("cond.json", Conditions(40));
+  Write("broken.json", R"({ "name": "broken", "csg": { "box": { "min": [0, 0, 0], "max": [1, 1 } } })");
+  const std::string msg = BadInput(Recognize({kParts + "cube.json", "broken.json"}));
+  EXPECT_CONTAINS(msg, "broken.json");
+}
+
+TEST_F(RecognizeCli, SunBelowTheHorizonStillRecognisesOnSkyLight) {
+  MakePhoto(PhotoScene(-10));
+  Write("cond.json", Conditions(-10));
+  const RunResult r = Recognize();
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(std::ifstream(dir_ / "out.json"));
+  EXPECT_TRUE(j["detected"].get<bool>());
+  EXPECT_EQ(j["type"], "bracket");
+  const double az = j["azimuth_deg"].get<double>();
+  EXPECT_LT(std::fabs(std::remainder(az - 120.0, 360.0)), 3.0) << az;
+}
+
+}  // namespace
