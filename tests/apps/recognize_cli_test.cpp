@@ -41,18 +41,8 @@ std::string PhotoScene(double sunElevation_deg, int width = 160, int height = 12
   return s.dump();
 }
 
-class RecognizeCli : public ::testing::Test {
+class RecognizeCli : public etalon::test::TempDirTest {
  protected:
-  void SetUp() override {
-    char tmpl[] = "/tmp/etalon-recognize-cli-XXXXXX";
-    ASSERT_NE(::mkdtemp(tmpl), nullptr);
-    dir_ = tmpl;
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  void Write(const std::string& name, const std::string& text) { WriteFile(dir_ / name, text); }
   // Renders photo.png from a scene (the setup of a test, not under test).
   void MakePhoto(const std::string& scene) {
     Write("scene.json", scene);
@@ -81,7 +71,6 @@ class RecognizeCli : public ::testing::Test {
     return r.err;
   }
 
-  fs::path dir_;
   std::set<std::string> before_;
 };
 

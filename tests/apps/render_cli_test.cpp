@@ -38,19 +38,8 @@ std::string SceneWithModel(const std::string& csg) {
   "objects": [ { "model": { "name": "m", "csg": )" + csg + R"( } } ] })";
 }
 
-class RenderCli : public ::testing::Test {
+class RenderCli : public etalon::test::TempDirTest {
  protected:
-  void SetUp() override {
-    char tmpl[] = "/tmp/etalon-cli-XXXXXX";
-    ASSERT_NE(::mkdtemp(tmpl), nullptr);
-    dir_ = tmpl;
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-
-  void Write(const std::string& name, const std::string& text) { WriteFile(dir_ / name, text); }
 
   RunResult Run(const std::vector<std::string>& args) {
     before_ = Listing(dir_);
@@ -82,7 +71,6 @@ class RenderCli : public ::testing::Test {
     return line;
   }
 
-  fs::path dir_;
   std::set<std::string> before_;
 };
 
