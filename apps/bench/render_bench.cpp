@@ -191,13 +191,14 @@ EtalonTiming TimeEtalon(const Scene& scene, int threads, int runs) {
   RenderOptions opt;
   opt.threads = threads;
   EtalonTiming t;
-  std::vector<double> ms, cpu;
+  runs = std::max(runs, 1);
+  std::vector<double> ms(static_cast<size_t>(runs)), cpu(static_cast<size_t>(runs));
   for (int r = 0; r < runs; ++r) {
     const double c0 = CpuMs();
     const auto a = Clock::now();
     RenderOutput out = Render(scene, RenderWindow::Full(scene.camera), opt);
-    ms.push_back(Ms(a, Clock::now()));
-    cpu.push_back(CpuMs() - c0);
+    ms[static_cast<size_t>(r)] = Ms(a, Clock::now());
+    cpu[static_cast<size_t>(r)] = CpuMs() - c0;
     if (r == 0) t.output = std::move(out);
   }
   std::sort(ms.begin(), ms.end());
@@ -493,6 +494,9 @@ int Run(const Args& args) {
                            "CPU-second\n",
                            cores, all.bestMs, all.medianMs, args.runs, all.bestCpuMs, all.stats.primaryRays,
                            all.stats.shadowRays, all.stats.shadowRaysSkipped, raysPerSecPerCore, raysPerCpuSec);
+  std::cout << fmt::format("  etalon  primary rays: {:.3f} part searches per ray (screen-tile candidates whose box the ray "
+                           "enters before the best hit)\n",
+                           static_cast<double>(all.stats.objectTests) / static_cast<double>(all.stats.primaryRays));
   std::cout << fmt::format("  etalon  1 thread:  best {:.1f} ms wall, {:.1f} CPU-ms → {:.3g} rays/s; parallel speed-up "
                            "{:.2f}×\n",
                            one.bestMs, one.bestCpuMs, raysPerSecOneThread, one.bestMs / all.bestMs);
@@ -508,6 +512,7 @@ int Run(const Args& args) {
                        {"primary_rays", all.stats.primaryRays},
                        {"shadow_rays", all.stats.shadowRays},
                        {"shadow_rays_skipped", all.stats.shadowRaysSkipped},
+                       {"object_tests", all.stats.objectTests},
                        {"rays_per_s_per_core", raysPerSecPerCore},
                        {"rays_per_s_one_thread", raysPerSecOneThread},
                        {"scene_build_ms", buildMs}};
