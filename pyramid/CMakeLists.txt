@@ -3,4 +3,5 @@ etalon_add_module(NAME pyramid
   SOURCES
     src/image_pyramid.cpp
     src/reference.cpp
-  DEPS etalon::renderer opencv_imgproc)
+    src/reference_synthesis.cpp
+  DEPS etalon::renderer opencv_imgproc TBB::tbb)

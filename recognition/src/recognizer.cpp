@@ -407,13 +407,19 @@ RecognitionResult Recognize(const cv::Mat& photo, int bitDepth, const Conditions
     // parabola through the three best-bracketing scores, halving the spacing down to step/8.
     const double radius = 2.0 * std::ldexp(1.0, level);
     std::vector<Candidate> cache;  // every evaluated azimuth, re-used when the climb revisits it
+    std::mutex cacheMutex;         // the two sides of a bracket are evaluated concurrently
     cache.push_back(b);
     auto eval = [&](double az) {
-      for (const Candidate& c : cache)
-        if (std::fabs(c.azimuth_deg - az) < 1e-9) return c;
-      Candidate c = b;
+      Candidate c;
+      {
+        const std::lock_guard<std::mutex> lock(cacheMutex);
+        for (const Candidate& k : cache)
+          if (std::fabs(k.azimuth_deg - az) < 1e-9) return k;
+        c = b;
+      }
       c.azimuth_deg = az;
       refineAt(c, level, spp, radius);
+      const std::lock_guard<std::mutex> lock(cacheMutex);
       cache.push_back(c);
       return c;
     };
