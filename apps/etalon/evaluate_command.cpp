@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include <chrono>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -22,7 +23,7 @@ struct EvaluateArgs {
   std::string set, out, outcomes;
   std::vector<std::string> models;
   int limit = 0;
-  bool flat = false, noPsf = false, quiet = false, compareFlat = false;
+  bool flat = false, noPsf = false, quiet = false, compareFlat = false, noReuse = false;
   double threshold = -1;
   int finalSamples = 0;
   double scaleChange = 0;
@@ -87,6 +88,7 @@ int RunEvaluate(const EvaluateArgs& a) {
   RecognizeOptions opt;
   opt.pyramid = !a.flat;
   opt.psfAdaptation = !a.noPsf;
+  opt.reuseSamples = !a.noReuse;
   if (a.threshold >= 0) opt.detectThreshold = a.threshold;
   if (a.finalSamples > 0) opt.finalSamplesPerSide = a.finalSamples;
   if (a.scaleChange > 0) opt.maxScaleChange = a.scaleChange;
@@ -95,7 +97,7 @@ int RunEvaluate(const EvaluateArgs& a) {
   const size_t n = a.limit > 0 ? std::min<size_t>(static_cast<size_t>(a.limit), cases.Size()) : cases.Size();
   std::vector<Outcome> outcomes, flatOutcomes;
   std::vector<RecognitionTiming> timings;
-  std::vector<double> flatMs;
+  std::vector<double> flatMs, cpuMs;
   int agree = 0, compared = 0;
   nlohmann::json lines = nlohmann::json::array();
   RecognizeOptions flatOpt = opt;
@@ -107,9 +109,13 @@ int RunEvaluate(const EvaluateArgs& a) {
     const Conditions cond = LoadConditions((dir / c["conditions"].String()).string());
     int bits = 8;
     const auto t0 = std::chrono::steady_clock::now();
+    const std::clock_t c0 = std::clock();
     const cv::Mat photo = ReadPhoto((dir / c["photo"].String()).string(), &bits);
     const RecognitionResult r = Recognize(photo, bits, cond, models, opt);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    // CPU time of all threads: on a machine shared with other work the wall time alone says little.
+    const double cpu = 1000.0 * static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+    cpuMs.push_back(cpu);
     const Outcome o = Score(r, truth, ms);
     outcomes.push_back(o);
     timings.push_back(r.timing);
@@ -117,7 +123,7 @@ int RunEvaluate(const EvaluateArgs& a) {
                            {"detected", o.detected}, {"type", o.type}, {"score", o.score},
                            {"true_azimuth_deg", truth.azimuth_deg}, {"azimuth_deg", o.azimuth_deg},
                            {"azimuth_error_deg", o.azimuthError_deg}, {"position_error_px", o.positionError_px},
-                           {"type_correct", o.typeCorrect}, {"latency_ms", ms}, {"timing_ms", TimingJson(r.timing)}};
+                           {"type_correct", o.typeCorrect}, {"latency_ms", ms}, {"cpu_ms", cpu}, {"timing_ms", TimingJson(r.timing)}};
     if (a.compareFlat) {
       // The same photo by the flat full-resolution search (§6.2.3's baseline): do both give the same answer?
       const auto f0 = std::chrono::steady_clock::now();
@@ -151,6 +157,7 @@ int RunEvaluate(const EvaluateArgs& a) {
                            {"sweep", median([](const RecognitionTiming& t) { return t.sweep_ms; })},
                            {"refine", median([](const RecognitionTiming& t) { return t.refine_ms; })},
                            {"azimuth", median([](const RecognitionTiming& t) { return t.azimuth_ms; })}};
+  j["cpu_median_ms"] = Quantile(cpuMs, 0.5);
   j["work_median"] = {{"references", median([](const RecognitionTiming& t) { return t.references; })},
                       {"rays", median([](const RecognitionTiming& t) { return t.rays; })},
                       {"rays_saved_by_reuse", median([](const RecognitionTiming& t) { return t.raysSavedByReuse; })}};
@@ -199,6 +206,7 @@ void AddEvaluateCommand(CLI::App& root, Action& action) {
       ->check(CLI::Range(0.01, 10.0));
   c->add_flag("--compare-flat", args->compareFlat,
               "Also run the flat full-resolution search on every photo: print both runs' agreement and the speed-up");
+  c->add_flag("--no-reuse", args->noReuse, "Full-resolution confirmation by a plain render instead of the sample-reusing synthesis");
   c->add_flag("--no-psf", args->noPsf, "References without PSF adaptation");
   c->add_flag("-q,--quiet", args->quiet, "No progress line");
   c->callback([args, &action] { action = [args] { return RunEvaluate(*args); }; });

@@ -141,7 +141,8 @@ int RunRecognize(const RecognizeArgs& a) {
   j["timing_ms"] = {{"total", r.timing.total_ms}, {"psf", r.timing.psf_ms}, {"render", r.timing.render_ms},
                     {"correlate", r.timing.correlate_ms}, {"sweep", r.timing.sweep_ms},
                     {"refine", r.timing.refine_ms}, {"azimuth", r.timing.azimuth_ms}};
-  j["work"] = {{"references", r.timing.references}, {"rays", r.timing.rays}};
+  j["work"] = {{"references", r.timing.references}, {"rays", r.timing.rays},
+               {"rays_saved_by_reuse", r.timing.raysSavedByReuse}};
   const std::string text = j.dump(2) + "\n";
   if (!a.out.empty()) WriteTextFile(a.out, text);
   if (!a.overlay.empty()) WriteOverlay(a.overlay, photo, bits, cond, models, r);

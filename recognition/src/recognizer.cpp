@@ -2,6 +2,7 @@
 
 #include "etalon/pyramid/image_pyramid.h"
 #include "etalon/pyramid/reference.h"
+#include "etalon/pyramid/reference_synthesis.h"
 #include "etalon/recognition/correlation.h"
 #include "etalon/recognition/photometry.h"
 #include "etalon/recognition/psf.h"
@@ -28,7 +29,7 @@ double Ms(Clock::time_point a, Clock::time_point b) { return std::chrono::durati
 
 // Thread-summed time of the two kinds of work, in nanoseconds.
 struct Accumulators {
-  std::atomic<std::int64_t> renderNs{0}, correlateNs{0}, references{0}, rays{0};
+  std::atomic<std::int64_t> renderNs{0}, correlateNs{0}, references{0}, rays{0}, raysSaved{0};
 };
 
 struct Match {
@@ -394,6 +395,34 @@ RecognitionResult Recognize(const cv::Mat& photo, int bitDepth, const Conditions
     const auto g2 = GroundPointAt(camera, groundZ, c.position_px);
     if (g2) c.ground = *g2;
   };
+  // The full-resolution confirmation with sample reuse (fig. 6.2.4a): the reference at the candidate's
+  // pose is synthesised coarse to fine from level min(L, 2) down to 0, every level reusing the coarser
+  // one's node samples and interpolating where four coarse corners agree (reference_synthesis.h).
+  auto confirmAt = [&](Candidate& c, double radius_px) {
+    const auto g = GroundPointAt(camera, groundZ, c.position_px);
+    if (!g) { c.score = -1; return; }
+    const auto t0 = Clock::now();
+    ReferenceRequest rq;
+    rq.conditions = &sd;
+    rq.model = models[static_cast<size_t>(c.model)].model.get();
+    rq.pose = Pose{*g, c.azimuth_deg};
+    rq.psfSigma_px = psfSigma;
+    rq.margin_px = 3;
+    ReferenceSynthesizer syn(rq);
+    for (int level = std::min(L, 2); level >= 1; --level) syn.Level(level);
+    const Reference ref = syn.Level(0);
+    acc.renderNs += std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count();
+    acc.references += 1;
+    acc.rays += syn.raysTraced();
+    acc.raysSaved += syn.raysSaved();
+    const cv::Rect2d around(c.position_px.x - radius_px, c.position_px.y - radius_px, 2 * radius_px, 2 * radius_px);
+    const std::vector<Match> m = MatchReference(ref, pyr[0], 0, around, 1, acc);
+    if (m.empty()) { c.score = -1; return; }
+    c.score = m[0].score;
+    c.position_px = m[0].origin_px;
+    const auto g2 = GroundPointAt(camera, groundZ, c.position_px);
+    if (g2) c.ground = *g2;
+  };
   auto sortByScore = [](std::vector<Candidate>& v) {
     std::stable_sort(v.begin(), v.end(), [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
   };
@@ -408,6 +437,8 @@ RecognitionResult Recognize(const cv::Mat& photo, int bitDepth, const Conditions
     const double radius = 2.0 * std::ldexp(1.0, level);
     std::vector<Candidate> cache;  // every evaluated azimuth, re-used when the climb revisits it
     std::mutex cacheMutex;         // the two sides of a bracket are evaluated concurrently
+    // The climb compares scores of one kind: the start re-rendered and re-matched at the climb's level too.
+    refineAt(b, level, spp, radius);
     cache.push_back(b);
     auto eval = [&](double az) {
       Candidate c;
@@ -472,7 +503,10 @@ RecognitionResult Recognize(const cv::Mat& photo, int bitDepth, const Conditions
       size_t k = std::min<size_t>(keep.size(), 2);
       for (size_t i : climb) k = std::max(k, i + 1);
       keep.resize(k);
-      tbb::parallel_for(size_t(0), keep.size(), [&](size_t i) { refineAt(keep[i], 0, opt.finalSamplesPerSide, 3.0); });
+      tbb::parallel_for(size_t(0), keep.size(), [&](size_t i) {
+        if (opt.reuseSamples) confirmAt(keep[i], 3.0);
+        else refineAt(keep[i], 0, opt.finalSamplesPerSide, 3.0);
+      });
       for (Candidate& c : keep) c.levelScores.push_back(c.score);
     } else {
       refineAt(keep[0], 0, opt.finalSamplesPerSide, 2.0);
@@ -506,6 +540,7 @@ RecognitionResult Recognize(const cv::Mat& photo, int bitDepth, const Conditions
   res.timing.correlate_ms = acc.correlateNs * 1e-6;
   res.timing.references = acc.references;
   res.timing.rays = acc.rays;
+  res.timing.raysSavedByReuse = acc.raysSaved;
   res.timing.total_ms = Ms(tStart, Clock::now());
   return res;
 }

@@ -1,3 +1,3 @@
 # The etalon program run as a subprocess (ETALON_BINARY): bad input, exit codes, output files.
-etalon_add_test(NAME apps_tests SOURCES render_cli_test.cpp recognize_cli_test.cpp DEPS etalon::renderer nlohmann_json::nlohmann_json)
+etalon_add_test(NAME apps_tests SOURCES render_cli_test.cpp recognize_cli_test.cpp evaluate_cli_test.cpp DEPS etalon::renderer nlohmann_json::nlohmann_json)
 add_dependencies(apps_tests etalon)

@@ -27,6 +27,8 @@ struct RecognizeOptions {
   bool psfAdaptation = true;      // false: references are not blurred (the §6.2.4 baseline)
   int finalSamplesPerSide = 1;    // sensor-area samples of the full-resolution references (n×n; 2 costs 4× the rays for no measured gain)
   bool refineAzimuth = true;
+  bool reuseSamples = true;       // full-resolution confirmation synthesised coarse to fine with sample reuse (fig. 6.2.4a;
+                                  // its node cubature replaces finalSamplesPerSide); false: a plain level-0 render
   double reSweepAngle_deg = 4;    // the sweep is repeated at the found place when it is seen this much off the first hypothesis
   int localiseStepFactor = 3;     // the first (localising) pass sweeps in this multiple of the azimuth step (1: full step)
   double secondPlaceMargin = 0.1; // a second place gets the full sweep when its first-pass score is this close to the best

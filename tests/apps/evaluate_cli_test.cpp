@@ -1,0 +1,38 @@
+// `etalon evaluate --compare-flat` on a tiny generated set (a smoke test of the pyramid-vs-flat benchmark,
+// docs/recognition.md): both searches run on every photo, their answers are compared and the speed-up is
+// printed. No timed assertion: the ratio is reported, never required.
+#include "cli_run.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <string>
+
+namespace {
+
+using etalon::test::RunEtalon;
+using etalon::test::RunResult;
+
+class EvaluateCli : public etalon::test::TempDirTest {};
+
+TEST_F(EvaluateCli, PyramidAndFlatSearchesAgreeOnATinySet) {
+  const std::string parts = std::string(ETALON_SOURCE_DIR) + "/models/parts/";
+  const RunResult s = RunEtalon({"synth", "--out", "set", "--count", "2", "--object-free", "1", "--seed", "5", "--width",
+                                 "160", "--height", "120", "--supersample", "2", "--models", parts + "cube.json",
+                                 parts + "bracket.json", "-q"},
+                                dir_);
+  ASSERT_EQ(s.code, 0) << s.err;
+  const RunResult r = RunEtalon({"evaluate", "--set", "set", "--compare-flat", "-q"}, dir_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(j.contains("flat"));
+  EXPECT_EQ(j["flat"]["compared"].get<int>(), 3);
+  EXPECT_EQ(j["flat"]["same_answer"].get<int>(), 3);
+  EXPECT_GT(j["flat"]["speedup_median"].get<double>(), 0.0);
+  EXPECT_TRUE(j.contains("timing_median_ms"));
+  std::printf("tiny set: pyramid vs flat agreement %d/3, flat/pyramid median time ratio %.2f\n",
+              j["flat"]["same_answer"].get<int>(), j["flat"]["speedup_median"].get<double>());
+}
+
+}  // namespace
