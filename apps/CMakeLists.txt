@@ -5,8 +5,9 @@ add_executable(etalon
   etalon/psf_command.cpp
   etalon/recognize_command.cpp
   etalon/sun_command.cpp
-  etalon/synth_command.cpp)
-target_link_libraries(etalon PRIVATE etalon::datasets_synth etalon::recognition etalon::pyramid etalon::renderer opencv_imgproc CLI11::CLI11 fmt::fmt etalon_options)
+  etalon/synth_command.cpp
+  etalon/bench_command.cpp)
+target_link_libraries(etalon PRIVATE etalon::bench etalon::datasets_synth etalon::recognition etalon::pyramid etalon::renderer opencv_imgproc CLI11::CLI11 fmt::fmt etalon_options)
 target_compile_definitions(etalon PRIVATE ETALON_VERSION="${PROJECT_VERSION}")
 
 add_subdirectory(bench)

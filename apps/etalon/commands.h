@@ -16,5 +16,6 @@ void AddRecognizeCommand(CLI::App& root, Action& action);
 void AddPsfCommand(CLI::App& root, Action& action);
 void AddEvaluateCommand(CLI::App& root, Action& action);
 void AddSynthCommand(CLI::App& root, Action& action);
+void AddBenchCommand(CLI::App& root, Action& action);
 
 }  // namespace etalon::app

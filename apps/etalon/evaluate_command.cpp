@@ -1,14 +1,13 @@
 // `etalon evaluate --set DIR`: runs `recognize` over a generated set (etalon synth) and scores it.
 #include "commands.h"
 
-#include "etalon/recognition/evaluation.h"
+#include "etalon/bench/run_case.h"
 #include "etalon/renderer/image_io.h"
 #include "etalon/renderer/json_reader.h"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -27,17 +26,7 @@ struct EvaluateArgs {
 
 Truth ReadTruth(const std::string& file) {
   const nlohmann::json j = LoadJsonFile(file);
-  const JsonReader r(j, file, "");
-  Truth t;
-  t.objectFree = r["object_free"].Bool();
-  if (!t.objectFree) {
-    t.type = r["type"].String();
-    t.azimuth_deg = r["azimuth_deg"].Number();
-    t.symmetry_deg = r["symmetry_deg"].Number();
-    const JsonReader p = r["position_px"];
-    t.position_px = Vec2(p.At(0).Number(), p.At(1).Number());
-  }
-  return t;
+  return ParseTruth(JsonReader(j, file, ""));
 }
 
 int RunEvaluate(const EvaluateArgs& a) {
@@ -65,11 +54,10 @@ int RunEvaluate(const EvaluateArgs& a) {
     const Truth truth = ReadTruth((dir / c["truth"].String()).string());
     const Conditions cond = LoadConditions((dir / c["conditions"].String()).string());
     int bits = 8;
-    const auto t0 = std::chrono::steady_clock::now();
     const cv::Mat photo = ReadImage((dir / c["photo"].String()).string(), &bits);
-    const RecognitionResult r = Recognize(photo, bits, cond, models, opt);
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    const Outcome o = Score(r, truth, ms);
+    const ScoredRun run = RecognizeAndScore(photo, bits, cond, models, opt, truth);
+    const Outcome& o = run.outcome;
+    const double ms = o.latency_ms;
     outcomes.push_back(o);
     nlohmann::json line = {{"id", c["id"].String()}, {"object_free", truth.objectFree}, {"true_type", truth.type},
                            {"detected", o.detected}, {"type", o.type}, {"score", o.score},
@@ -81,18 +69,7 @@ int RunEvaluate(const EvaluateArgs& a) {
   }
   if (!a.quiet) std::cerr << "\n";
   const Metrics m = Summarize(outcomes);
-  nlohmann::json j = {{"photos", m.photos},
-                      {"object_photos", m.objectPhotos},
-                      {"object_free_photos", m.objectFreePhotos},
-                      {"type_accuracy", m.typeAccuracy},
-                      {"azimuth_median_deg", m.azimuthMedian_deg},
-                      {"azimuth_p95_deg", m.azimuthP95_deg},
-                      {"position_median_px", m.positionMedian_px},
-                      {"position_p95_px", m.positionP95_px},
-                      {"false_alarm_rate", m.falseAlarmRate},
-                      {"miss_rate", m.missRate},
-                      {"latency_median_ms", m.latencyMedian_ms},
-                      {"latency_p95_ms", m.latencyP95_ms}};
+  const nlohmann::json j = MetricsJson(m);
   if (!a.outcomes.empty()) {
     std::ofstream f(a.outcomes);
     if (!f) throw InputError(a.outcomes, "", "cannot write the file");

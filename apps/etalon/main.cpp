@@ -60,6 +60,7 @@ int main(int argc, char** argv) {
   etalon::app::AddRecognizeCommand(app, action);
   etalon::app::AddEvaluateCommand(app, action);
   etalon::app::AddSynthCommand(app, action);
+  etalon::app::AddBenchCommand(app, action);
 
   std::string commands;
   for (const CLI::App* sub : app.get_subcommands({})) commands += (commands.empty() ? "" : ", ") + sub->get_name();

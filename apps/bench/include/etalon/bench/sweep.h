@@ -1,0 +1,80 @@
+// The configurations `etalon bench` measures and the per-configuration record (docs/benchmarks.md).
+#pragma once
+
+#include "etalon/bench/bench_sets.h"
+#include "etalon/recognition/recognizer.h"
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace etalon {
+
+enum class BenchMethod {
+  kRecognize,   // Recognize() with the configuration's options (default, knob variations, baselines a, d)
+  kFixedBank,   // baseline (b): non-adaptive references (FixedBank)
+  kRotated2D,   // baseline (c): one reference per type rotated in 2-D (RecognizeRotated2D)
+};
+
+struct BenchConfig {
+  std::string name;      // unique, e.g. "default", "max_level=2"
+  std::string knob;      // the knob varied from the default ("" for the default and the baselines)
+  std::string baseline;  // "" or one of "flat", "fixed_bank", "rotate_2d", "no_psf"
+  BenchMethod method = BenchMethod::kRecognize;
+  RecognizeOptions options;
+  double azimuthStep_deg = 0;  // 0: the conditions' own search.azimuth_step_deg
+};
+
+// quick: the default, the four baselines and a few knob variations; full: every knob of the sweep.
+std::vector<BenchConfig> BenchConfigs(bool full);
+
+// The knobs that cannot be swept, with the reason (reported in the outputs, never faked).
+struct UnsweptKnob {
+  std::string knob, reason;
+};
+std::vector<UnsweptKnob> UnsweptKnobs();
+
+struct BenchRecord {
+  BenchConfig config;
+  Metrics metrics;                  // over every photo of both sets
+  Metrics conveyor, landmark;       // per set
+  double error = 0;                 // wrong-answer rate over all photos (see CorrectAnswer)
+  double timeRatio = 0;             // latency median / the default's
+  double errorRatio = -1;           // error / the default's error (−1 when the default's error is 0)
+  double errorDelta = 0;            // error − the default's error
+  double azimuthRatio = -1;         // azimuth median / the default's (−1 when that is 0)
+  double setupMs = 0;               // one-off work not counted per photo (the fixed bank's rendering)
+  bool pareto = false;              // non-dominated in (latency median, error)
+  bool paretoAccuracy = false;      // non-dominated in (latency median, 1 − type accuracy)
+  bool paretoAzimuth = false;       // non-dominated in (latency median, azimuth median error)
+  std::vector<Outcome> outcomes;
+};
+
+// The tolerances of a right answer: an object photo is right when detected with the right type, the
+// azimuth within kAzimuthTolerance_deg (modulo symmetry) and the origin within kPositionTolerance_px;
+// an object-free photo when nothing is detected.
+inline constexpr double kAzimuthTolerance_deg = 10.0;
+inline constexpr double kPositionTolerance_px = 5.0;
+bool CorrectAnswer(const Outcome& o);
+double ErrorRate(const std::vector<Outcome>& outcomes);
+
+// Called after every photo: (configuration index, photo index, photos per configuration).
+using BenchProgress = std::function<void(size_t config, size_t photo, size_t photos)>;
+
+// Runs one configuration over every case.
+BenchRecord RunConfig(const BenchConfig& config, const BenchSets& sets, const BenchProgress& progress = {},
+                      size_t configIndex = 0);
+
+// The error measures the Pareto fronts are taken against: the wrong-answer rate, and the azimuth median
+// error (180° for a configuration that types no photo right: it has no azimuth to show).
+enum class ErrorMeasure { kWrongAnswers, kAzimuthMedian };
+double ErrorOf(const BenchRecord& r, ErrorMeasure m);
+
+// Fills the ratios against the record named "default" and the Pareto flags.
+void CompareRecords(std::vector<BenchRecord>& records);
+
+// Indices of the points not dominated in (x ↓, y ↓): no other point is at most as large in both and
+// smaller in one.
+std::vector<bool> NonDominated(const std::vector<double>& x, const std::vector<double>& y);
+
+}  // namespace etalon

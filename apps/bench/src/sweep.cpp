@@ -1,0 +1,157 @@
+#include "etalon/bench/sweep.h"
+
+#include "etalon/bench/baselines.h"
+#include "etalon/bench/run_case.h"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <memory>
+
+namespace etalon {
+namespace {
+
+BenchConfig Knob(const std::string& name, const std::string& knob, const std::function<void(BenchConfig&)>& set) {
+  BenchConfig c;
+  c.name = name;
+  c.knob = knob;
+  set(c);
+  return c;
+}
+
+BenchConfig Baseline(const std::string& name, BenchMethod method, const std::function<void(RecognizeOptions&)>& set = {}) {
+  BenchConfig c;
+  c.name = "baseline_" + name;
+  c.baseline = name;
+  c.method = method;
+  if (set) set(c.options);
+  return c;
+}
+
+}  // namespace
+
+std::vector<BenchConfig> BenchConfigs(bool full) {
+  std::vector<BenchConfig> v;
+  v.push_back(Knob("default", "", [](BenchConfig&) {}));
+  v.push_back(Baseline("flat", BenchMethod::kRecognize, [](RecognizeOptions& o) { o.pyramid = false; }));
+  v.push_back(Baseline("fixed_bank", BenchMethod::kFixedBank));
+  v.push_back(Baseline("rotate_2d", BenchMethod::kRotated2D));
+  v.push_back(Baseline("no_psf", BenchMethod::kRecognize, [](RecognizeOptions& o) { o.psfAdaptation = false; }));
+  v.push_back(Knob("max_level=2", "max_level", [](BenchConfig& c) { c.options.maxLevel = 2; }));
+  v.push_back(Knob("azimuth_step=10", "azimuth_step_deg", [](BenchConfig& c) { c.azimuthStep_deg = 10; }));
+  v.push_back(Knob("final_spp=1", "final_samples_per_side", [](BenchConfig& c) { c.options.finalSamplesPerSide = 1; }));
+  if (!full) return v;
+  v.push_back(Knob("max_level=1", "max_level", [](BenchConfig& c) { c.options.maxLevel = 1; }));
+  v.push_back(Knob("max_level=4", "max_level", [](BenchConfig& c) { c.options.maxLevel = 4; }));
+  v.push_back(Knob("coarsest_level=1", "coarsest_level", [](BenchConfig& c) { c.options.coarsestLevel = 1; }));
+  v.push_back(Knob("coarsest_level=2", "coarsest_level", [](BenchConfig& c) { c.options.coarsestLevel = 2; }));
+  v.push_back(Knob("azimuth_step=2.5", "azimuth_step_deg", [](BenchConfig& c) { c.azimuthStep_deg = 2.5; }));
+  v.push_back(Knob("azimuth_step=15", "azimuth_step_deg", [](BenchConfig& c) { c.azimuthStep_deg = 15; }));
+  v.push_back(Knob("top_k=2", "top_k", [](BenchConfig& c) { c.options.topK = 2; }));
+  v.push_back(Knob("top_k=12", "top_k", [](BenchConfig& c) { c.options.topK = 12; }));
+  v.push_back(Knob("per_type=1", "per_type", [](BenchConfig& c) { c.options.perType = 1; }));
+  v.push_back(Knob("early_stop=0.90", "early_stop_score", [](BenchConfig& c) { c.options.earlyStopScore = 0.90; }));
+  v.push_back(Knob("early_stop=off", "early_stop_score", [](BenchConfig& c) { c.options.earlyStopScore = 2.0; }));
+  v.push_back(Knob("final_spp=3", "final_samples_per_side", [](BenchConfig& c) { c.options.finalSamplesPerSide = 3; }));
+  v.push_back(Knob("refine_azimuth=off", "refine_azimuth", [](BenchConfig& c) { c.options.refineAzimuth = false; }));
+  return v;
+}
+
+std::vector<UnsweptKnob> UnsweptKnobs() {
+  return {{"kernel_precision (float vs double)",
+           "the renderer, the correlation and the pyramid have a single double-precision (renderer) / float "
+           "(images, OpenCV matchTemplate) path and no switch between them, so this knob cannot be swept"}};
+}
+
+bool CorrectAnswer(const Outcome& o) {
+  if (o.truth.objectFree) return !o.falseAlarm;
+  return o.typeCorrect && o.azimuthError_deg <= kAzimuthTolerance_deg && o.positionError_px <= kPositionTolerance_px;
+}
+
+double ErrorRate(const std::vector<Outcome>& outcomes) {
+  if (outcomes.empty()) return 0;
+  int wrong = 0;
+  for (const Outcome& o : outcomes) wrong += !CorrectAnswer(o);
+  return double(wrong) / double(outcomes.size());
+}
+
+BenchRecord RunConfig(const BenchConfig& config, const BenchSets& sets, const BenchProgress& progress,
+                      size_t configIndex) {
+  BenchRecord rec;
+  rec.config = config;
+  // One-off set-up: the fixed banks, rendered once per set and reused for every photo of it.
+  std::vector<std::unique_ptr<FixedBank>> banks(sets.banks.size());
+  if (config.method == BenchMethod::kFixedBank)
+    for (size_t b = 0; b < sets.banks.size(); ++b) {
+      const double step = config.azimuthStep_deg > 0 ? config.azimuthStep_deg : 5.0;
+      banks[b] = std::make_unique<FixedBank>(sets.banks[b], step);
+      rec.setupMs += banks[b]->buildMs();
+    }
+  std::vector<Outcome> conveyor, landmark;
+  for (size_t i = 0; i < sets.cases.size(); ++i) {
+    const BenchCase& c = sets.cases[i];
+    Conditions cond = c.conditions;
+    if (config.azimuthStep_deg > 0) cond.search.azimuthStep_deg = config.azimuthStep_deg;
+    const std::vector<LoadedModel>& models = sets.banks[static_cast<size_t>(c.bank)];
+    Outcome o;
+    if (config.method == BenchMethod::kRecognize) {
+      o = RecognizeAndScore(c.photo, c.bitDepth, cond, models, config.options, c.truth).outcome;
+    } else {
+      const auto t0 = std::chrono::steady_clock::now();
+      const RecognitionResult r =
+          config.method == BenchMethod::kFixedBank
+              ? banks[static_cast<size_t>(c.bank)]->Recognize(c.photo, c.bitDepth, cond, models, config.options.detectThreshold)
+              : RecognizeRotated2D(c.photo, c.bitDepth, cond, models, config.options.detectThreshold);
+      o = Score(r, c.truth, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    }
+    rec.outcomes.push_back(o);
+    (c.set == "landmark" ? landmark : conveyor).push_back(o);
+    if (progress) progress(configIndex, i, sets.cases.size());
+  }
+  rec.metrics = Summarize(rec.outcomes);
+  rec.conveyor = Summarize(conveyor);
+  rec.landmark = Summarize(landmark);
+  rec.error = ErrorRate(rec.outcomes);
+  return rec;
+}
+
+double ErrorOf(const BenchRecord& r, ErrorMeasure m) {
+  if (m == ErrorMeasure::kWrongAnswers) return r.error;
+  return r.metrics.typeAccuracy > 0 ? r.metrics.azimuthMedian_deg : 180.0;
+}
+
+std::vector<bool> NonDominated(const std::vector<double>& x, const std::vector<double>& y) {
+  std::vector<bool> front(x.size(), true);
+  for (size_t i = 0; i < x.size(); ++i)
+    for (size_t j = 0; j < x.size() && front[i]; ++j)
+      if (j != i && x[j] <= x[i] && y[j] <= y[i] && (x[j] < x[i] || y[j] < y[i])) front[i] = false;
+  return front;
+}
+
+void CompareRecords(std::vector<BenchRecord>& records) {
+  const BenchRecord* def = nullptr;
+  for (const BenchRecord& r : records)
+    if (r.config.name == "default") def = &r;
+  std::vector<double> t, e, a, z;
+  for (const BenchRecord& r : records) {
+    t.push_back(r.metrics.latencyMedian_ms);
+    e.push_back(r.error);
+    a.push_back(1.0 - r.metrics.typeAccuracy);
+    z.push_back(ErrorOf(r, ErrorMeasure::kAzimuthMedian));
+  }
+  const std::vector<bool> front = NonDominated(t, e), frontAcc = NonDominated(t, a), frontAz = NonDominated(t, z);
+  const double t0 = def ? def->metrics.latencyMedian_ms : 0, e0 = def ? def->error : 0;
+  const double a0 = def ? def->metrics.azimuthMedian_deg : 0;
+  for (size_t i = 0; i < records.size(); ++i) {
+    BenchRecord& r = records[i];
+    r.pareto = front[i];
+    r.paretoAccuracy = frontAcc[i];
+    r.paretoAzimuth = frontAz[i];
+    r.timeRatio = t0 > 0 ? r.metrics.latencyMedian_ms / t0 : 0;
+    r.errorRatio = e0 > 0 ? r.error / e0 : -1;
+    r.errorDelta = r.error - e0;
+    r.azimuthRatio = a0 > 0 ? r.metrics.azimuthMedian_deg / a0 : -1;
+  }
+}
+
+}  // namespace etalon

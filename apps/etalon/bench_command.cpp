@@ -1,0 +1,146 @@
+// `etalon bench [--quick | --full] --out DIR`: run time against error over seeded synthetic sets, with the
+// baselines of docs/benchmarks.md in the same run (../shared/contract.md).
+#include "commands.h"
+
+#include "etalon/bench/report.h"
+#include "etalon/renderer/error.h"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <thread>
+
+namespace etalon::app {
+namespace {
+
+struct BenchArgs {
+  bool quick = false, full = false, quiet = false;
+  std::string out;
+  int cases = 0;
+  std::uint64_t seed = 1;
+};
+
+std::string FirstLineWith(const std::string& file, const std::string& key) {
+  std::ifstream f(file);
+  std::string line;
+  while (std::getline(f, line))
+    if (line.rfind(key, 0) == 0) {
+      const auto colon = line.find(':');
+      return colon == std::string::npos ? line : line.substr(colon + 2);
+    }
+  return "";
+}
+
+std::string MachineDescription() {
+  std::string cpu = FirstLineWith("/proc/cpuinfo", "model name");
+  std::string load;
+  std::ifstream("/proc/loadavg") >> load;
+  return fmt::format("{} ({} hardware threads), load average {} at the start", cpu.empty() ? "unknown CPU" : cpu,
+                     std::thread::hardware_concurrency(), load.empty() ? "?" : load);
+}
+
+std::string Duration(double s) {
+  const int t = static_cast<int>(std::lround(std::max(0.0, s)));
+  return t >= 60 ? fmt::format("{}m{:02d}s", t / 60, t % 60) : fmt::format("{}s", t);
+}
+
+int RunBench(const BenchArgs& a) {
+  using Clock = std::chrono::steady_clock;
+  const auto tStart = Clock::now();
+  PrepareOutputDir(a.out);  // fail before the long run, not after it
+  const bool full = a.full;
+  BenchSetOptions so;
+  so.seed = a.seed;
+  if (full) {
+    so.conveyorParts = 16, so.conveyorEmpty = 6, so.landmarkCases = 6, so.landmarkEmpty = 3;
+  } else {
+    so.conveyorParts = 4, so.conveyorEmpty = 2, so.landmarkCases = 2, so.landmarkEmpty = 1;
+  }
+  if (a.cases > 0) {
+    so.conveyorParts = a.cases;
+    so.conveyorEmpty = std::max(1, a.cases / 3);
+    so.landmarkCases = std::max(1, a.cases / 2);
+    so.landmarkEmpty = std::max(1, a.cases / 4);
+  }
+  const bool tty = !a.quiet && ::isatty(2);
+  if (!a.quiet) std::cerr << "bench: generating the sets…\n";
+  const BenchSets sets = MakeBenchSets(so);
+  const double setsMs = std::chrono::duration<double, std::milli>(Clock::now() - tStart).count();
+
+  const std::vector<BenchConfig> configs = BenchConfigs(full);
+  const size_t totalRuns = configs.size() * sets.cases.size();
+  const auto tRun = Clock::now();
+  size_t done = 0;
+  auto progress = [&](size_t config, size_t photo, size_t photos) {
+    ++done;
+    if (!tty) return;
+    const double elapsed = std::chrono::duration<double>(Clock::now() - tRun).count();
+    const double eta = elapsed / done * static_cast<double>(totalRuns - done);
+    constexpr int kBar = 30;
+    const int filled = static_cast<int>(kBar * done / totalRuns);
+    std::cerr << fmt::format("\r[{}{}] {}/{}  config {}/{} {:<22} photo {}/{}  ETA {}   ", std::string(filled, '#'),
+                             std::string(kBar - filled, '.'), done, totalRuns, config + 1, configs.size(),
+                             configs[config].name, photo + 1, photos, Duration(eta))
+              << std::flush;
+  };
+  std::vector<BenchRecord> records;
+  for (size_t i = 0; i < configs.size(); ++i) {
+    records.push_back(RunConfig(configs[i], sets, progress, i));
+    if (!a.quiet && !tty) {
+      const BenchRecord& r = records.back();
+      std::cerr << fmt::format("bench: [{}/{}] {}: median {:.0f} ms, type accuracy {:.2f}, error {:.2f} ({} elapsed)\n",
+                               i + 1, configs.size(), r.config.name, r.metrics.latencyMedian_ms,
+                               r.metrics.typeAccuracy, r.error,
+                               Duration(std::chrono::duration<double>(Clock::now() - tStart).count()));
+    }
+  }
+  if (tty) std::cerr << "\n";
+  CompareRecords(records);
+
+  BenchRunInfo info;
+  info.mode = full ? "full" : "quick";
+  info.command = fmt::format("etalon bench --{} --out {}{}{}", info.mode, a.out,
+                             a.cases > 0 ? fmt::format(" --cases {}", a.cases) : "",
+                             a.seed != 1 ? fmt::format(" --seed {}", a.seed) : "");
+  info.machine = MachineDescription();
+  info.conditionsAzimuthStep_deg = sets.cases.empty() ? 5.0 : sets.cases[0].conditions.search.azimuthStep_deg;
+  for (const BenchCase& c : sets.cases) {
+    const bool lm = c.set == "landmark";
+    (c.truth.objectFree ? (lm ? info.landmarkEmpty : info.conveyorEmpty) : (lm ? info.landmarkPhotos : info.conveyorPhotos))++;
+  }
+  info.width = so.width;
+  info.height = so.height;
+  info.seed = so.seed;
+  info.setsMs = setsMs;
+  info.totalMs = std::chrono::duration<double, std::milli>(Clock::now() - tStart).count();
+  WriteBenchOutputs(a.out, records, info);
+  const ParetoStatus ps = DefaultParetoStatus(records);
+  std::cout << fmt::format("bench: {} configurations × {} photos in {}; default {} the Pareto front (time gap {:+.0f} %); "
+                           "results in {}\n",
+                           records.size(), sets.cases.size(), Duration(info.totalMs / 1000),
+                           ps.onFront ? "on" : "not on", 100 * ps.timeGap, a.out);
+  return 0;
+}
+
+}  // namespace
+
+void AddBenchCommand(CLI::App& root, Action& action) {
+  auto args = std::make_shared<BenchArgs>();
+  CLI::App* c = root.add_subcommand("bench", "Run time against error: sweep the recogniser's knobs and the baselines over seeded synthetic sets");
+  CLI::Option* quick = c->add_flag("--quick", args->quick, "A small set and a few configurations (the default; < 2 min)");
+  c->add_flag("--full", args->full, "The full sweep")->excludes(quick);
+  c->add_option("--out", args->out, "Output directory (results.csv, results.json, results.md, pareto.png)")->required();
+  c->add_option("--cases", args->cases, "Part photos of the conveyor set (the other subsets scale with it)")
+      ->check(CLI::Range(1, 10000));
+  c->add_option("--seed", args->seed, "Seed of the generated sets");
+  c->add_flag("-q,--quiet", args->quiet, "No progress on stderr");
+  c->callback([args, &action] {
+    action = [args] { return RunBench(*args); };
+  });
+}
+
+}  // namespace etalon::app

@@ -1,0 +1,97 @@
+// `etalon bench` as a subprocess: the smallest quick run writes all four outputs, well-formed; bad input
+// gives one line and exit code 2 (../shared/contract.md).
+#include "support/run_etalon.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using etalon::test::RunEtalon;
+using etalon::test::RunResult;
+
+class BenchCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    char tmpl[] = "/tmp/etalon-bench-XXXXXX";
+    ASSERT_NE(::mkdtemp(tmpl), nullptr);
+    dir_ = tmpl;
+  }
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+  static std::string Read(const fs::path& p) {
+    std::ifstream f(p, std::ios::binary);
+    std::stringstream s;
+    s << f.rdbuf();
+    return s.str();
+  }
+  void ExpectOneLineBadInput(const RunResult& r, const std::string& mention) {
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_EQ(r.err.rfind("etalon: ", 0), 0u) << r.err;
+    EXPECT_NE(r.err.find(mention), std::string::npos) << r.err;
+  }
+  fs::path dir_;
+};
+
+TEST_F(BenchCli, SmallestQuickRunWritesAllOutputs) {
+  const RunResult r = RunEtalon({"bench", "--quick", "--cases", "1", "--out", "out", "-q"}, dir_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const fs::path out = dir_ / "out";
+  const nlohmann::json j = nlohmann::json::parse(Read(out / "results.json"));
+  const nlohmann::json& cs = j.at("configurations");
+  ASSERT_GE(cs.size(), 5u);
+  bool sawDefault = false;
+  for (const nlohmann::json& c : cs) {
+    for (const char* key : {"latency_median_ms", "latency_p95_ms", "type_accuracy", "azimuth_median_deg",
+                            "position_median_px", "false_alarm_rate", "miss_rate", "error", "time_ratio"})
+      EXPECT_TRUE(c.at(key).is_number()) << c.at("name") << " " << key;
+    EXPECT_TRUE(c.at("pareto").is_boolean());
+    EXPECT_TRUE(c.at("knobs").is_object());
+    EXPECT_GT(c.at("latency_median_ms").get<double>(), 0.0);
+    EXPECT_EQ(c.at("photos").get<int>(), 4);  // 1 part + 1 object-free, 1 landmark + 1 object-free
+    sawDefault = sawDefault || c.at("name") == "default";
+  }
+  EXPECT_TRUE(sawDefault);
+  EXPECT_TRUE(j.at("unswept_knobs").is_array());
+  const std::string csv = Read(out / "results.csv");
+  EXPECT_EQ(static_cast<size_t>(std::count(csv.begin(), csv.end(), '\n')), cs.size() + 1);
+  EXPECT_EQ(csv.rfind("name,baseline,knob,", 0), 0u);
+  const std::string md = Read(out / "results.md");
+  EXPECT_NE(md.find("| **default** |"), std::string::npos);
+  EXPECT_NE(md.find("## Baselines against the default"), std::string::npos);
+  const cv::Mat png = cv::imread((out / "pareto.png").string());
+  EXPECT_FALSE(png.empty());
+  EXPECT_GT(png.cols, 400);
+  for (const auto& e : fs::directory_iterator(out)) EXPECT_NE(e.path().extension(), ".tmp") << e.path();
+}
+
+TEST_F(BenchCli, UnknownOptionIsOneLine) {
+  const RunResult r = RunEtalon({"bench", "--quick", "--bogus", "--out", "out"}, dir_);
+  ExpectOneLineBadInput(r, "--bogus");
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+}
+
+TEST_F(BenchCli, UnwritableOutIsOneLine) {
+  std::ofstream(dir_ / "file") << "not a directory";
+  const RunResult r = RunEtalon({"bench", "--quick", "--out", "file/sub"}, dir_);
+  ExpectOneLineBadInput(r, "file/sub");
+}
+
+TEST_F(BenchCli, QuickAndFullExcludeEachOther) {
+  const RunResult r = RunEtalon({"bench", "--quick", "--full", "--out", "out"}, dir_);
+  ExpectOneLineBadInput(r, "--full");
+}
+
+}  // namespace
