@@ -6,6 +6,7 @@
 #include "etalon/renderer/error.h"
 
 #include <fmt/format.h>
+#include <tbb/global_control.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -21,6 +22,7 @@ struct BenchArgs {
   bool quick = false, full = false, quiet = false;
   std::string out;
   int cases = 0;
+  int threads = 1;
   std::uint64_t seed = 1;
 };
 
@@ -52,13 +54,19 @@ int RunBench(const BenchArgs& a) {
   using Clock = std::chrono::steady_clock;
   const auto tStart = Clock::now();
   PrepareOutputDir(a.out);  // fail before the long run, not after it
+  // One thread by default: Recognize()'s azimuth refinement evaluates its two brackets in parallel and both
+  // append to one cache vector, a data race that crashed a full run ("double free"); serial runs avoid it.
+  std::unique_ptr<tbb::global_control> threadLimit;
+  if (a.threads > 0)
+    threadLimit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                        static_cast<size_t>(a.threads));
   const bool full = a.full;
   BenchSetOptions so;
   so.seed = a.seed;
   if (full) {
     so.conveyorParts = 16, so.conveyorEmpty = 6, so.landmarkCases = 6, so.landmarkEmpty = 3;
   } else {
-    so.conveyorParts = 4, so.conveyorEmpty = 2, so.landmarkCases = 2, so.landmarkEmpty = 1;
+    so.conveyorParts = 3, so.conveyorEmpty = 1, so.landmarkCases = 1, so.landmarkEmpty = 1;
   }
   if (a.cases > 0) {
     so.conveyorParts = a.cases;
@@ -92,8 +100,9 @@ int RunBench(const BenchArgs& a) {
     records.push_back(RunConfig(configs[i], sets, progress, i));
     if (!a.quiet && !tty) {
       const BenchRecord& r = records.back();
-      std::cerr << fmt::format("bench: [{}/{}] {}: median {:.0f} ms, type accuracy {:.2f}, error {:.2f} ({} elapsed)\n",
-                               i + 1, configs.size(), r.config.name, r.metrics.latencyMedian_ms,
+      std::cerr << fmt::format("bench: [{}/{}] {}: median {:.0f} ms CPU, {:.0f} ms wall, type accuracy {:.2f}, error "
+                               "{:.2f} ({} elapsed)\n",
+                               i + 1, configs.size(), r.config.name, r.cpuMedian_ms, r.metrics.latencyMedian_ms,
                                r.metrics.typeAccuracy, r.error,
                                Duration(std::chrono::duration<double>(Clock::now() - tStart).count()));
     }
@@ -105,8 +114,9 @@ int RunBench(const BenchArgs& a) {
   info.mode = full ? "full" : "quick";
   info.command = fmt::format("etalon bench --{} --out {}{}{}", info.mode, a.out,
                              a.cases > 0 ? fmt::format(" --cases {}", a.cases) : "",
-                             a.seed != 1 ? fmt::format(" --seed {}", a.seed) : "");
-  info.machine = MachineDescription();
+                             a.seed != 1 ? fmt::format(" --seed {}", a.seed) : "",
+                             a.threads != 1 ? fmt::format(" --threads {}", a.threads) : "");
+  info.machine = MachineDescription() + fmt::format(", {} worker thread(s)", a.threads > 0 ? std::to_string(a.threads) : "all");
   info.conditionsAzimuthStep_deg = sets.cases.empty() ? 5.0 : sets.cases[0].conditions.search.azimuthStep_deg;
   for (const BenchCase& c : sets.cases) {
     const bool lm = c.set == "landmark";
@@ -137,6 +147,9 @@ void AddBenchCommand(CLI::App& root, Action& action) {
   c->add_option("--cases", args->cases, "Part photos of the conveyor set (the other subsets scale with it)")
       ->check(CLI::Range(1, 10000));
   c->add_option("--seed", args->seed, "Seed of the generated sets");
+  c->add_option("--threads", args->threads,
+                "Worker threads (0: all cores). Default 1: Recognize()'s parallel azimuth refinement has a data race")
+      ->check(CLI::Range(0, 1024));
   c->add_flag("-q,--quiet", args->quiet, "No progress on stderr");
   c->callback([args, &action] {
     action = [args] { return RunBench(*args); };

@@ -55,7 +55,7 @@ TEST_F(BenchCli, SmallestQuickRunWritesAllOutputs) {
   bool sawDefault = false;
   for (const nlohmann::json& c : cs) {
     for (const char* key : {"latency_median_ms", "latency_p95_ms", "type_accuracy", "azimuth_median_deg",
-                            "position_median_px", "false_alarm_rate", "miss_rate", "error", "time_ratio"})
+                            "position_median_px", "false_alarm_rate", "miss_rate", "error", "time_ratio", "cpu_median_ms"})
       EXPECT_TRUE(c.at(key).is_number()) << c.at("name") << " " << key;
     EXPECT_TRUE(c.at("pareto").is_boolean());
     EXPECT_TRUE(c.at("knobs").is_object());

@@ -24,6 +24,7 @@ BenchRecord Record(const std::string& name, double latency_ms, double error, con
   r.config.baseline = baseline;
   r.metrics.photos = 10;
   r.metrics.latencyMedian_ms = latency_ms;
+  r.cpuMedian_ms = latency_ms;
   r.metrics.latencyP95_ms = 1.5 * latency_ms;
   r.metrics.typeAccuracy = 1.0 - error;
   r.metrics.azimuthMedian_deg = 2.0;
@@ -71,7 +72,7 @@ TEST(BenchPareto, DefaultStatusMeasuresTheTimeGap) {
   EXPECT_FALSE(s.onFront);
   EXPECT_NEAR(s.timeGap, 0.10, 1e-12);
   EXPECT_TRUE(s.withinTenPercent);
-  rs[0].metrics.latencyMedian_ms = 120;
+  rs[0].cpuMedian_ms = 120;
   CompareRecords(rs);
   EXPECT_FALSE(DefaultParetoStatus(rs).withinTenPercent);
 }

@@ -70,13 +70,13 @@ ParetoStatus DefaultParetoStatus(const std::vector<BenchRecord>& records, ErrorM
   auto onFront = [&](const BenchRecord& r) { return measure == ErrorMeasure::kWrongAnswers ? r.pareto : r.paretoAzimuth; };
   s.onFront = onFront(*def);
   const double e0 = ErrorOf(*def, measure);
-  double tBest = def->metrics.latencyMedian_ms, eBest = e0;
+  double tBest = TimeOf(*def), eBest = e0;
   for (const BenchRecord& r : records) {
     if (!onFront(r)) continue;
-    if (ErrorOf(r, measure) <= e0) tBest = std::min(tBest, r.metrics.latencyMedian_ms);
-    if (r.metrics.latencyMedian_ms <= def->metrics.latencyMedian_ms) eBest = std::min(eBest, ErrorOf(r, measure));
+    if (ErrorOf(r, measure) <= e0) tBest = std::min(tBest, TimeOf(r));
+    if (TimeOf(r) <= TimeOf(*def)) eBest = std::min(eBest, ErrorOf(r, measure));
   }
-  s.timeGap = tBest > 0 ? def->metrics.latencyMedian_ms / tBest - 1.0 : 0.0;
+  s.timeGap = tBest > 0 ? TimeOf(*def) / tBest - 1.0 : 0.0;
   s.errorGap = e0 - eBest;
   s.withinTenPercent = s.onFront || s.timeGap <= 0.10 * (1 + 1e-9);
   return s;
@@ -118,7 +118,10 @@ nlohmann::json RecordJson(const BenchRecord& r, double conditionsStep) {
                                     {"position_median_px", r.landmark.positionMedian_px},
                                     {"false_alarm_rate", r.landmark.falseAlarmRate},
                                     {"latency_median_ms", r.landmark.latencyMedian_ms}}},
+                      {"cpu_median_ms", r.cpuMedian_ms},
+                      {"cpu_p95_ms", r.cpuP95_ms},
                       {"time_ratio", r.timeRatio},
+                      {"latency_ratio", r.latencyRatio},
                       {"error_ratio", ratio(r.errorRatio)},
                       {"error_delta", r.errorDelta},
                       {"azimuth_ratio", ratio(r.azimuthRatio)},
@@ -147,8 +150,8 @@ nlohmann::json ResultsJson(const std::vector<BenchRecord>& records, const BenchR
                                            "with the right type, azimuth within {} deg (mod symmetry) and position "
                                            "within {} px; an object-free photo when nothing is detected",
                                            kAzimuthTolerance_deg, kPositionTolerance_px)},
-          {"pareto_definition", "pareto: non-dominated in (latency_median_ms, error); pareto_type_accuracy: in "
-                                "(latency_median_ms, 1 - type_accuracy); pareto_azimuth: in (latency_median_ms, "
+          {"pareto_definition", "pareto: non-dominated in (cpu_median_ms, error); pareto_type_accuracy: in "
+                                "(cpu_median_ms, 1 - type_accuracy); pareto_azimuth: in (cpu_median_ms, "
                                 "azimuth_median_deg, 180 when no photo is typed right)"},
           {"default_pareto", {{"on_front", ps.onFront}, {"time_gap", ps.timeGap}, {"error_gap", ps.errorGap},
                               {"within_10_percent", ps.withinTenPercent}}},
@@ -164,20 +167,20 @@ std::string ResultsCsv(const std::vector<BenchRecord>& records, const BenchRunIn
   std::string s =
       "name,baseline,knob,method,pyramid,coarsest_level,max_level,top_k,per_type,early_stop_score,psf_adaptation,"
       "final_samples_per_side,refine_azimuth,azimuth_step_deg,kernel_precision,photos,latency_median_ms,"
-      "latency_p95_ms,type_accuracy,azimuth_median_deg,azimuth_p95_deg,position_median_px,position_p95_px,"
-      "false_alarm_rate,miss_rate,error,time_ratio,error_ratio,error_delta,setup_ms,pareto,pareto_type_accuracy,"
+      "latency_p95_ms,cpu_median_ms,cpu_p95_ms,type_accuracy,azimuth_median_deg,azimuth_p95_deg,position_median_px,position_p95_px,"
+      "false_alarm_rate,miss_rate,error,time_ratio,latency_ratio,error_ratio,error_delta,setup_ms,pareto,pareto_type_accuracy,"
       "pareto_azimuth\n";
   for (const BenchRecord& r : records) {
     const RecognizeOptions& o = r.config.options;
     const Metrics& m = r.metrics;
-    s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.3f},{:.3f},{:.4f},{:.3f},{:.3f},{:.3f},{:.3f},"
-                     "{:.4f},{:.4f},{:.4f},{:.4f},{},{:.4f},{:.1f},{},{},{}\n",
+    s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.3f},{:.3f},{:.3f},{:.3f},{:.4f},{:.3f},{:.3f},{:.3f},{:.3f},"
+                     "{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{},{:.4f},{:.1f},{},{},{}\n",
                      r.config.name, r.config.baseline, r.config.knob, MethodName(r.config.method), o.pyramid,
                      o.coarsestLevel, o.maxLevel, o.topK, o.perType, o.earlyStopScore, o.psfAdaptation,
                      o.finalSamplesPerSide, o.refineAzimuth, Step(r.config, info.conditionsAzimuthStep_deg), "fixed",
-                     m.photos, m.latencyMedian_ms, m.latencyP95_ms, m.typeAccuracy, m.azimuthMedian_deg,
+                     m.photos, m.latencyMedian_ms, m.latencyP95_ms, r.cpuMedian_ms, r.cpuP95_ms, m.typeAccuracy, m.azimuthMedian_deg,
                      m.azimuthP95_deg, m.positionMedian_px, m.positionP95_px, m.falseAlarmRate, m.missRate, r.error,
-                     r.timeRatio, r.errorRatio < 0 ? std::string() : fmt::format("{:.4f}", r.errorRatio), r.errorDelta,
+                     r.timeRatio, r.latencyRatio, r.errorRatio < 0 ? std::string() : fmt::format("{:.4f}", r.errorRatio), r.errorDelta,
                      r.setupMs, r.pareto, r.paretoAccuracy, r.paretoAzimuth);
   }
   return s;
@@ -193,30 +196,32 @@ std::string ResultsMarkdown(const std::vector<BenchRecord>& records, const Bench
   s += fmt::format("- error = wrong-answer rate over all photos (object photo right: detected, right type, azimuth "
                    "within {} deg mod symmetry, position within {} px; object-free photo right: nothing detected)\n",
                    kAzimuthTolerance_deg, kPositionTolerance_px);
-  s += "- ratios are against `default`; pareto = not dominated in (median latency, error)\n\n";
-  s += "| configuration | median ms | p95 ms | time ratio | type acc. | azimuth med. ° | azimuth p95 ° | position med. px "
+  s += "- time = process CPU time per photo (with one worker thread: the latency's work without other programs' "
+       "load); latency = wall time; ratios are against `default`; Pareto = not dominated in (median CPU time, "
+       "error) and in (median CPU time, azimuth median)\n\n";
+  s += "| configuration | CPU med. ms | CPU p95 ms | latency med. ms | latency p95 ms | time ratio | type acc. | azimuth med. ° | azimuth p95 ° | position med. px "
        "| false alarms | misses | error | Δerror | Pareto (error) | Pareto (azimuth) |\n";
-  s += "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|:-:|:-:|\n";
+  s += "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|:-:|:-:|\n";
   for (const BenchRecord& r : records) {
     const Metrics& m = r.metrics;
     const std::string name = r.config.name == "default" ? "**default**" : r.config.name;
-    s += fmt::format("| {} | {:.0f} | {:.0f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | "
+    s += fmt::format("| {} | {:.0f} | {:.0f} | {:.0f} | {:.0f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | "
                      "{:+.2f} | {} | {} |\n",
-                     name, m.latencyMedian_ms, m.latencyP95_ms, r.timeRatio, m.typeAccuracy, m.azimuthMedian_deg,
+                     name, r.cpuMedian_ms, r.cpuP95_ms, m.latencyMedian_ms, m.latencyP95_ms, r.timeRatio, m.typeAccuracy, m.azimuthMedian_deg,
                      m.azimuthP95_deg, m.positionMedian_px, m.falseAlarmRate, m.missRate, r.error, r.errorDelta,
                      r.pareto ? "yes" : "", r.paretoAzimuth ? "yes" : "");
   }
-  s += "\n## Baselines against the default\n\n| baseline | time ratio | error ratio | Δerror | azimuth ratio | setup ms |\n"
-       "|---|---:|---:|---:|---:|---:|\n";
+  s += "\n## Baselines against the default\n\n| baseline | time ratio (CPU) | latency ratio | error ratio | Δerror | "
+       "azimuth ratio | setup ms |\n|---|---:|---:|---:|---:|---:|---:|\n";
   for (const BenchRecord& r : records)
     if (!r.config.baseline.empty())
-      s += fmt::format("| {} | {:.2f} | {} | {:+.2f} | {} | {:.0f} |\n", r.config.baseline, r.timeRatio,
+      s += fmt::format("| {} | {:.2f} | {:.2f} | {} | {:+.2f} | {} | {:.0f} |\n", r.config.baseline, r.timeRatio, r.latencyRatio,
                        RatioText(r.errorRatio), r.errorDelta, RatioText(r.azimuthRatio), r.setupMs);
   s += "\n## The default against the Pareto fronts\n\n";
   for (const auto& [measure, label] : {std::pair{ErrorMeasure::kWrongAnswers, "wrong-answer rate"},
                                        std::pair{ErrorMeasure::kAzimuthMedian, "azimuth median error (deg)"}}) {
     const ParetoStatus ps = DefaultParetoStatus(records, measure);
-    s += fmt::format("- latency against {}: {} (time gap to the fastest front point at most as wrong: {:+.0f} %; "
+    s += fmt::format("- CPU time against {}: {} (time gap to the fastest front point at most as wrong: {:+.0f} %; "
                      "error gap to the least wrong front point at most as slow: {:+.2f}); within 10 %: {}\n",
                      label, ps.onFront ? "on the front" : "not on the front", 100 * ps.timeGap, ps.errorGap,
                      ps.withinTenPercent ? "yes" : "no");
@@ -234,8 +239,8 @@ cv::Mat ParetoPlot(const std::vector<BenchRecord>& records, const BenchRunInfo& 
   const int font = cv::FONT_HERSHEY_SIMPLEX;
   double tMin = 1e300, tMax = 0, eMax = 0;
   for (const BenchRecord& r : records) {
-    tMin = std::min(tMin, std::max(1e-3, r.metrics.latencyMedian_ms));
-    tMax = std::max(tMax, std::max(1e-3, r.metrics.latencyMedian_ms));
+    tMin = std::min(tMin, std::max(1e-3, TimeOf(r)));
+    tMax = std::max(tMax, std::max(1e-3, TimeOf(r)));
     eMax = std::max(eMax, r.error);
   }
   if (records.empty()) tMin = 1, tMax = 10;
@@ -264,7 +269,7 @@ cv::Mat ParetoPlot(const std::vector<BenchRecord>& records, const BenchRunInfo& 
     cv::putText(img, fmt::format("{:.2f}", e), {left - 48, y + 5}, font, 0.45, black, 1, cv::LINE_AA);
   }
   cv::rectangle(img, {left, top}, {left + pw, top + ph}, black, 1);
-  cv::putText(img, "median latency per photo, ms (log scale)", {left + pw / 2 - 170, H - 20}, font, 0.55, black, 1,
+  cv::putText(img, "median CPU time per photo, ms (log scale; 1 worker thread)", {left + pw / 2 - 240, H - 20}, font, 0.55, black, 1,
               cv::LINE_AA);
   {
     cv::Mat label(24, 300, CV_8UC3, cv::Scalar(255, 255, 255));
@@ -283,16 +288,16 @@ cv::Mat ParetoPlot(const std::vector<BenchRecord>& records, const BenchRunInfo& 
   for (const BenchRecord& r : records)
     if (r.pareto) front.push_back(&r);
   std::sort(front.begin(), front.end(),
-            [](const BenchRecord* a, const BenchRecord* b) { return a->metrics.latencyMedian_ms < b->metrics.latencyMedian_ms; });
+            [](const BenchRecord* a, const BenchRecord* b) { return TimeOf(*a) < TimeOf(*b); });
   for (size_t i = 1; i < front.size(); ++i) {
-    const cv::Point a(X(front[i - 1]->metrics.latencyMedian_ms), Y(front[i - 1]->error));
-    const cv::Point b(X(front[i]->metrics.latencyMedian_ms), Y(front[i]->error));
+    const cv::Point a(X(TimeOf(*front[i - 1])), Y(front[i - 1]->error));
+    const cv::Point b(X(TimeOf(*front[i])), Y(front[i]->error));
     cv::line(img, a, {b.x, a.y}, blue, 2, cv::LINE_AA);
     cv::line(img, {b.x, a.y}, b, blue, 2, cv::LINE_AA);
   }
   // Points: baselines as squares, knob variations as circles; the front filled blue; the default ringed red.
   for (const BenchRecord& r : records) {
-    const cv::Point p(X(r.metrics.latencyMedian_ms), Y(r.error));
+    const cv::Point p(X(TimeOf(r)), Y(r.error));
     const cv::Scalar c = r.pareto ? blue : (r.config.baseline.empty() ? grey : orange);
     if (!r.config.baseline.empty())
       cv::rectangle(img, {p.x - 5, p.y - 5}, {p.x + 5, p.y + 5}, c, r.pareto ? cv::FILLED : 2, cv::LINE_AA);

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <ctime>
 #include <memory>
 
 namespace etalon {
@@ -88,12 +89,14 @@ BenchRecord RunConfig(const BenchConfig& config, const BenchSets& sets, const Be
       rec.setupMs += banks[b]->buildMs();
     }
   std::vector<Outcome> conveyor, landmark;
+  std::vector<double> cpu;
   for (size_t i = 0; i < sets.cases.size(); ++i) {
     const BenchCase& c = sets.cases[i];
     Conditions cond = c.conditions;
     if (config.azimuthStep_deg > 0) cond.search.azimuthStep_deg = config.azimuthStep_deg;
     const std::vector<LoadedModel>& models = sets.banks[static_cast<size_t>(c.bank)];
     Outcome o;
+    const std::clock_t c0 = std::clock();
     if (config.method == BenchMethod::kRecognize) {
       o = RecognizeAndScore(c.photo, c.bitDepth, cond, models, config.options, c.truth).outcome;
     } else {
@@ -104,6 +107,7 @@ BenchRecord RunConfig(const BenchConfig& config, const BenchSets& sets, const Be
               : RecognizeRotated2D(c.photo, c.bitDepth, cond, models, config.options.detectThreshold);
       o = Score(r, c.truth, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     }
+    cpu.push_back(1000.0 * static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC);
     rec.outcomes.push_back(o);
     (c.set == "landmark" ? landmark : conveyor).push_back(o);
     if (progress) progress(configIndex, i, sets.cases.size());
@@ -112,6 +116,8 @@ BenchRecord RunConfig(const BenchConfig& config, const BenchSets& sets, const Be
   rec.conveyor = Summarize(conveyor);
   rec.landmark = Summarize(landmark);
   rec.error = ErrorRate(rec.outcomes);
+  rec.cpuMedian_ms = Quantile(cpu, 0.5);
+  rec.cpuP95_ms = Quantile(cpu, 0.95);
   return rec;
 }
 
@@ -134,20 +140,21 @@ void CompareRecords(std::vector<BenchRecord>& records) {
     if (r.config.name == "default") def = &r;
   std::vector<double> t, e, a, z;
   for (const BenchRecord& r : records) {
-    t.push_back(r.metrics.latencyMedian_ms);
+    t.push_back(TimeOf(r));
     e.push_back(r.error);
     a.push_back(1.0 - r.metrics.typeAccuracy);
     z.push_back(ErrorOf(r, ErrorMeasure::kAzimuthMedian));
   }
   const std::vector<bool> front = NonDominated(t, e), frontAcc = NonDominated(t, a), frontAz = NonDominated(t, z);
-  const double t0 = def ? def->metrics.latencyMedian_ms : 0, e0 = def ? def->error : 0;
+  const double t0 = def ? TimeOf(*def) : 0, w0 = def ? def->metrics.latencyMedian_ms : 0, e0 = def ? def->error : 0;
   const double a0 = def ? def->metrics.azimuthMedian_deg : 0;
   for (size_t i = 0; i < records.size(); ++i) {
     BenchRecord& r = records[i];
     r.pareto = front[i];
     r.paretoAccuracy = frontAcc[i];
     r.paretoAzimuth = frontAz[i];
-    r.timeRatio = t0 > 0 ? r.metrics.latencyMedian_ms / t0 : 0;
+    r.timeRatio = t0 > 0 ? TimeOf(r) / t0 : 0;
+    r.latencyRatio = w0 > 0 ? r.metrics.latencyMedian_ms / w0 : 0;
     r.errorRatio = e0 > 0 ? r.error / e0 : -1;
     r.errorDelta = r.error - e0;
     r.azimuthRatio = a0 > 0 ? r.metrics.azimuthMedian_deg / a0 : -1;

@@ -39,7 +39,11 @@ struct BenchRecord {
   Metrics metrics;                  // over every photo of both sets
   Metrics conveyor, landmark;       // per set
   double error = 0;                 // wrong-answer rate over all photos (see CorrectAnswer)
-  double timeRatio = 0;             // latency median / the default's
+  // Process CPU time per photo: with one worker thread it is the work behind the latency without the
+  // waiting that other programs' load adds, so it is what the Pareto fronts and time ratios use.
+  double cpuMedian_ms = 0, cpuP95_ms = 0;
+  double timeRatio = 0;             // CPU median / the default's
+  double latencyRatio = 0;          // latency (wall) median / the default's
   double errorRatio = -1;           // error / the default's error (−1 when the default's error is 0)
   double errorDelta = 0;            // error − the default's error
   double azimuthRatio = -1;         // azimuth median / the default's (−1 when that is 0)
@@ -69,6 +73,9 @@ BenchRecord RunConfig(const BenchConfig& config, const BenchSets& sets, const Be
 // error (180° for a configuration that types no photo right: it has no azimuth to show).
 enum class ErrorMeasure { kWrongAnswers, kAzimuthMedian };
 double ErrorOf(const BenchRecord& r, ErrorMeasure m);
+
+// The time the fronts and ratios are taken against: the median CPU time per photo.
+inline double TimeOf(const BenchRecord& r) { return r.cpuMedian_ms; }
 
 // Fills the ratios against the record named "default" and the Pareto flags.
 void CompareRecords(std::vector<BenchRecord>& records);
