@@ -6,6 +6,7 @@
 #include "etalon/renderer/error.h"
 
 #include <fmt/format.h>
+#include <opencv2/core.hpp>
 #include <tbb/global_control.h>
 #include <unistd.h>
 
@@ -60,6 +61,7 @@ int RunBench(const BenchArgs& a) {
   if (a.threads > 0)
     threadLimit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
                                                         static_cast<size_t>(a.threads));
+  if (a.threads > 0) cv::setNumThreads(a.threads);  // OpenCV's own pool (resize, matchTemplate) alike
   const bool full = a.full;
   BenchSetOptions so;
   so.seed = a.seed;
@@ -80,6 +82,12 @@ int RunBench(const BenchArgs& a) {
   const double setsMs = std::chrono::duration<double, std::milli>(Clock::now() - tStart).count();
 
   const std::vector<BenchConfig> configs = BenchConfigs(full);
+  // Warm-up, untimed: the first recognition of a process pays for first-touch allocations and lazy
+  // initialisation, which would otherwise be charged to whichever configuration runs first (the default).
+  if (!sets.cases.empty()) {
+    const BenchCase& c = sets.cases.front();
+    (void)Recognize(c.photo, c.bitDepth, c.conditions, sets.banks[static_cast<size_t>(c.bank)], RecognizeOptions{});
+  }
   const size_t totalRuns = configs.size() * sets.cases.size();
   const auto tRun = Clock::now();
   size_t done = 0;
