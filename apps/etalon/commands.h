@@ -17,5 +17,6 @@ void AddPsfCommand(CLI::App& root, Action& action);
 void AddEvaluateCommand(CLI::App& root, Action& action);
 void AddSynthCommand(CLI::App& root, Action& action);
 void AddDemoCommand(CLI::App& root, Action& action);
+void AddBenchCommand(CLI::App& root, Action& action);
 
 }  // namespace etalon::app

@@ -61,6 +61,7 @@ int main(int argc, char** argv) {
   etalon::app::AddEvaluateCommand(app, action);
   etalon::app::AddSynthCommand(app, action);
   etalon::app::AddDemoCommand(app, action);
+  etalon::app::AddBenchCommand(app, action);
 
   std::string commands;
   for (const CLI::App* sub : app.get_subcommands({})) commands += (commands.empty() ? "" : ", ") + sub->get_name();
