@@ -2,6 +2,7 @@
 #include "commands.h"
 #include "photo_input.h"
 
+#include "etalon/bench/run_case.h"
 #include "etalon/recognition/evaluation.h"
 #include "etalon/renderer/image_io.h"
 #include "etalon/renderer/json_reader.h"
@@ -31,37 +32,12 @@ struct EvaluateArgs {
 
 Truth ReadTruth(const std::string& file) {
   const nlohmann::json j = LoadJsonFile(file);
-  const JsonReader r(j, file, "");
-  Truth t;
-  t.objectFree = r["object_free"].Bool();
-  if (!t.objectFree) {
-    t.type = r["type"].String();
-    t.azimuth_deg = r["azimuth_deg"].Number();
-    t.symmetry_deg = r["symmetry_deg"].Number();
-    const JsonReader p = r["position_px"];
-    t.position_px = Vec2(p.At(0).Number(), p.At(1).Number());
-  }
-  return t;
+  return ParseTruth(JsonReader(j, file, ""));
 }
 
 nlohmann::json TimingJson(const RecognitionTiming& t) {
   return {{"total", t.total_ms}, {"psf", t.psf_ms}, {"render", t.render_ms}, {"correlate", t.correlate_ms},
           {"sweep", t.sweep_ms}, {"refine", t.refine_ms}, {"azimuth", t.azimuth_ms}};
-}
-
-nlohmann::json MetricsJson(const Metrics& m) {
-  return {{"photos", m.photos},
-          {"object_photos", m.objectPhotos},
-          {"object_free_photos", m.objectFreePhotos},
-          {"type_accuracy", m.typeAccuracy},
-          {"azimuth_median_deg", m.azimuthMedian_deg},
-          {"azimuth_p95_deg", m.azimuthP95_deg},
-          {"position_median_px", m.positionMedian_px},
-          {"position_p95_px", m.positionP95_px},
-          {"false_alarm_rate", m.falseAlarmRate},
-          {"miss_rate", m.missRate},
-          {"latency_median_ms", m.latencyMedian_ms},
-          {"latency_p95_ms", m.latencyP95_ms}};
 }
 
 // Two searches give the same answer: both reject, or both detect the same type at azimuths within 2° (modulo

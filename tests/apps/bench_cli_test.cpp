@@ -1,6 +1,6 @@
 // `etalon bench` as a subprocess: the smallest quick run writes all four outputs, well-formed; bad input
 // gives one line and exit code 2 (../shared/contract.md).
-#include "support/run_etalon.h"
+#include "cli_run.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
