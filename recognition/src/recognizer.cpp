@@ -195,18 +195,21 @@ RecognitionResult Recognize(const cv::Mat& photo, int bitDepth, const Conditions
     auto g = GroundPointAt(camera, groundZ, Vec2(x, y));
     return g ? glm::length(*g - camera.position()) : kInf;
   };
+  // Cell (cx, cy) of an n×n split of the search region.
+  auto cellRect = [&](int n, int cx, int cy) {
+    const double x0 = region.x + region.width * cx / double(n), x1 = region.x + region.width * (cx + 1) / double(n);
+    const double y0 = region.y + region.height * cy / double(n), y1 = region.y + region.height * (cy + 1) / double(n);
+    return cv::Rect2d(x0, y0, x1 - x0, y1 - y0);
+  };
   int cellsPerSide = 1;
   for (; cellsPerSide < 4; ++cellsPerSide) {
     double worst = 0;
     for (int cy = 0; cy < cellsPerSide; ++cy)
       for (int cx = 0; cx < cellsPerSide; ++cx) {
-        const double x0 = region.x + region.width * cx / double(cellsPerSide);
-        const double x1 = region.x + region.width * (cx + 1) / double(cellsPerSide);
-        const double y0 = region.y + region.height * cy / double(cellsPerSide);
-        const double y1 = region.y + region.height * (cy + 1) / double(cellsPerSide);
-        const double rc = rangeAt(0.5 * (x0 + x1), 0.5 * (y0 + y1));
-        for (double x : {x0, x1})
-          for (double y : {y0, y1}) worst = std::max(worst, std::fabs(rangeAt(x, y) / rc - 1.0));
+        const cv::Rect2d c = cellRect(cellsPerSide, cx, cy);
+        const double rc = rangeAt(c.x + 0.5 * c.width, c.y + 0.5 * c.height);
+        for (double x : {c.x, c.x + c.width})
+          for (double y : {c.y, c.y + c.height}) worst = std::max(worst, std::fabs(rangeAt(x, y) / rc - 1.0));
       }
     if (worst <= opt.maxScaleChange) break;
   }
@@ -214,12 +217,9 @@ RecognitionResult Recognize(const cv::Mat& photo, int bitDepth, const Conditions
   std::vector<Cell> cells;
   for (int cy = 0; cy < cellsPerSide; ++cy)
     for (int cx = 0; cx < cellsPerSide; ++cx) {
-      const double x0 = region.x + region.width * cx / double(cellsPerSide);
-      const double x1 = region.x + region.width * (cx + 1) / double(cellsPerSide);
-      const double y0 = region.y + region.height * cy / double(cellsPerSide);
-      const double y1 = region.y + region.height * (cy + 1) / double(cellsPerSide);
-      auto g = GroundPointAt(camera, groundZ, Vec2(0.5 * (x0 + x1), 0.5 * (y0 + y1)));
-      if (g) cells.push_back({cv::Rect2d(x0, y0, x1 - x0, y1 - y0), *g});
+      const cv::Rect2d c = cellRect(cellsPerSide, cx, cy);
+      auto g = GroundPointAt(camera, groundZ, Vec2(c.x + 0.5 * c.width, c.y + 0.5 * c.height));
+      if (g) cells.push_back({c, *g});
     }
   res.hypothesisCells = static_cast<int>(cells.size());
 
