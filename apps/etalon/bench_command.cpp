@@ -24,6 +24,7 @@ struct BenchArgs {
   std::string out;
   int cases = 0;
   int threads = 1;
+  int repeats = 0;  // 0: 2 in full mode, 1 in quick mode
   std::uint64_t seed = 1;
 };
 
@@ -55,8 +56,8 @@ int RunBench(const BenchArgs& a) {
   using Clock = std::chrono::steady_clock;
   const auto tStart = Clock::now();
   PrepareOutputDir(a.out);  // fail before the long run, not after it
-  // One thread by default: Recognize()'s azimuth refinement evaluates its two brackets in parallel and both
-  // append to one cache vector, a data race that crashed a full run ("double free"); serial runs avoid it.
+  // One worker thread by default: the process CPU time per photo is then the work behind the latency, without
+  // the waiting and the idle spinning of a thread pool shared with other programs' load.
   std::unique_ptr<tbb::global_control> threadLimit;
   if (a.threads > 0)
     threadLimit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
@@ -66,7 +67,7 @@ int RunBench(const BenchArgs& a) {
   BenchSetOptions so;
   so.seed = a.seed;
   if (full) {
-    so.conveyorParts = 16, so.conveyorEmpty = 6, so.landmarkCases = 6, so.landmarkEmpty = 3;
+    so.conveyorParts = 32, so.conveyorEmpty = 10, so.landmarkCases = 10, so.landmarkEmpty = 4;
   } else {
     so.conveyorParts = 3, so.conveyorEmpty = 1, so.landmarkCases = 1, so.landmarkEmpty = 1;
   }
@@ -88,14 +89,19 @@ int RunBench(const BenchArgs& a) {
     const BenchCase& c = sets.cases.front();
     (void)Recognize(c.photo, c.bitDepth, c.conditions, sets.banks[static_cast<size_t>(c.bank)], RecognizeOptions{});
   }
-  const size_t totalRuns = configs.size() * sets.cases.size();
+  const size_t totalRuns = configs.size() * sets.cases.size();  // recognitions (repeats not counted)
   const auto tRun = Clock::now();
   size_t done = 0;
   auto progress = [&](size_t config, size_t photo, size_t photos) {
     ++done;
-    if (!tty) return;
     const double elapsed = std::chrono::duration<double>(Clock::now() - tRun).count();
     const double eta = elapsed / done * static_cast<double>(totalRuns - done);
+    if (!tty) {  // a log: one line per photo, once every configuration has recognised it
+      if (!a.quiet && done % configs.size() == 0)
+        std::cerr << fmt::format("bench: photo {}/{} done ({} elapsed, ETA {})\n", photo + 1, photos,
+                                 Duration(elapsed), Duration(eta));
+      return;
+    }
     constexpr int kBar = 30;
     const int filled = static_cast<int>(kBar * done / totalRuns);
     std::cerr << fmt::format("\r[{}{}] {}/{}  config {}/{} {:<22} photo {}/{}  ETA {}   ", std::string(filled, '#'),
@@ -103,28 +109,29 @@ int RunBench(const BenchArgs& a) {
                              configs[config].name, photo + 1, photos, Duration(eta))
               << std::flush;
   };
-  std::vector<BenchRecord> records;
-  for (size_t i = 0; i < configs.size(); ++i) {
-    records.push_back(RunConfig(configs[i], sets, progress, i));
-    if (!a.quiet && !tty) {
-      const BenchRecord& r = records.back();
-      std::cerr << fmt::format("bench: [{}/{}] {}: median {:.0f} ms CPU, {:.0f} ms wall, type accuracy {:.2f}, error "
-                               "{:.2f} ({} elapsed)\n",
-                               i + 1, configs.size(), r.config.name, r.cpuMedian_ms, r.metrics.latencyMedian_ms,
-                               r.metrics.typeAccuracy, r.error,
-                               Duration(std::chrono::duration<double>(Clock::now() - tStart).count()));
-    }
-  }
+  const int repeats = a.repeats > 0 ? a.repeats : (full ? 2 : 1);
+  std::vector<BenchRecord> records = RunConfigs(configs, sets, repeats, progress);
   if (tty) std::cerr << "\n";
+  if (!a.quiet && !tty)
+    for (size_t i = 0; i < records.size(); ++i) {
+      const BenchRecord& r = records[i];
+      std::cerr << fmt::format("bench: [{}/{}] {}: median {:.0f} ms CPU, {:.0f} ms wall, type accuracy {:.2f}, error "
+                               "{:.2f}\n",
+                               i + 1, configs.size(), r.config.name, r.cpuMedian_ms, r.metrics.latencyMedian_ms,
+                               r.metrics.typeAccuracy, r.error);
+    }
   CompareRecords(records);
 
   BenchRunInfo info;
   info.mode = full ? "full" : "quick";
-  info.command = fmt::format("etalon bench --{} --out {}{}{}", info.mode, a.out,
+  info.command = fmt::format("etalon bench --{} --out {}{}{}{}{}", info.mode, a.out,
                              a.cases > 0 ? fmt::format(" --cases {}", a.cases) : "",
                              a.seed != 1 ? fmt::format(" --seed {}", a.seed) : "",
-                             a.threads != 1 ? fmt::format(" --threads {}", a.threads) : "");
-  info.machine = MachineDescription() + fmt::format(", {} worker thread(s)", a.threads > 0 ? std::to_string(a.threads) : "all");
+                             a.threads != 1 ? fmt::format(" --threads {}", a.threads) : "",
+                             a.repeats > 0 ? fmt::format(" --repeats {}", a.repeats) : "");
+  info.machine = MachineDescription() + fmt::format(", {} worker thread(s), least CPU time of {} run(s) per recognition, "
+                                                    "configurations interleaved photo by photo",
+                                                    a.threads > 0 ? std::to_string(a.threads) : "all", repeats);
   info.conditionsAzimuthStep_deg = sets.cases.empty() ? 5.0 : sets.cases[0].conditions.search.azimuthStep_deg;
   for (const BenchCase& c : sets.cases) {
     const bool lm = c.set == "landmark";
@@ -156,8 +163,11 @@ void AddBenchCommand(CLI::App& root, Action& action) {
       ->check(CLI::Range(1, 10000));
   c->add_option("--seed", args->seed, "Seed of the generated sets");
   c->add_option("--threads", args->threads,
-                "Worker threads (0: all cores). Default 1: Recognize()'s parallel azimuth refinement has a data race")
+                "Worker threads (0: all cores). Default 1: the CPU time per photo is then the work itself")
       ->check(CLI::Range(0, 1024));
+  c->add_option("--repeats", args->repeats,
+                "Times each recognition is repeated; the least CPU time is kept (default: 2 in full mode, 1 in quick)")
+      ->check(CLI::Range(1, 100));
   c->add_flag("-q,--quiet", args->quiet, "No progress on stderr");
   c->callback([args, &action] {
     action = [args] { return RunBench(*args); };

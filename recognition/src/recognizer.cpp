@@ -337,7 +337,7 @@ RecognitionResult Recognize(const cv::Mat& photo, int bitDepth, const Conditions
       differs = differs || best > opt.reSweepAngle_deg;
     }
     if ((differs || localiseCoarsely) && !second.empty()) {
-      std::vector<Candidate> p2 = runSweep(second, 2, 1.0);
+      std::vector<Candidate> p2 = runSweep(second, 2, opt.pyramid ? std::max(1, opt.sweepStepFactor) : 1.0);
       pool.insert(pool.end(), p2.begin(), p2.end());
       res.secondPass = true;
     }

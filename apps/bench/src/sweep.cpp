@@ -5,9 +5,11 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <ctime>
 #include <memory>
+#include <utility>
 
 namespace etalon {
 namespace {
@@ -48,6 +50,8 @@ std::vector<BenchConfig> BenchConfigs(bool full) {
   v.push_back(Knob("coarsest_level=2", "coarsest_level", [](BenchConfig& c) { c.options.coarsestLevel = 2; }));
   v.push_back(Knob("azimuth_step=2.5", "azimuth_step_deg", [](BenchConfig& c) { c.azimuthStep_deg = 2.5; }));
   v.push_back(Knob("azimuth_step=15", "azimuth_step_deg", [](BenchConfig& c) { c.azimuthStep_deg = 15; }));
+  v.push_back(Knob("sweep_step_factor=2", "sweep_step_factor", [](BenchConfig& c) { c.options.sweepStepFactor = 2; }));
+  v.push_back(Knob("sweep_step_factor=3", "sweep_step_factor", [](BenchConfig& c) { c.options.sweepStepFactor = 3; }));
   v.push_back(Knob("top_k=2", "top_k", [](BenchConfig& c) { c.options.topK = 2; }));
   v.push_back(Knob("top_k=12", "top_k", [](BenchConfig& c) { c.options.topK = 12; }));
   v.push_back(Knob("per_type=1", "per_type", [](BenchConfig& c) { c.options.perType = 1; }));
@@ -76,49 +80,75 @@ double ErrorRate(const std::vector<Outcome>& outcomes) {
   return double(wrong) / double(outcomes.size());
 }
 
-BenchRecord RunConfig(const BenchConfig& config, const BenchSets& sets, const BenchProgress& progress,
-                      size_t configIndex) {
-  BenchRecord rec;
-  rec.config = config;
+namespace {
+
+// One recognition of case c by a configuration, with its process CPU time (ms).
+std::pair<Outcome, double> RunOne(const BenchConfig& config, const BenchCase& c, const std::vector<LoadedModel>& models,
+                                  const FixedBank* bank) {
+  Conditions cond = c.conditions;
+  if (config.azimuthStep_deg > 0) cond.search.azimuthStep_deg = config.azimuthStep_deg;
+  Outcome o;
+  const std::clock_t c0 = std::clock();
+  if (config.method == BenchMethod::kRecognize) {
+    o = RecognizeAndScore(c.photo, c.bitDepth, cond, models, config.options, c.truth).outcome;
+  } else {
+    const auto t0 = std::chrono::steady_clock::now();
+    const RecognitionResult r = config.method == BenchMethod::kFixedBank
+                                    ? bank->Recognize(c.photo, c.bitDepth, cond, models, config.options.detectThreshold)
+                                    : RecognizeRotated2D(c.photo, c.bitDepth, cond, models, config.options.detectThreshold);
+    o = Score(r, c.truth, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  }
+  return {o, 1000.0 * static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC};
+}
+
+}  // namespace
+
+std::vector<BenchRecord> RunConfigs(const std::vector<BenchConfig>& configs, const BenchSets& sets, int repeats,
+                                    const BenchProgress& progress) {
+  const size_t n = configs.size();
+  std::vector<BenchRecord> recs(n);
   // One-off set-up: the fixed banks, rendered once per set and reused for every photo of it.
-  std::vector<std::unique_ptr<FixedBank>> banks(sets.banks.size());
-  if (config.method == BenchMethod::kFixedBank)
+  std::vector<std::vector<std::unique_ptr<FixedBank>>> banks(n);
+  for (size_t k = 0; k < n; ++k) {
+    recs[k].config = configs[k];
+    banks[k].resize(sets.banks.size());
+    if (configs[k].method != BenchMethod::kFixedBank) continue;
     for (size_t b = 0; b < sets.banks.size(); ++b) {
-      const double step = config.azimuthStep_deg > 0 ? config.azimuthStep_deg : 5.0;
-      banks[b] = std::make_unique<FixedBank>(sets.banks[b], step);
-      rec.setupMs += banks[b]->buildMs();
+      const double step = configs[k].azimuthStep_deg > 0 ? configs[k].azimuthStep_deg : 5.0;
+      banks[k][b] = std::make_unique<FixedBank>(sets.banks[b], step);
+      recs[k].setupMs += banks[k][b]->buildMs();
     }
-  std::vector<Outcome> conveyor, landmark;
-  std::vector<double> cpu;
+  }
+  std::vector<std::vector<double>> cpu(n);
+  std::vector<std::vector<Outcome>> conveyor(n), landmark(n);
   for (size_t i = 0; i < sets.cases.size(); ++i) {
     const BenchCase& c = sets.cases[i];
-    Conditions cond = c.conditions;
-    if (config.azimuthStep_deg > 0) cond.search.azimuthStep_deg = config.azimuthStep_deg;
     const std::vector<LoadedModel>& models = sets.banks[static_cast<size_t>(c.bank)];
-    Outcome o;
-    const std::clock_t c0 = std::clock();
-    if (config.method == BenchMethod::kRecognize) {
-      o = RecognizeAndScore(c.photo, c.bitDepth, cond, models, config.options, c.truth).outcome;
-    } else {
-      const auto t0 = std::chrono::steady_clock::now();
-      const RecognitionResult r =
-          config.method == BenchMethod::kFixedBank
-              ? banks[static_cast<size_t>(c.bank)]->Recognize(c.photo, c.bitDepth, cond, models, config.options.detectThreshold)
-              : RecognizeRotated2D(c.photo, c.bitDepth, cond, models, config.options.detectThreshold);
-      o = Score(r, c.truth, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    for (size_t j = 0; j < n; ++j) {
+      const size_t k = (i + j) % n;  // the order rotates from photo to photo
+      const FixedBank* bank = banks[k][static_cast<size_t>(c.bank)].get();
+      auto [o, ms] = RunOne(configs[k], c, models, bank);
+      for (int r = 1; r < repeats; ++r) {
+        const auto again = RunOne(configs[k], c, models, bank);
+        ms = std::min(ms, again.second);
+        o.latency_ms = std::min(o.latency_ms, again.first.latency_ms);
+      }
+      cpu[k].push_back(ms);
+      recs[k].outcomes.push_back(o);
+      (c.set == "landmark" ? landmark[k] : conveyor[k]).push_back(o);
+      if (progress) progress(k, i, sets.cases.size());
     }
-    cpu.push_back(1000.0 * static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC);
-    rec.outcomes.push_back(o);
-    (c.set == "landmark" ? landmark : conveyor).push_back(o);
-    if (progress) progress(configIndex, i, sets.cases.size());
   }
-  rec.metrics = Summarize(rec.outcomes);
-  rec.conveyor = Summarize(conveyor);
-  rec.landmark = Summarize(landmark);
-  rec.error = ErrorRate(rec.outcomes);
-  rec.cpuMedian_ms = Quantile(cpu, 0.5);
-  rec.cpuP95_ms = Quantile(cpu, 0.95);
-  return rec;
+  for (size_t k = 0; k < n; ++k) {
+    BenchRecord& rec = recs[k];
+    rec.metrics = Summarize(rec.outcomes);
+    rec.conveyor = Summarize(conveyor[k]);
+    rec.landmark = Summarize(landmark[k]);
+    rec.error = ErrorRate(rec.outcomes);
+    rec.cpuMedian_ms = Quantile(cpu[k], 0.5);
+    rec.cpuP95_ms = Quantile(cpu[k], 0.95);
+  }
+  return recs;
 }
 
 double ErrorOf(const BenchRecord& r, ErrorMeasure m) {

@@ -31,6 +31,8 @@ struct RecognizeOptions {
                                   // its node cubature replaces finalSamplesPerSide); false: a plain level-0 render
   double reSweepAngle_deg = 4;    // the sweep is repeated at the found place when it is seen this much off the first hypothesis
   int localiseStepFactor = 3;     // the first (localising) pass sweeps in this multiple of the azimuth step (1: full step)
+  int sweepStepFactor = 1;        // the second (full) pass sweeps in this multiple of the azimuth step; the azimuth climb
+                                  // at level 1 then walks the step's own grid (1: every step is swept)
   double secondPlaceMargin = 0.1; // a second place gets the full sweep when its first-pass score is this close to the best
   double maxScaleChange = 0.25;   // hypothesis cells are split until the object's scale varies less than this
   std::string dumpDir;            // when set, correlation maps of the coarse sweep are written there (EXR)

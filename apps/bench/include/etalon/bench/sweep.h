@@ -62,12 +62,16 @@ inline constexpr double kPositionTolerance_px = 5.0;
 bool CorrectAnswer(const Outcome& o);
 double ErrorRate(const std::vector<Outcome>& outcomes);
 
-// Called after every photo: (configuration index, photo index, photos per configuration).
+// Called after every recognition: (configuration index, photo index, photos per configuration).
 using BenchProgress = std::function<void(size_t config, size_t photo, size_t photos)>;
 
-// Runs one configuration over every case.
-BenchRecord RunConfig(const BenchConfig& config, const BenchSets& sets, const BenchProgress& progress = {},
-                      size_t configIndex = 0);
+// Runs every configuration over every case, interleaved: photo by photo, each photo recognised by every
+// configuration in an order that rotates from photo to photo. A drift of the machine's speed (other
+// programs' load, clock frequency, the allocator's state) then spreads over all configurations instead of
+// falling on whichever ran during it. With `repeats` > 1 every recognition is timed that many times and the
+// least CPU time is kept (the work itself, without interference; the answers are deterministic).
+std::vector<BenchRecord> RunConfigs(const std::vector<BenchConfig>& configs, const BenchSets& sets, int repeats = 1,
+                                    const BenchProgress& progress = {});
 
 // The error measures the Pareto fronts are taken against: the wrong-answer rate, and the azimuth median
 // error (180° for a configuration that types no photo right: it has no azimuth to show).
