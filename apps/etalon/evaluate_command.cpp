@@ -28,6 +28,7 @@ struct EvaluateArgs {
   double threshold = -1;
   int finalSamples = 0;
   double scaleChange = 0;
+  double localiseStep = -1, sweepStep = -1;
 };
 
 Truth ReadTruth(const std::string& file) {
@@ -68,6 +69,8 @@ int RunEvaluate(const EvaluateArgs& a) {
   if (a.threshold >= 0) opt.detectThreshold = a.threshold;
   if (a.finalSamples > 0) opt.finalSamplesPerSide = a.finalSamples;
   if (a.scaleChange > 0) opt.maxScaleChange = a.scaleChange;
+  if (a.localiseStep >= 0) opt.localiseStep_deg = a.localiseStep;
+  if (a.sweepStep >= 0) opt.sweepStep_deg = a.sweepStep;
 
   const JsonReader cases = idx["cases"];
   const size_t n = a.limit > 0 ? std::min<size_t>(static_cast<size_t>(a.limit), cases.Size()) : cases.Size();
@@ -180,6 +183,12 @@ void AddEvaluateCommand(CLI::App& root, Action& action) {
       ->check(CLI::Range(1, 8));
   c->add_option("--max-scale-change", args->scaleChange, "Hypothesis cells split until the part's scale varies less than this (default 0.25)")
       ->check(CLI::Range(0.01, 10.0));
+  c->add_option("--localise-step", args->localiseStep,
+                "Azimuth step of the first (localising) coarse pass, degrees (default 90; 0: the azimuth step)")
+      ->check(CLI::Range(0.0, 360.0));
+  c->add_option("--sweep-step", args->sweepStep,
+                "Azimuth step of the second coarse pass at the places found, degrees (default 15; 0: the azimuth step)")
+      ->check(CLI::Range(0.0, 360.0));
   c->add_flag("--compare-flat", args->compareFlat,
               "Also run the flat full-resolution search on every photo: print both runs' agreement and the speed-up");
   c->add_flag("--no-reuse", args->noReuse, "Full-resolution confirmation by a plain render instead of the sample-reusing synthesis");

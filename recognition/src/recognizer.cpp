@@ -125,6 +125,16 @@ Sweep AzimuthSweep(const SearchSpec& s, double symmetry_deg) {
   return sw;
 }
 
+// The search spec of a coarse pass: its step is coarseStep_deg, but at least the azimuth step and at most
+// half the swept range (a restricted range still gets two ends); 0 keeps the azimuth step.
+SearchSpec CoarseSpec(const SearchSpec& s, double symmetry_deg, double coarseStep_deg) {
+  SearchSpec c = s;
+  const double period = symmetry_deg > 0 ? std::min(360.0, symmetry_deg) : 360.0;
+  const double range = s.fullCircle ? period : std::min(period, s.azimuthTo_deg - s.azimuthFrom_deg);
+  c.azimuthStep_deg = std::max(s.azimuthStep_deg, std::min(coarseStep_deg, 0.5 * range));
+  return c;
+}
+
 }  // namespace
 
 std::optional<Vec3> GroundPointAt(const Camera& camera, double groundHeight, const Vec2& px) {
@@ -265,13 +275,12 @@ RecognitionResult Recognize(const cv::Mat& photo, int bitDepth, const Conditions
   const auto tSweep = Clock::now();
 
   // 6. Coarse sweep over types × azimuths × hypothesis cells (§6.2.2: rotate the model, not the image).
-  auto runSweep = [&](const std::vector<Cell>& cs, int pass, double stepFactor) {
+  auto runSweep = [&](const std::vector<Cell>& cs, int pass, double coarseStep_deg) {
     struct Task { int model; double azimuth; int cell; };
     std::vector<Task> tasks;
-    SearchSpec spec = cond.search;
-    spec.azimuthStep_deg *= stepFactor;
     for (size_t m = 0; m < models.size(); ++m)
-      for (double a : AzimuthSweep(spec, models[m].model->symmetry_deg).azimuths)
+      for (double a : AzimuthSweep(CoarseSpec(cond.search, models[m].model->symmetry_deg, coarseStep_deg),
+                                   models[m].model->symmetry_deg).azimuths)
         for (size_t c = 0; c < cs.size(); ++c) tasks.push_back({static_cast<int>(m), a, static_cast<int>(c)});
     std::vector<std::vector<Match>> taskMatches(tasks.size());
     tbb::parallel_for(size_t(0), tasks.size(), [&](size_t i) {
@@ -303,10 +312,10 @@ RecognitionResult Recognize(const cv::Mat& photo, int bitDepth, const Conditions
     std::stable_sort(out.begin(), out.end(), [](const Candidate& x, const Candidate& y) { return x.score > y.score; });
     return out;
   };
-  // The first pass only localises: it sweeps in `localiseStepFactor` times the azimuth step (a coarse level cannot resolve a 5° step of a
-  // part a few tens of pixels wide anyway); the second pass sweeps in the full step at the places found.
-  const bool localiseCoarsely = opt.pyramid && opt.localiseStepFactor > 1;
-  std::vector<Candidate> pool = runSweep(cells, 1, localiseCoarsely ? opt.localiseStepFactor : 1.0);
+  // The first pass only localises: it sweeps in localiseStep_deg (a coarse level cannot resolve a 5° step
+  // of a part a few tens of pixels wide anyway); the second pass sweeps in sweepStep_deg at the places found.
+  const bool localiseCoarsely = opt.pyramid && opt.localiseStep_deg > cond.search.azimuthStep_deg;
+  std::vector<Candidate> pool = runSweep(cells, 1, opt.pyramid ? opt.localiseStep_deg : 0.0);
 
   // Second pass (re-render at the found ground position): the appearance of a part depends on where it
   // stands — perspective changes its scale and the side it shows. The first pass localises; the sweep
@@ -337,7 +346,7 @@ RecognitionResult Recognize(const cv::Mat& photo, int bitDepth, const Conditions
       differs = differs || best > opt.reSweepAngle_deg;
     }
     if ((differs || localiseCoarsely) && !second.empty()) {
-      std::vector<Candidate> p2 = runSweep(second, 2, opt.pyramid ? std::max(1, opt.sweepStepFactor) : 1.0);
+      std::vector<Candidate> p2 = runSweep(second, 2, opt.pyramid ? opt.sweepStep_deg : 0.0);
       pool.insert(pool.end(), p2.begin(), p2.end());
       res.secondPass = true;
     }

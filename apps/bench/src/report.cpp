@@ -95,8 +95,8 @@ nlohmann::json KnobsJson(const BenchConfig& c, double conditionsStep) {
           {"final_samples_per_side", o.finalSamplesPerSide},
           {"refine_azimuth", o.refineAzimuth},
           {"azimuth_step_deg", Step(c, conditionsStep)},
-          {"localise_step_factor", o.localiseStepFactor},
-          {"sweep_step_factor", o.sweepStepFactor},
+          {"localise_step_deg", o.localiseStep_deg},
+          {"sweep_step_deg", o.sweepStep_deg},
           {"detect_threshold", o.detectThreshold},
           {"kernel_precision", "fixed: double (renderer), float (images, correlation); not sweepable"}};
 }
@@ -168,18 +168,18 @@ nlohmann::json ResultsJson(const std::vector<BenchRecord>& records, const BenchR
 std::string ResultsCsv(const std::vector<BenchRecord>& records, const BenchRunInfo& info) {
   std::string s =
       "name,baseline,knob,method,pyramid,coarsest_level,max_level,top_k,per_type,early_stop_score,psf_adaptation,"
-      "final_samples_per_side,refine_azimuth,azimuth_step_deg,sweep_step_factor,kernel_precision,photos,latency_median_ms,"
+      "final_samples_per_side,refine_azimuth,azimuth_step_deg,localise_step_deg,sweep_step_deg,kernel_precision,photos,latency_median_ms,"
       "latency_p95_ms,cpu_median_ms,cpu_p95_ms,type_accuracy,azimuth_median_deg,azimuth_p95_deg,position_median_px,position_p95_px,"
       "false_alarm_rate,miss_rate,error,time_ratio,latency_ratio,error_ratio,error_delta,setup_ms,pareto,pareto_type_accuracy,"
       "pareto_azimuth\n";
   for (const BenchRecord& r : records) {
     const RecognizeOptions& o = r.config.options;
     const Metrics& m = r.metrics;
-    s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.3f},{:.3f},{:.3f},{:.3f},{:.4f},{:.3f},{:.3f},{:.3f},{:.3f},"
+    s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.3f},{:.3f},{:.3f},{:.3f},{:.4f},{:.3f},{:.3f},{:.3f},{:.3f},"
                      "{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{},{:.4f},{:.1f},{},{},{}\n",
                      r.config.name, r.config.baseline, r.config.knob, MethodName(r.config.method), o.pyramid,
                      o.coarsestLevel, o.maxLevel, o.topK, o.perType, o.earlyStopScore, o.psfAdaptation,
-                     o.finalSamplesPerSide, o.refineAzimuth, Step(r.config, info.conditionsAzimuthStep_deg), o.sweepStepFactor, "fixed",
+                     o.finalSamplesPerSide, o.refineAzimuth, Step(r.config, info.conditionsAzimuthStep_deg), o.localiseStep_deg, o.sweepStep_deg, "fixed",
                      m.photos, m.latencyMedian_ms, m.latencyP95_ms, r.cpuMedian_ms, r.cpuP95_ms, m.typeAccuracy, m.azimuthMedian_deg,
                      m.azimuthP95_deg, m.positionMedian_px, m.positionP95_px, m.falseAlarmRate, m.missRate, r.error,
                      r.timeRatio, r.latencyRatio, r.errorRatio < 0 ? std::string() : fmt::format("{:.4f}", r.errorRatio), r.errorDelta,

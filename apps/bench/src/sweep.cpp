@@ -50,8 +50,14 @@ std::vector<BenchConfig> BenchConfigs(bool full) {
   v.push_back(Knob("coarsest_level=2", "coarsest_level", [](BenchConfig& c) { c.options.coarsestLevel = 2; }));
   v.push_back(Knob("azimuth_step=2.5", "azimuth_step_deg", [](BenchConfig& c) { c.azimuthStep_deg = 2.5; }));
   v.push_back(Knob("azimuth_step=15", "azimuth_step_deg", [](BenchConfig& c) { c.azimuthStep_deg = 15; }));
-  v.push_back(Knob("sweep_step_factor=2", "sweep_step_factor", [](BenchConfig& c) { c.options.sweepStepFactor = 2; }));
-  v.push_back(Knob("sweep_step_factor=3", "sweep_step_factor", [](BenchConfig& c) { c.options.sweepStepFactor = 3; }));
+  v.push_back(Knob("localise_step=45", "localise_step_deg", [](BenchConfig& c) { c.options.localiseStep_deg = 45; }));
+  v.push_back(Knob("localise_step=180", "localise_step_deg", [](BenchConfig& c) { c.options.localiseStep_deg = 180; }));
+  v.push_back(Knob("sweep_step=5", "sweep_step_deg", [](BenchConfig& c) { c.options.sweepStep_deg = 5; }));
+  v.push_back(Knob("sweep_step=30", "sweep_step_deg", [](BenchConfig& c) { c.options.sweepStep_deg = 30; }));
+  v.push_back(Knob("coarse_steps=off", "localise_step_deg, sweep_step_deg", [](BenchConfig& c) {
+    c.options.localiseStep_deg = 15;  // the sweep of earlier versions: 3× the step, then every step
+    c.options.sweepStep_deg = 0;
+  }));
   v.push_back(Knob("top_k=2", "top_k", [](BenchConfig& c) { c.options.topK = 2; }));
   v.push_back(Knob("top_k=12", "top_k", [](BenchConfig& c) { c.options.topK = 12; }));
   v.push_back(Knob("per_type=1", "per_type", [](BenchConfig& c) { c.options.perType = 1; }));

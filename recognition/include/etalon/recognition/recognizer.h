@@ -30,9 +30,13 @@ struct RecognizeOptions {
   bool reuseSamples = true;       // full-resolution confirmation synthesised coarse to fine with sample reuse (fig. 6.2.4a;
                                   // its node cubature replaces finalSamplesPerSide); false: a plain level-0 render
   double reSweepAngle_deg = 4;    // the sweep is repeated at the found place when it is seen this much off the first hypothesis
-  int localiseStepFactor = 3;     // the first (localising) pass sweeps in this multiple of the azimuth step (1: full step)
-  int sweepStepFactor = 1;        // the second (full) pass sweeps in this multiple of the azimuth step; the azimuth climb
-                                  // at level 1 then walks the step's own grid (1: every step is swept)
+  // The coarse passes sweep coarser than the azimuth step: at the coarsest level the part spans only
+  // minObjectPx…2·minObjectPx pixels, where a few degrees move its outline by less than a pixel. The first
+  // (localising) pass sweeps every hypothesis cell in localiseStep_deg, the second (at the places found) in
+  // sweepStep_deg — each at least the azimuth step and at most half the swept range; the azimuth climb at
+  // level 1 then walks the azimuth step's own grid. 0: the azimuth step itself.
+  double localiseStep_deg = 90;
+  double sweepStep_deg = 15;
   double secondPlaceMargin = 0.1; // a second place gets the full sweep when its first-pass score is this close to the best
   double maxScaleChange = 0.25;   // hypothesis cells are split until the object's scale varies less than this
   std::string dumpDir;            // when set, correlation maps of the coarse sweep are written there (EXR)
