@@ -18,4 +18,5 @@ etalon_add_module(NAME renderer
     src/span.cpp
     src/sun_from_json.cpp
     src/sun_position.cpp
+    src/texture.cpp
   DEPS glm::glm nlohmann_json::nlohmann_json fmt::fmt TBB::tbb OpenImageIO::OpenImageIO opencv_core)

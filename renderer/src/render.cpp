@@ -1,6 +1,7 @@
 #include "etalon/renderer/render.h"
 
 #include "etalon/renderer/bvh.h"
+#include "etalon/renderer/texture.h"
 #include "hull2d.h"
 
 #include <tbb/blocked_range.h>
@@ -648,9 +649,15 @@ class Shader {
     groundLight_ = lighting.HasGroundLight();
     haze_ = lighting.haze.IsOn();
     // A matte ground under sun and sky alone has two radiances, lit and shadowed (the same sums as below).
+    textures_ = scene.HasTextures();
     if (scene.ground && lighting.points.empty()) {
-      const Material& gm = scene.materials()[static_cast<size_t>(scene.groundMaterial())];
-      if (!gm.HasSpecular() && !gm.HasRetro()) {
+      Material gm = scene.materials()[static_cast<size_t>(scene.groundMaterial())];
+      // A textured matte ground: both radiances are linear in the albedo, so they are kept for albedo 1 and
+      // scaled by the texture's albedo at each point (a relief needs the full shading).
+      const Texture* gt = scene.MaterialTexture(scene.groundMaterial());
+      groundTextured_ = gt && gt->albedo;
+      if (groundTextured_) gm.albedo = Rgb(1.0);
+      if (!gm.HasSpecular() && !gm.HasRetro() && !(gt && gt->bump)) {
         const Vec3 up(0, 0, 1);
         groundConst_ = true;
         groundSky_ = Rgb(0.0);
@@ -720,9 +727,15 @@ class Shader {
           if (smp.id == 0) {
             L = skyDist_ ? SkyBackground(lighting.sky, smp.p) : lighting.sky.radiance;  // the sky seen directly
           } else {
-            const Material& m = mats[static_cast<size_t>(smp.id == 1 ? scene.groundMaterial()
-                                                                     : prims[static_cast<size_t>(smp.prim)].material)];
-            const Vec3 n(smp.n);
+            const int mi = smp.id == 1 ? scene.groundMaterial() : prims[static_cast<size_t>(smp.prim)].material;
+            const Material* mp = &mats[static_cast<size_t>(mi)];
+            Vec3 n(smp.n);
+            Material textured;  // texture.h: the albedo looked up, the normal bumped
+            if (textures_) {
+              textured = *mp;
+              if (ApplyTexture(scene, mi, smp.id - 2, smp.p, textured, n)) mp = &textured;
+            }
+            const Material& m = *mp;
             const bool flatGround = smp.id == 1 && groundConst_;  // radiance groundLit_ or groundSky_
             const Vec3 v = flatGround ? n : scene.camera.ViewVector(smp.p);
             if (lighting.sky.IsOn() && !flatGround) L += SkyRadiance(m, n, lighting.sky);
@@ -766,7 +779,10 @@ class Shader {
                 continue;
               L += DirectRadiance(m, n, v, u, pl.intensity * (ind / r2));
             }
-            if (flatGround) L = inShadow ? groundSky_ : groundLit_;
+            if (flatGround) {
+              L = inShadow ? groundSky_ : groundLit_;
+              if (groundTextured_) L *= m.albedo;  // groundSky_/groundLit_ are then for albedo 1
+            }
             if (haze_) L = lighting.haze.Apply(L, smp.depth);  // extinction and airlight (§1.7)
           }
           sum += L;
@@ -837,6 +853,7 @@ class Shader {
   bool sunUp_ = false;
   bool skyDist_ = false, groundLight_ = false, haze_ = false;
   bool groundConst_ = false;
+  bool textures_ = false, groundTextured_ = false;
   double invSunZ_ = 0.0;
   Rgb groundSky_{0.0}, groundLit_{0.0};
 };

@@ -18,7 +18,11 @@ int Scene::AddObject(const Model& model, const Vec3& position, double azimuth_de
   const int objectIndex = static_cast<int>(objects_.size());
   const auto primBase = static_cast<std::int32_t>(primitives_.size());
   const auto matBase = static_cast<std::int32_t>(materials_.size());
-  for (const Material& m : model.materials) materials_.push_back(m);
+  for (size_t i = 0; i < model.materials.size(); ++i) {
+    materials_.push_back(model.materials[i]);
+    materialTextures_.push_back(i < model.textures.size() ? model.textures[i] : nullptr);
+    hasTextures_ = hasTextures_ || materialTextures_.back() != nullptr;
+  }
   const Affine w = PlacementTransform(position, azimuth_deg);
   for (const Primitive& p : model.primitives) {
     Primitive q = p;
@@ -55,10 +59,14 @@ void Scene::Finalize() {
     if (groundMaterial_ < 0) {
       groundMaterial_ = static_cast<int>(materials_.size());
       materials_.push_back(ground->material);
+      materialTextures_.push_back(ground->texture);
     } else {
       materials_[static_cast<size_t>(groundMaterial_)] = ground->material;
+      materialTextures_[static_cast<size_t>(groundMaterial_)] = ground->texture;
     }
   }
+  hasTextures_ = false;
+  for (const auto& t : materialTextures_) hasTextures_ = hasTextures_ || t != nullptr;
 }
 
 }  // namespace etalon

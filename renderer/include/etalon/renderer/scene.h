@@ -7,10 +7,13 @@
 #include "etalon/renderer/lighting.h"
 #include "etalon/renderer/material.h"
 
+#include <memory>
 #include <string>
 #include <vector>
 
 namespace etalon {
+
+struct Texture;  // texture.h
 
 // One candidate object type: its CSG solid in model coordinates (origin = placement point on the ground).
 struct Model {
@@ -18,6 +21,7 @@ struct Model {
   double symmetry_deg = 360;          // azimuth period (360: none, 0: a body of revolution)
   std::vector<Primitive> primitives;  // model frame; Primitive::index and ::material are local
   std::vector<Material> materials;    // materials[0] is the model's default
+  std::vector<std::shared_ptr<const Texture>> textures;  // per material (null or absent: untextured)
   std::vector<CsgNode> nodes;
   std::int32_t root = -1;
   Bounds3 bounds;                     // model-frame box of the solid
@@ -26,6 +30,7 @@ struct Model {
 struct Ground {
   double height = 0.0;
   Material material;  // albedo of the ground plane
+  std::shared_ptr<const Texture> texture;  // ground.texture (world X/Y), replaces the albedo where set
 };
 
 struct SceneObject {
@@ -70,6 +75,12 @@ class Scene {
   // rounding of a hit point, ~1e-15 of the coordinates, and far below any modelled detail).
   double OffsetAt(const Vec3& p) const { return 1e-9 * extent_ + 1e-10 * MaxAbsComponent(p); }
 
+  // The texture of material i (nullptr: none; see texture.h ApplyTexture), and whether any material has one.
+  const Texture* MaterialTexture(int i) const {
+    return static_cast<size_t>(i) < materialTextures_.size() ? materialTextures_[static_cast<size_t>(i)].get() : nullptr;
+  }
+  bool HasTextures() const { return hasTextures_; }
+
   // Ground albedo material index in materials() (the ground's material is stored there too).
   int groundMaterial() const { return groundMaterial_; }
 
@@ -80,6 +91,8 @@ class Scene {
   std::vector<Primitive> primitives_;
   std::vector<int> primObject_;
   std::vector<Material> materials_;
+  std::vector<std::shared_ptr<const Texture>> materialTextures_;  // parallel to materials_
+  bool hasTextures_ = false;
   std::vector<SceneObject> objects_;
   double extent_ = 1, joinGap_ = 1e-9;
   int groundMaterial_ = -1;
