@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Renders the renderer-feature gallery of docs/features.md (bicubic patches, camera projections) from
+# Renders the renderer-feature gallery of docs/features.md (bicubic patches, camera projections, textures) from
 # models/scenes/features/*.json into docs/images/feature_*.png with the project's own `etalon render`.
 set -euo pipefail
 cd "$(dirname "$0")/.."

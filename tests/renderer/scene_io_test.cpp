@@ -5,6 +5,7 @@
 
 #include "etalon/renderer/datetime.h"
 #include "etalon/renderer/sun_position.h"
+#include "etalon/renderer/texture.h"
 
 #include <gtest/gtest.h>
 
@@ -15,6 +16,8 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+
+#include <unistd.h>
 
 namespace etalon {
 namespace {
@@ -462,6 +465,70 @@ TEST(JsonReader, IntegersAndTheirLimits) {
   EXPECT_EQ(ErrorOf([&] { r.At(3).Int(); }).problem(), "must be an integer, got 1000000000000.0");
   EXPECT_EQ(ErrorOf([&] { r.At(4).Int(); }).problem(), "integer out of range, got 18446744073709551615");
   EXPECT_EQ(ErrorOf([&] { r.At(5).IntIn(1, 10); }).problem(), "must be an integer in [1, 10], got -5");
+}
+
+// --- textures (docs/file-formats.md "Textures") ------------------------------------------------------------
+
+TEST(SceneIo, GroundCheckerTextureAndInheritedMaterialTexture) {
+  const SceneDescription d = SceneFromText(std::string("{") + kCamera + R"(, "ground": {"albedo": 0.4,
+      "texture": {"type": "checker", "size": 2, "albedo2": [0.1, 0.2, 0.3]}}})");
+  ASSERT_TRUE(d.ground && d.ground->texture && d.ground->texture->albedo);
+  EXPECT_EQ(d.ground->texture->albedo->a1, Rgb(0.4));  // "albedo" defaults to the ground's
+  EXPECT_EQ(d.ground->texture->albedo->Value({3.0, 1.0}), Rgb(0.1, 0.2, 0.3));
+  EXPECT_EQ(d.ground->texture->mean, 0.5 * (Rgb(0.4) + Rgb(0.1, 0.2, 0.3)));
+  // A node's material inherits its parent's texture unless it sets its own.
+  const Model m = ModelFromText(R"({"material": {"texture": {"type": "noise", "size": 1, "albedo2": 0.9}},
+      "csg": {"union": [{"sphere": {"radius": 1}, "material": {"specular": 0.5}},
+                        {"sphere": {"center": [3, 0, 0], "radius": 1}, "material": {"texture": {"bump": {"type": "noise", "size": 1, "height": 0.1}}}}]}})");
+  ASSERT_EQ(m.textures.size(), m.materials.size());
+  EXPECT_EQ(m.textures[1], m.textures[0]);
+  ASSERT_TRUE(m.textures[2]);
+  EXPECT_FALSE(m.textures[2]->albedo);
+  EXPECT_TRUE(m.textures[2]->bump);
+}
+
+TEST(SceneIo, TextureErrorsNameTheFileAndJsonPath) {
+  const fs::path dir = fs::temp_directory_path() / ("etalon_scene_io_tex_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  { std::ofstream(dir / "corrupt.png") << "not a png"; }
+  const std::string file = (dir / "s.json").string();
+  struct Case {
+    std::string ground, path, problem;
+  };
+  const std::vector<Case> cases = {
+      {R"({"type": "image", "image": "none.png", "size": 1})", "ground.texture.image", "no such file"},
+      {R"({"type": "image", "image": "corrupt.png", "size": 1})", "ground.texture.image", "cannot read image"},
+      {R"({"type": "checker", "size": -1, "albedo2": 0.5})", "ground.texture.size", "must be > 0"},
+      {R"({"type": "checker", "size": 1})", "ground.texture", "needs \"albedo2\""},
+      {R"({"type": "checker", "size": 1, "albedo2": 1.5})", "ground.texture.albedo2", "must be in [0, 1]"},
+      {R"({"type": "tartan", "size": 1})", "ground.texture.type", "must be \"checker\", \"image\" or \"noise\""},
+      {R"({"type": "noise", "size": 1, "albedo2": 0.5, "mapping": "planar"})", "ground.texture.mapping", "unknown key"},
+      {R"({"size": 1})", "ground.texture", "needs a \"type\""},
+      {R"({"bump": {"type": "checker", "size": 1, "height": 1}})", "ground.texture.bump.type", "must be \"noise\" or \"image\""},
+      {R"({"type": "image", "image": "corrupt.png", "georef": {"corner": [0, 0]}})", "ground.texture.image", "cannot read image"},
+  };
+  for (const Case& c : cases) {
+    const InputError e = ErrorOf([&] {
+      const nlohmann::json j = ParseJsonText(std::string("{") + kCamera + R"(, "ground": {"texture": )" + c.ground + "}}", file);
+      ParseSceneDescription(JsonReader(j, file, ""));
+    });
+    EXPECT_EQ(e.file(), file) << c.ground;
+    EXPECT_EQ(e.jsonPath(), c.path) << c.ground;
+    EXPECT_NE(e.problem().find(c.problem), std::string::npos) << c.ground << " → " << e.problem();
+  }
+  const InputError cone = ErrorOf([&] {
+    ModelFromText(R"({"csg": {"sphere": {"radius": 1}, "material": {"texture": {"type": "noise", "size": 1, "albedo2": 0.5, "mapping": "conical"}}}})");
+  });
+  EXPECT_EQ(cone.jsonPath(), "csg.material.texture");
+  const InputError georef = ErrorOf([&] {
+    ModelFromText(R"({"csg": {"sphere": {"radius": 1}, "material": {"texture": {"type": "noise", "size": 1, "albedo2": 0.5, "georef": {}}}}})");
+  });
+  EXPECT_EQ(georef.jsonPath(), "csg.material.texture.georef");
+  const InputError groundMaterial = ErrorOf([&] {
+    SceneFromText(std::string("{") + kCamera + R"(, "ground": {"material": {"texture": {"type": "noise", "size": 1, "albedo2": 0.5}}}})");
+  });
+  EXPECT_EQ(groundMaterial.jsonPath(), "ground.material.texture");
+  fs::remove_all(dir);
 }
 
 }  // namespace
