@@ -648,8 +648,8 @@ class Shader {
     skyDist_ = lighting.sky.distribution != nullptr;
     groundLight_ = lighting.HasGroundLight();
     haze_ = lighting.haze.IsOn();
-    // A matte ground under sun and sky alone has two radiances, lit and shadowed (the same sums as below).
     textures_ = scene.HasTextures();
+    // A matte ground under sun and sky alone has two radiances, lit and shadowed (the same sums as below).
     if (scene.ground && lighting.points.empty()) {
       Material gm = scene.materials()[static_cast<size_t>(scene.groundMaterial())];
       // A textured matte ground: both radiances are linear in the albedo, so they are kept for albedo 1 and
@@ -715,6 +715,7 @@ class Shader {
 
     int lastOccluder = -1;
     Caster lastPart{-1, -1};
+    Material textured;  // texture.h: a textured sample's material (albedo looked up) and normal (bumped)
     const ShadowPrep* pp = prep;
     for (int i = y0; i < y1; ++i)
       for (int j = x0; j < x1; ++j) {
@@ -730,7 +731,6 @@ class Shader {
             const int mi = smp.id == 1 ? scene.groundMaterial() : prims[static_cast<size_t>(smp.prim)].material;
             const Material* mp = &mats[static_cast<size_t>(mi)];
             Vec3 n(smp.n);
-            Material textured;  // texture.h: the albedo looked up, the normal bumped
             if (textures_) {
               textured = *mp;
               if (ApplyTexture(scene, mi, smp.id - 2, smp.p, textured, n)) mp = &textured;

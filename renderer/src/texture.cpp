@@ -84,7 +84,8 @@ double Fbm(const TextureField& f, const Vec2& s) {
 }  // namespace
 
 double GradientNoise(const Vec2& s, std::uint32_t seed) {
-  if (!(std::isfinite(s.x) && std::isfinite(s.y))) return 0.0;
+  // Beyond 2⁵⁰ lattice cells the lattice index would not be exact (nor representable as an integer).
+  if (!(std::fabs(s.x) < 0x1p50 && std::fabs(s.y) < 0x1p50)) return 0.0;
   // 16 unit gradients at equal angles; the lattice cell's corners pick one each by hash.
   static const Vec2* const kGrad = [] {
     static Vec2 g[16];
