@@ -76,6 +76,21 @@ class RenderCli : public etalon::test::TempDirTest {
 
 #define EXPECT_CONTAINS(text, part) EXPECT_NE((text).find(part), std::string::npos) << "in: " << (text)
 
+// --- textures (docs/textures.md) -------------------------------------------------------------------------
+
+TEST_F(RenderCli, MissingOrCorruptTextureImageNamesTheImageAndJsonPath) {
+  const std::string ground = R"(, "ground": {"texture": {"type": "image", "image": "aerial.png", "size": 4}}})";
+  EXPECT_EQ(BadInput(Render(std::string("{") + kCamera + ground)),
+            "scene.json: ground.texture.image: aerial.png: cannot open image: no such file");
+  Write("aerial.png", "this is not a PNG");
+  EXPECT_CONTAINS(BadInput(Render(std::string("{") + kCamera + ground)),
+                  "scene.json: ground.texture.image: aerial.png: cannot read image");
+  const std::string model = R"({"sphere": {"radius": 1}, "material": {"texture": {"type": "checker", "size": 0.5, "albedo2": 0.2, "mapping": "toroidal"}}})";
+  EXPECT_EQ(BadInput(Render(SceneWithModel(model))),
+            "scene.json: objects[0].model.csg.material.texture.mapping: must be \"planar\", \"cylindrical\", \"spherical\" "
+            "or \"conical\", got \"toroidal\"");
+}
+
 // --- JSON syntax ------------------------------------------------------------------------------------------
 
 TEST_F(RenderCli, MalformedJsonNamesLineAndColumn) {
