@@ -270,6 +270,9 @@ TEST(Texture, RendersAreTheSameWhateverTheThreadCount) {
   const RenderOutput a = Render(s, RenderWindow::Full(s.camera), one), b = Render(s, RenderWindow::Full(s.camera), two);
   EXPECT_EQ(cv::norm(a.radiance, b.radiance, cv::NORM_INF), 0.0);
   EXPECT_TRUE(cv::checkRange(a.radiance));
+  // The split path (trace once, shade later: recognition's re-lighting) gives the same textured image.
+  const ShadedImage split = Shade(s, s.lighting, TraceVisible(s, RenderWindow::Full(s.camera), two), two);
+  EXPECT_EQ(cv::norm(a.radiance, split.radiance, cv::NORM_INF), 0.0);
 }
 
 TEST(Texture, PlacementCarriesTheModelsTexture) {
