@@ -483,7 +483,10 @@ RecognitionResult Recognize(const cv::Mat& photo, int bitDepth, const Conditions
     }
     if (!b.levelScores.empty()) b.levelScores.back() = b.score;
   };
-  const int lastCoarse = L > 0 ? 1 : 0;
+  // The azimuth climb runs at level 1 where the part still spans ≥ 2·minObjectPx there (tens of pixels: a
+  // fraction of a degree changes the score smoothly); a smaller part is climbed at full resolution, where a
+  // level-1 reference of ten-odd pixels scores a pose by its aliasing as much as by its shape.
+  const int lastCoarse = L > 0 && 0.5 * maxDiamPx >= 2.0 * opt.minObjectPx ? 1 : 0;
   for (int level = L - 1; level >= lastCoarse; --level) {
     const double radius = 2.5 * std::ldexp(1.0, level + 1);
     tbb::parallel_for(size_t(0), keep.size(), [&](size_t i) { refineAt(keep[i], level, 1, radius); });
