@@ -18,7 +18,11 @@ option(ETALON_WERROR "Treat warnings as errors" OFF)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(EtalonHelpers)
 
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc)
+# PNG and JPEG are read and written through libpng / libjpeg directly; OpenImageIO (every other format) is
+# linked only into the module libetalon_oiio.so, loaded on first use (renderer/src/image_io.cpp).
+find_package(PNG REQUIRED)
+find_package(JPEG REQUIRED)
 find_package(OpenImageIO REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(glm REQUIRED)

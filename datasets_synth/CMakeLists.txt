@@ -3,6 +3,7 @@ etalon_add_module(NAME datasets_synth
   SOURCES
     src/geometry2d.cpp
     src/photo_chain.cpp
+    src/povray_export.cpp
     src/sun_sampling.cpp
     src/synth.cpp
     src/synth_io.cpp

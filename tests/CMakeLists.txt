@@ -1,8 +1,6 @@
 # Tests mirror the source tree: tests/<module>/<unit>_test.cpp tests <module>/src/<unit>.cpp.
-# Test support: the POV-Ray exporter/runner of the cross-check tests (tests/support/povray_export.h).
-add_library(etalon_test_support STATIC support/povray_export.cpp)
-target_include_directories(etalon_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(etalon_test_support PUBLIC etalon::renderer fmt::fmt opencv_core PRIVATE etalon_options)
+# The POV-Ray exporter/runner of the cross-check tests is datasets_synth/include/etalon/datasets_synth/povray_export.h
+# (also behind `etalon synth --povray`).
 
 add_subdirectory(renderer)
 

@@ -11,7 +11,7 @@
 #include "etalon/renderer/json_reader.h"
 #include "etalon/renderer/render.h"
 #include "etalon/renderer/scene_io.h"
-#include "support/povray_export.h"
+#include "etalon/datasets_synth/povray_export.h"
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -518,7 +518,7 @@ int Run(const Args& args) {
                        {"scene_build_ms", buildMs}};
 
   // POV-Ray: POV's native box/sphere/cylinder/cone (its fastest objects) and the exact plane/quadric export.
-  if (!args.noPovray && testsupport::PovrayAvailable()) {
+  if (!args.noPovray && pov::PovrayAvailable()) {
     struct Variant {
       const char* name;
       bool native;
@@ -528,12 +528,12 @@ int Run(const Args& args) {
     json pov = json::object();
     double bestTrace = 0, bestCpu = 0;
     for (const Variant& v : variants) {
-      testsupport::PovExportOptions opt;
-      opt.mode = testsupport::PovMode::kShaded;
+      pov::PovExportOptions opt;
+      opt.mode = pov::PovMode::kShaded;
       opt.nativeShapes = v.native;
       const std::string povPath = outDir + fmt::format("/bench_{}.pov", v.name);
-      std::ofstream(povPath) << testsupport::ExportPovScene(scene, opt);
-      testsupport::PovRunOptions run;
+      std::ofstream(povPath) << pov::ExportPovScene(scene, opt);
+      pov::PovRunOptions run;
       run.width = run.height = args.size;
       run.threads = cores;
       run.workDir = outDir;
@@ -541,7 +541,7 @@ int Run(const Args& args) {
       for (int r = 0; r < args.povRuns; ++r) {
         // The last run writes the image (after the trace: the trace time excludes the file output).
         run.writeImage = r + 1 == args.povRuns;
-        const testsupport::PovRunResult res = testsupport::RunPovray(povPath, outDir + fmt::format("/povray_{}.png", v.name), run);
+        const pov::PovRunResult res = pov::RunPovray(povPath, outDir + fmt::format("/povray_{}.png", v.name), run);
         if (res.exitCode != 0) {
           std::cerr << "povray failed (" << res.exitCode << "), see " << res.logFile << "\n";
           return 1;

@@ -24,6 +24,7 @@ namespace {
 struct SynthArgs {
   std::string out, count, objectFree, seed, width, height, supersample, threads, psfSigma, noise, placeTime;
   std::vector<std::string> models;
+  bool povray = false;
   bool quiet = false;
 };
 
@@ -73,7 +74,8 @@ const std::map<std::string, std::string>& FlagNames() {
                                                            {"psf_sigma_max", "--psf-sigma"},
                                                            {"noise_min", "--noise"},
                                                            {"noise_max", "--noise"},
-                                                           {"place_time_sun_fraction", "--place-time-fraction"}};
+                                                           {"place_time_sun_fraction", "--place-time-fraction"},
+                                                           {"povray", "--povray"}};
   return names;
 }
 
@@ -91,6 +93,7 @@ int RunSynth(const SynthArgs& a) {
   if (!a.noise.empty()) ParseRange(a.noise, "--noise", o.noiseMin, o.noiseMax);
   if (!a.placeTime.empty()) o.placeTimeSunFraction = ParseNumber(a.placeTime, "--place-time-fraction");
   o.modelFiles = a.models;
+  o.povray = a.povray;
   try {
     ValidateSynthOptions(o);
   } catch (const InputError& e) {
@@ -145,6 +148,9 @@ void AddSynthCommand(CLI::App& root, Action& action) {
       ->type_name("F");
   c->add_option("--threads", args->threads, "Worker threads (0: all cores); the output is identical for any count")
       ->type_name("N");
+  c->add_flag("--povray", args->povray,
+              "Render the photos with POV-Ray 3.7 (radiosity, sky_sphere, the sun as a parallel light) instead of\n"
+              "etalon; the same scenes, conditions, truth and photo chain (needs povray; slow)");
   c->add_flag("-q,--quiet", args->quiet, "Print nothing on success");
   c->callback([args, &action] { action = [args] { return RunSynth(*args); }; });
 }

@@ -3,6 +3,7 @@
 #include "etalon/datasets_synth/synth.h"
 
 #include "etalon/datasets_synth/photo_chain.h"
+#include "etalon/datasets_synth/povray_export.h"
 #include "etalon/renderer/error.h"
 #include "etalon/renderer/image_io.h"
 #include "etalon/renderer/json_reader.h"
@@ -19,6 +20,10 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <stdlib.h>
 
 #ifndef ETALON_DEFAULT_MODELS_DIR
 #define ETALON_DEFAULT_MODELS_DIR "models/parts"
@@ -255,7 +260,56 @@ double Luminance(const Rgb& c) { return 0.2126 * c.r + 0.7152 * c.g + 0.0722 * c
 
 }  // namespace
 
+namespace {
+
+// The case's scene rendered by POV-Ray with radiosity (SynthOptions::povray): linear radiance, CV_32FC3, the
+// same units as etalon's RenderOutput::radiance. Works in a temporary directory under /tmp (POV-Ray's I/O
+// restrictions allow it), removed afterwards.
+cv::Mat RenderWithPovray(const Scene& scene, int supersample, const std::string& id) {
+  char tmpl[] = "/tmp/etalon-synth-pov-XXXXXX";
+  if (!::mkdtemp(tmpl)) throw InputError("", "povray", fmt::format("cannot create a temporary directory for case {}", id));
+  const std::filesystem::path dir(tmpl);
+  struct Cleanup {
+    std::filesystem::path d;
+    ~Cleanup() {
+      std::error_code ec;
+      std::filesystem::remove_all(d, ec);
+    }
+  } cleanup{dir};
+  pov::PovExportOptions ex;
+  ex.mode = pov::PovMode::kRadiosity;
+  ex.nativeShapes = true;
+  const std::string pov = (dir / "scene.pov").string(), hdr = (dir / "photo.hdr").string();
+  std::ofstream(pov) << pov::ExportPovScene(scene, ex);
+  pov::PovRunOptions run;
+  run.width = scene.camera.width();
+  run.height = scene.camera.height();
+  run.threads = 1;  // cases run in parallel
+  run.output = pov::PovOutput::kHdr;
+  run.supersample = supersample;
+  run.workDir = dir.string();
+  const pov::PovRunResult r = pov::RunPovray(pov, hdr, run);
+  std::error_code ec;
+  if (r.exitCode != 0 || !std::filesystem::exists(hdr, ec)) {
+    std::ifstream log(r.logFile);
+    std::string line, last;
+    while (std::getline(log, line))
+      if (!line.empty()) last = line;
+    throw InputError("", "povray", fmt::format("POV-Ray failed on case {} (exit {}): {}", id, r.exitCode, last));
+  }
+  cv::Mat rad = ReadImage(hdr);
+  if (rad.channels() != 3 || rad.cols != run.width || rad.rows != run.height)
+    throw InputError(hdr, "", fmt::format("POV-Ray wrote an unexpected image for case {}", id));
+  // The export scaled radiance by the display exposure (a white surface facing the sun and sky = 1).
+  rad *= 1.0 / AutoExposure(scene.lighting);
+  return rad;
+}
+
+}  // namespace
+
 void ValidateSynthOptions(const SynthOptions& o) {
+  if (o.povray && !pov::PovrayAvailable())
+    throw InputError("", "povray", "povray is not on PATH (scripts/install_deps.sh installs it)");
   if (o.count < 0) throw InputError("", "count", fmt::format("must be >= 0, got {}", o.count));
   if (o.objectFree < 0) throw InputError("", "object_free", fmt::format("must be >= 0, got {}", o.objectFree));
   if (static_cast<long long>(o.count) + o.objectFree > 10'000'000)
@@ -404,7 +458,8 @@ SynthCase SynthGenerator::Generate(int index) const {
   const RenderOutput r = RenderStrips(scene, o.threads);
 
   const cv::Rect inner(pad, pad, o.width, o.height);
-  const cv::Mat blurred = GaussianBlurLinear(r.radiance, psfSigma)(inner);
+  const cv::Mat radiance = o.povray ? RenderWithPovray(scene, o.supersample, c.id) : r.radiance;
+  const cv::Mat blurred = GaussianBlurLinear(radiance, psfSigma)(inner);
   const cv::Mat id = r.id(inner);
   // Exposure: a surface of the part's albedo facing the sun (plus the full sky) maps to whiteLevel.
   const double albedo = std::max(Luminance(model.materials[0].albedo), 0.05);
@@ -459,6 +514,7 @@ SynthCase SynthGenerator::Generate(int index) const {
   t["ground_albedo"] = groundAlbedo;
   t["diffuse_ratio"] = diffuseRatio;
   t["tau0"] = tau0;
+  t["renderer"] = o.povray ? "povray-radiosity" : "etalon";
   return c;
 }
 

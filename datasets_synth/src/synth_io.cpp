@@ -71,6 +71,7 @@ nlohmann::json OptionsJson(const SynthOptions& o) {
           {"tau0", {o.tau0Min, o.tau0Max}},
           {"ground_albedo", {o.groundAlbedoMin, o.groundAlbedoMax}},
           {"supersample", o.supersample},
+          {"povray", o.povray},
           {"psf_sigma_px", {o.psfSigmaMin, o.psfSigmaMax}},
           {"noise_sigma", {o.noiseMin, o.noiseMax}},
           {"white_level", o.whiteLevel},

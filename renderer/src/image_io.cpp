@@ -1,18 +1,24 @@
 #include "etalon/renderer/image_io.h"
 
 #include "etalon/renderer/error.h"
+#include "image_codecs.h"
+#include "oiio_module.h"
 
-#include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <memory>
+#include <utility>
+#include <vector>
 #include <system_error>
 
+#include <dlfcn.h>
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -91,18 +97,67 @@ void CheckWritable(const std::string& path) {
 
 }  // namespace
 
+namespace {
+
+// Where libetalon_oiio.so may be: $ETALON_OIIO_MODULE, beside the executable, in ../lib from it (an installed
+// layout), and where the build put it.
+std::vector<std::string> ModuleCandidates() {
+  std::vector<std::string> c;
+  if (const char* env = std::getenv("ETALON_OIIO_MODULE"); env && *env) c.emplace_back(env);
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    c.push_back((exe.parent_path() / "libetalon_oiio.so").string());
+    c.push_back((exe.parent_path() / ".." / "lib" / "libetalon_oiio.so").string());
+  }
+  c.emplace_back(ETALON_OIIO_MODULE_PATH);
+  return c;
+}
+
+// OpenImageIO, loaded on first use. Throws InputError(path, "", ...) naming what failed when the module
+// cannot be loaded (the file needed a format only OpenImageIO reads or writes).
+const EtalonOiioApi& Oiio(const std::string& path) {
+  static const std::pair<const EtalonOiioApi*, std::string> loaded = []() -> std::pair<const EtalonOiioApi*, std::string> {
+    std::string why = "not found";
+    for (const std::string& file : ModuleCandidates()) {
+      std::error_code ec;
+      if (!std::filesystem::exists(file, ec)) continue;
+      void* handle = ::dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL);
+      if (!handle) {
+        const char* e = ::dlerror();
+        why = e ? e : "dlopen failed";
+        continue;
+      }
+      const auto fn = reinterpret_cast<EtalonOiioApiFn>(::dlsym(handle, "etalon_oiio_api"));
+      const EtalonOiioApi* api = fn ? fn() : nullptr;
+      if (api && api->abi == ETALON_OIIO_ABI) return {api, ""};
+      why = fmt::format("{} is not a compatible etalon OpenImageIO module", file);
+      ::dlclose(handle);
+    }
+    return {nullptr, why};
+  }();
+  if (!loaded.first)
+    throw InputError(path, "", fmt::format("this format needs the OpenImageIO module libetalon_oiio.so, which cannot be loaded: {}",
+                                           OneLine(loaded.second, "", "")));
+  return *loaded.first;
+}
+
+}  // namespace
+
 void WriteImage(const std::string& path, const cv::Mat& image) {
-  OIIO::TypeDesc type;
+  int depth = 0;
   switch (image.depth()) {
-    case CV_8U: type = OIIO::TypeDesc::UINT8; break;
-    case CV_16U: type = OIIO::TypeDesc::UINT16; break;
-    case CV_32F: type = OIIO::TypeDesc::FLOAT; break;
+    case CV_8U: depth = 8; break;
+    case CV_16U: depth = 16; break;
+    case CV_32F: depth = 32; break;
     default: ETALON_CHECK(false, "WriteImage: unsupported depth");
   }
   const std::string ext = ExtensionOf(path);
   if (ext != ".png" && ext != ".exr" && ext != ".tif" && ext != ".tiff" && ext != ".jpg" && ext != ".jpeg")
     throw InputError(path, "", "unknown output format (use .exr, .png, .tif or .jpg)");
   CheckWritable(path);
+  const bool light = codec::CanWrite(ext, image);
+  const EtalonOiioApi* oiio = light ? nullptr : &Oiio(path);
   const std::filesystem::path target(path);
   std::filesystem::path dir = target.parent_path();
   if (dir.empty()) dir = ".";
@@ -122,55 +177,69 @@ void WriteImage(const std::string& path, const cv::Mat& image) {
     std::filesystem::remove(tmp, ec);
     throw InputError(path, "", fmt::format("cannot write: {}", OneLine(why, tmp.string(), path)));
   };
-  auto out = OIIO::ImageOutput::create(tmp.string());
-  if (!out) fail("no image writer for this format");
-  OIIO::ImageSpec spec(image.cols, image.rows, image.channels(), type);
-  if (ext == ".exr") spec.attribute("compression", "zip");
-  if (!out->open(tmp.string(), spec)) fail(out->geterror());
   const cv::Mat c = image.isContinuous() ? image : image.clone();
-  const bool ok = out->write_image(type, c.data) && out->close();
-  if (!ok) fail(out->geterror());
-  out.reset();
+  if (light) {
+    const std::string err = ext == ".png" ? codec::WritePng(tmp.string(), c) : codec::WriteJpeg(tmp.string(), c);
+    if (!err.empty()) fail(err);
+  } else {
+    char err[512] = "";
+    if (oiio->write(tmp.c_str(), c.cols, c.rows, c.channels(), depth, c.data, err, sizeof err) != kEtalonOiioOk) fail(err);
+  }
   std::filesystem::rename(tmp, target, ec);
   if (ec) fail(ec.message());
 }
+
+namespace {
+
+// Through OpenImageIO: its float data scaled back to the file's units.
+cv::Mat ReadThroughOiio(const std::string& path, int* bits) {
+  const EtalonOiioApi& oiio = Oiio(path);
+  EtalonOiioImage img{};
+  char err[512] = "";
+  const int status = oiio.read(path.c_str(), &img, err, sizeof err);
+  std::string msg = err;
+  std::replace(msg.begin(), msg.end(), '\n', ' ');
+  if (status == kEtalonOiioCannotOpen)
+    throw InputError(path, "", fmt::format("cannot read image: {}", msg.empty() ? "not a readable image" : msg));
+  if (status == kEtalonOiioEmpty) throw InputError(path, "", "the image is empty");
+  if (status != kEtalonOiioOk) throw InputError(path, "", fmt::format("cannot read image (corrupt?): {}", msg));
+  const std::unique_ptr<float, void (*)(float*)> owned(img.pixels, oiio.free);
+  const double scale = img.bits == 8 ? 255.0 : img.bits == 16 ? 65535.0 : 1.0;
+  const bool integer = img.bits != 32;
+  const int nch = std::min(img.channels, 4);
+  cv::Mat m(img.height, img.width, CV_MAKETYPE(CV_32F, nch));
+  for (int i = 0; i < img.height; ++i) {
+    float* dst = m.ptr<float>(i);
+    const float* src = img.pixels + static_cast<size_t>(i) * static_cast<size_t>(img.width) * static_cast<size_t>(img.channels);
+    for (int j = 0; j < img.width; ++j)
+      for (int ch = 0; ch < nch; ++ch) {
+        float v = src[static_cast<size_t>(j) * static_cast<size_t>(img.channels) + static_cast<size_t>(ch)] *
+                  static_cast<float>(scale);
+        // Integer files: OpenImageIO's v / 255 · 255 can miss the integer by an ulp; the light path (and the
+        // file) hold exact integers, so round back to them.
+        if (integer) v = std::nearbyint(v);
+        dst[j * nch + ch] = std::isfinite(v) ? v : 0.0f;
+      }
+  }
+  *bits = img.bits;
+  return m;
+}
+
+}  // namespace
 
 cv::Mat ReadImage(const std::string& path, int* bitDepth) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw InputError(path, "", "cannot open image: no such file");
   if (std::filesystem::is_regular_file(path, ec) && std::filesystem::file_size(path, ec) == 0)
     throw InputError(path, "", "cannot read image: the file is empty");
-  auto in = OIIO::ImageInput::open(path);
-  if (!in) {
-    std::string err = OIIO::geterror();
-    if (err.empty()) err = "not a readable image";
-    std::replace(err.begin(), err.end(), '\n', ' ');
-    throw InputError(path, "", fmt::format("cannot read image: {}", err));
-  }
-  const OIIO::ImageSpec& spec = in->spec();
-  if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0) throw InputError(path, "", "the image is empty");
-  int bits = 32;
-  double scale = 1.0;
-  if (spec.format == OIIO::TypeDesc::UINT8) { bits = 8; scale = 255.0; }
-  else if (spec.format == OIIO::TypeDesc::UINT16) { bits = 16; scale = 65535.0; }
-  const int nch = std::min(spec.nchannels, 4);
-  std::vector<float> buf(static_cast<size_t>(spec.width) * spec.height * spec.nchannels);
-  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, buf.data())) {
-    std::string err = in->geterror();
-    std::replace(err.begin(), err.end(), '\n', ' ');
-    throw InputError(path, "", fmt::format("cannot read image (corrupt?): {}", err));
-  }
-  in->close();
-  cv::Mat m(spec.height, spec.width, CV_MAKETYPE(CV_32F, nch));
-  for (int i = 0; i < spec.height; ++i) {
-    float* dst = m.ptr<float>(i);
-    const float* src = &buf[static_cast<size_t>(i) * spec.width * spec.nchannels];
-    for (int j = 0; j < spec.width; ++j)
-      for (int c = 0; c < nch; ++c) {
-        const float v = src[static_cast<size_t>(j) * spec.nchannels + c] * static_cast<float>(scale);
-        dst[j * nch + c] = std::isfinite(v) ? v : 0.0f;
-      }
-  }
+  cv::Mat m;
+  int bits = 8;
+  // PNG and JPEG (recognised by their signature, whatever the name) through the light path; the layouts it
+  // declines and every other format through OpenImageIO.
+  const bool light = (codec::LooksLikePng(path) && codec::ReadPng(path, &m, &bits)) ||
+                     (codec::LooksLikeJpeg(path) && codec::ReadJpeg(path, &m, &bits));
+  if (!light) m = ReadThroughOiio(path, &bits);
+  if (m.empty()) throw InputError(path, "", "the image is empty");
   if (bitDepth) *bitDepth = bits;
   return m;
 }

@@ -2,9 +2,10 @@
 // gives one line and exit code 2 (../shared/contract.md).
 #include "cli_run.h"
 
+#include "etalon/renderer/image_io.h"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 
 #include <algorithm>
 #include <cstdlib>
@@ -71,7 +72,10 @@ TEST_F(BenchCli, SmallestQuickRunWritesAllOutputs) {
   const std::string md = Read(out / "results.md");
   EXPECT_NE(md.find("| **default** |"), std::string::npos);
   EXPECT_NE(md.find("## Baselines against the default"), std::string::npos);
-  const cv::Mat png = cv::imread((out / "pareto.png").string());
+  int bits = 0;
+  const cv::Mat png = etalon::ReadImage((out / "pareto.png").string(), &bits);
+  EXPECT_EQ(bits, 8);
+  EXPECT_EQ(png.channels(), 3);
   EXPECT_FALSE(png.empty());
   EXPECT_GT(png.cols, 400);
   for (const auto& e : fs::directory_iterator(out)) EXPECT_NE(e.path().extension(), ".tmp") << e.path();

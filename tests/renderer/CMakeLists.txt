@@ -11,6 +11,6 @@ etalon_add_test(NAME renderer_tests
   DEPS etalon::renderer nlohmann_json::nlohmann_json)
 etalon_add_test(NAME renderer_stress_tests SOURCES stress_primitive_test.cpp stress_scene_test.cpp DEPS etalon::renderer)
 etalon_add_test(NAME renderer_povray_tests SOURCES povray_crosscheck_test.cpp
-  DEPS etalon::renderer etalon_test_support opencv_imgproc nlohmann_json::nlohmann_json)
-etalon_add_test(NAME renderer_io_tests SOURCES scene_io_test.cpp DEPS etalon::renderer)
+  DEPS etalon::renderer etalon::datasets_synth opencv_imgproc nlohmann_json::nlohmann_json)
+etalon_add_test(NAME renderer_io_tests SOURCES scene_io_test.cpp image_io_test.cpp DEPS etalon::renderer)
 etalon_add_test(NAME renderer_physics_tests SOURCES physics_test.cpp DEPS etalon::renderer nlohmann_json::nlohmann_json)

@@ -1,10 +1,10 @@
 // Agreement with an independent CSG tracer: each scene is rendered by etalon and by POV-Ray 3.7 (exported
-// exactly by tests/support/povray_export.h) and the id and shadow images are compared away from boundaries.
+// exactly by datasets_synth/include/etalon/datasets_synth/povray_export.h) and the id and shadow images are compared away from boundaries.
 #include "etalon/renderer/image_io.h"
 #include "etalon/renderer/json_reader.h"
 #include "etalon/renderer/render.h"
 #include "etalon/renderer/scene_io.h"
-#include "support/povray_export.h"
+#include "etalon/datasets_synth/povray_export.h"
 
 #include <gtest/gtest.h>
 
@@ -21,7 +21,7 @@ namespace etalon {
 namespace {
 
 namespace fs = std::filesystem;
-using testsupport::PovMode;
+using pov::PovMode;
 
 // --- The scenes (inline models, so the model parser is exercised too) ---------------------------------
 
@@ -182,7 +182,7 @@ struct Agreement {
 class PovrayCrossCheck : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (!testsupport::PovrayAvailable()) GTEST_SKIP() << "povray is not installed (scripts/install_deps.sh installs it)";
+    if (!pov::PovrayAvailable()) GTEST_SKIP() << "povray is not installed (scripts/install_deps.sh installs it)";
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
     dir_ = fs::temp_directory_path() / fmt::format("etalon_povray_{}_{}", info->name(), ::getpid());
     fs::remove_all(dir_);
@@ -196,18 +196,18 @@ class PovrayCrossCheck : public ::testing::Test {
 
   // Renders `mode` with POV-Ray into dir_/<tag>.png and returns the image (CV_32FC3, 0–65535).
   cv::Mat RenderPov(const Scene& scene, PovMode mode, const std::string& tag, bool nativeShapes = false) {
-    testsupport::PovExportOptions opt;
+    pov::PovExportOptions opt;
     opt.mode = mode;
     opt.nativeShapes = nativeShapes;
     const std::string pov = (dir_ / (tag + ".pov")).string();
-    std::ofstream(pov) << testsupport::ExportPovScene(scene, opt);
-    testsupport::PovRunOptions run;
+    std::ofstream(pov) << pov::ExportPovScene(scene, opt);
+    pov::PovRunOptions run;
     run.width = scene.camera.width();
     run.height = scene.camera.height();
     run.threads = 2;
     run.workDir = dir_.string();
     const std::string png = (dir_ / (tag + ".png")).string();
-    const testsupport::PovRunResult r = testsupport::RunPovray(pov, png, run);
+    const pov::PovRunResult r = pov::RunPovray(pov, png, run);
     EXPECT_EQ(r.exitCode, 0) << "povray failed; see " << r.logFile;
     if (r.exitCode != 0) return {};
     return ReadImage(png);
@@ -221,8 +221,8 @@ class PovrayCrossCheck : public ::testing::Test {
     const cv::Mat povLit = RenderPov(scene, PovMode::kShadow, "pov_shadow", nativeShapes);
     Agreement a;
     if (povId.empty() || povLit.empty()) return a;
-    const cv::Mat ids = testsupport::DecodePovIds(povId);
-    const cv::Mat shadow = testsupport::DecodePovShadow(povLit, ids);
+    const cv::Mat ids = pov::DecodePovIds(povId);
+    const cv::Mat shadow = pov::DecodePovShadow(povLit, ids);
     WriteImage((dir_ / "pov_id_decoded.png").string(), ids);
     WriteImage((dir_ / "pov_shadow_decoded.png").string(), shadow);
     EXPECT_EQ(ids.size(), e.id.size());
@@ -310,7 +310,7 @@ TEST_F(PovrayCrossCheck, PixelGridMatchesToASmallFractionOfAPixel) {
   j["camera"]["height"] = 151;
   const Scene scene = BuildFromJson(j, "grid");
   const RenderOutput e = Render(scene);
-  const cv::Mat ids = testsupport::DecodePovIds(RenderPov(scene, PovMode::kId, "grid"));
+  const cv::Mat ids = pov::DecodePovIds(RenderPov(scene, PovMode::kId, "grid"));
   ASSERT_EQ(ids.size(), e.id.size());
   for (size_t k = 0; k < scene.objects().size(); ++k) {
     const auto id = static_cast<std::uint16_t>(k + 2);

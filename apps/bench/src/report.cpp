@@ -3,9 +3,9 @@
 #include "etalon/bench/run_case.h"
 
 #include "etalon/renderer/error.h"
+#include "etalon/renderer/image_io.h"
 
 #include <fmt/format.h>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -353,9 +353,9 @@ void WriteBenchOutputs(const std::string& dir, const std::vector<BenchRecord>& r
   WriteFileAtomic((d / "results.csv").string(), ResultsCsv(records, info));
   WriteFileAtomic((d / "results.json").string(), ResultsJson(records, info).dump(2) + "\n");
   WriteFileAtomic((d / "results.md").string(), ResultsMarkdown(records, info));
-  std::vector<uchar> png;
-  if (!cv::imencode(".png", ParetoPlot(records, info), png)) throw InputError((d / "pareto.png").string(), "", "cannot encode the plot");
-  WriteFileAtomic((d / "pareto.png").string(), std::string(png.begin(), png.end()));
+  cv::Mat rgb;
+  cv::cvtColor(ParetoPlot(records, info), rgb, cv::COLOR_BGR2RGB);  // drawn in OpenCV's B, G, R
+  WriteImage((d / "pareto.png").string(), rgb);
 }
 
 }  // namespace etalon

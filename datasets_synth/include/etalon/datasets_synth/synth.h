@@ -55,6 +55,12 @@ struct SynthOptions {
   // What the conditions file suggests to the recogniser ("search": {"azimuth_step_deg": ...}); 0 omits it.
   double searchAzimuthStep_deg = 5;
 
+  // Render the photos with POV-Ray 3.7 instead of etalon (`etalon synth --povray`, docs/datasets.md): the same
+  // drawn scene exported with radiosity on (povray_export.h, PovMode::kRadiosity), rendered linear (Radiance
+  // HDR) with the same n×n supersampling, then the same photo chain (PSF, exposure, sRGB, noise, 8 bits).
+  // Needs `povray` on PATH. POV-Ray's radiosity is not bit-reproducible across runs and thread schedules.
+  bool povray = false;
+
   // Execution (no effect on the output).
   int threads = 0;         // 0: all cores
   bool keepClean = false;  // also return SynthCase::clean (for tests and studies)

@@ -1,4 +1,5 @@
-// Image output through OpenImageIO, written atomically (a temporary beside the target, then rename),
+// Image input and output (PNG and JPEG through libpng / libjpeg, every other format through OpenImageIO,
+// loaded on first use), written atomically (a temporary beside the target, then rename),
 // so a failed or interrupted write never leaves a partial file under the requested name.
 #pragma once
 

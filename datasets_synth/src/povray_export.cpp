@@ -1,4 +1,4 @@
-#include "povray_export.h"
+#include "etalon/datasets_synth/povray_export.h"
 
 #include "etalon/renderer/render.h"
 
@@ -14,7 +14,7 @@
 
 #include <sys/wait.h>
 
-namespace etalon::testsupport {
+namespace etalon::pov {
 namespace {
 
 std::string Num(double v) { return fmt::format("{:.17g}", v); }
@@ -171,7 +171,8 @@ struct Writer {
     const double sun = L.sun ? glm::dot(L.sun->irradiance, Rgb(0.2126, 0.7152, 0.0722)) : 0.0;
     const double sky = kPi * glm::dot(L.sky.radiance, Rgb(0.2126, 0.7152, 0.0722));
     const double skyShare = sun + sky > 0 ? sky / (sun + sky) : 1.0;
-    std::string f = fmt::format("finish {{ ambient {} diffuse 1", Num(skyShare));
+    // kRadiosity: no ambient term; the sky reaches the surface through radiosity gathering.
+    std::string f = fmt::format("finish {{ ambient {} diffuse 1", opt.mode == PovMode::kRadiosity ? "0" : Num(skyShare));
     if (m.HasSpecular()) f += fmt::format(" phong {} phong_size {}", Num(m.specular), Num(m.shininess));
     return fmt::format("texture {{ pigment {{ {} }} {} }} }}", Rgbs(m.albedo), f);
   }
@@ -190,7 +191,7 @@ struct Writer {
     if (n.op == CsgOp::kPrimitive) {
       const Primitive& p = scene.primitives()[static_cast<size_t>(n.prim)];
       std::string s = ExportPovPrimitive(p, opt.nativeShapes, opt.boundedBy);
-      if (opt.mode == PovMode::kShaded)
+      if (opt.mode == PovMode::kShaded || opt.mode == PovMode::kRadiosity)
         s = fmt::format("object {{ {} {} }}", s, Texture(scene.materials()[static_cast<size_t>(p.material)]));
       out << pad << s << "\n";
       return;
@@ -217,16 +218,24 @@ struct Writer {
 
   void WriteScene() {
     const Camera& cam = scene.camera;
-    const bool flat = opt.mode != PovMode::kShaded;
+    const bool flat = opt.mode == PovMode::kId || opt.mode == PovMode::kShadow;
     const Lighting& L = scene.lighting;
-    out << "// Exported from an etalon scene (tests/support/povray_export.cpp).\n#version 3.7;\n";
-    out << fmt::format("global_settings {{ assumed_gamma 1.0 max_trace_level 5 ambient_light rgb {} }}\n",
-                       opt.mode == PovMode::kId ? 1 : opt.mode == PovMode::kShadow ? 0 : 1);
-    if (opt.mode == PovMode::kShaded) {
+    out << "// Exported from an etalon scene (datasets_synth/src/povray_export.cpp).\n#version 3.7;\n";
+    if (opt.mode == PovMode::kRadiosity) {
+      // Radiosity gathers the sky_sphere and the interreflections; a Lambert surface (pigment ρ, diffuse 1)
+      // under a uniform sky of radiance L returns ρ·L — etalon's ρ/π · πL. Two bounces, POV's defaults
+      // tightened (count, error bound) for a smooth indirect term on the part's faces.
+      out << "global_settings { assumed_gamma 1.0 max_trace_level 5 ambient_light rgb 0\n"
+             "  radiosity { pretrace_start 0.08 pretrace_end 0.01 count 200 nearest_count 10 error_bound 0.5\n"
+             "              recursion_limit 2 low_error_factor 0.5 gray_threshold 0 minimum_reuse 0.015\n"
+             "              brightness 1 adc_bailout 0.005 always_sample off normal off media off } }\n";
       const double e = AutoExposure(L);
-      out << fmt::format("background {{ {} }}\n", Rgbs(L.sky.radiance * e));
+      out << fmt::format("sky_sphere {{ pigment {{ {} }} }}\n", Rgbs(L.sky.radiance * e));
     } else {
-      out << "background { rgb 0 }\n";
+      out << fmt::format("global_settings {{ assumed_gamma 1.0 max_trace_level 5 ambient_light rgb {} }}\n",
+                         opt.mode == PovMode::kId ? 1 : opt.mode == PovMode::kShadow ? 0 : 1);
+      out << fmt::format("background {{ {} }}\n",
+                         opt.mode == PovMode::kShaded ? Rgbs(L.sky.radiance * AutoExposure(L)) : std::string("rgb 0"));
     }
     // POV: ray = direction + x0·right + y0·up with x0 = (x − (W−1)/2)/W, y0 = ((H−1)/2 − y)/H;
     // etalon: f·forward + (x − cx)·right − (y − cy)·up.
@@ -370,15 +379,16 @@ cv::Mat DecodePovShadow(const cv::Mat& rgb, const cv::Mat& ids) {
 
 bool PovrayAvailable() { return std::system("command -v povray > /dev/null 2>&1") == 0; }
 
-PovRunResult RunPovray(const std::string& povFile, const std::string& outPng, const PovRunOptions& o) {
+PovRunResult RunPovray(const std::string& povFile, const std::string& outFile, const PovRunOptions& o) {
   PovRunResult r;
   r.logFile = o.workDir + "/povray.log";
   // POV-Ray's I/O restrictions allow HOME, /tmp and the current directory: run inside workDir.
   const std::string cmd = fmt::format(
-      "cd {} && HOME={} povray +I{} {} +W{} +H{} -D -A +FN16 File_Gamma=1.0 Output_Alpha=off +WT{} +V -P > {} 2>&1",
+      "cd {} && HOME={} povray +I{} {} +W{} +H{} -D {} {} File_Gamma=1.0 Output_Alpha=off +WT{} +V -P > {} 2>&1",
       ShellQuote(o.workDir), ShellQuote(o.workDir), ShellQuote(povFile),
-      o.writeImage ? "+O" + ShellQuote(outPng) : std::string("-F"), o.width, o.height, std::max(1, o.threads),
-      ShellQuote(r.logFile));
+      o.writeImage ? "+O" + ShellQuote(outFile) : std::string("-F"), o.width, o.height,
+      o.supersample > 1 ? fmt::format("+A0.0 +AM1 +R{} -J", o.supersample) : std::string("-A"),
+      o.output == PovOutput::kHdr ? "+FH" : "+FN16", std::max(1, o.threads), ShellQuote(r.logFile));
   const auto t0 = std::chrono::steady_clock::now();
   const int status = std::system(cmd.c_str());
   r.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -395,4 +405,4 @@ PovRunResult RunPovray(const std::string& povFile, const std::string& outPng, co
   return r;
 }
 
-}  // namespace etalon::testsupport
+}  // namespace etalon::pov

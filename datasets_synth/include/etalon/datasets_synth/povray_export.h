@@ -19,12 +19,16 @@
 
 #include <string>
 
-namespace etalon::testsupport {
+namespace etalon::pov {
 
 enum class PovMode {
   kId,      // each object a flat unique colour (PovIdColour), the ground too; no lights
   kShadow,  // white Lambert surfaces, ambient 0, the sun as a very bright parallel light: lit = white
   kShaded,  // the scene's materials: diffuse, phong highlight, sky as ambient, the sun with shadows
+  // The scene's materials lit by POV-Ray's radiosity: the sky a sky_sphere of the sky's radiance, the sun a
+  // parallel light with shadows, no ambient term; light between the part and the ground interreflects
+  // (`etalon synth --povray`: photos from a shading model other than etalon's).
+  kRadiosity,
 };
 
 struct PovExportOptions {
@@ -50,9 +54,16 @@ cv::Mat DecodePovShadow(const cv::Mat& rgb, const cv::Mat& ids);
 // The `povray` executable on PATH.
 bool PovrayAvailable();
 
+enum class PovOutput {
+  kPng16,  // 16-bit PNG, linear (File_Gamma 1), clipped to [0, 1]
+  kHdr,    // Radiance HDR (+FH), linear float: no clipping
+};
+
 struct PovRunOptions {
   int width = 320, height = 240;
   int threads = 1;
+  PovOutput output = PovOutput::kPng16;
+  int supersample = 1;     // n > 1: n×n rays in every pixel (+A0 +AM1 +Rn, no jitter); 1: none
   bool writeImage = true;  // false: render without writing the output file (-F), for timing
   std::string workDir;     // HOME for POV-Ray and where its log goes; must exist
 };
@@ -66,7 +77,7 @@ struct PovRunResult {
   std::string logFile;
 };
 
-// Runs povray on `povFile` without antialiasing, writing a 16-bit linear PNG to `outPng`.
-PovRunResult RunPovray(const std::string& povFile, const std::string& outPng, const PovRunOptions& options);
+// Runs povray on `povFile` (antialiasing as `supersample` says), writing a linear image to `outFile`.
+PovRunResult RunPovray(const std::string& povFile, const std::string& outFile, const PovRunOptions& options);
 
-}  // namespace etalon::testsupport
+}  // namespace etalon::pov

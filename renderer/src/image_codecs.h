@@ -1,0 +1,36 @@
+// The light image path of image_io.cpp: PNG through libpng and JPEG through libjpeg(-turbo), called directly
+// so that a process reading a photo and writing an overlay never loads OpenImageIO and its ~260 shared
+// libraries. Each codec handles the common layouts and *declines* (returns false) the rest, which image_io
+// then hands to the lazily loaded OpenImageIO module (oiio_module.h), so that every file keeps exactly the
+// semantic it had when all I/O went through OpenImageIO:
+//   PNG read:  grey / RGB, 1–16 bits (palette → RGB, 1/2/4-bit grey → 8-bit, as OpenImageIO does);
+//              declined: any alpha (grey+alpha, RGBA, tRNS) — OpenImageIO premultiplies it on read.
+//   PNG write: CV_8U / CV_16U with 1 or 3 channels; declined: alpha, 2 channels, float data.
+//   JPEG read: grey / YCbCr (→ RGB); declined: CMYK / YCCK.
+//   JPEG write: CV_8U with 1 or 3 channels, quality 98, 4:2:0 (OpenImageIO's defaults); declined: the rest.
+// Errors (corrupt file, I/O failure) throw InputError(path, "", "cannot read image (corrupt?): <reason>") or
+// return the reason of a failed write; nothing is printed on stderr.
+#pragma once
+
+#include <opencv2/core.hpp>
+
+#include <string>
+
+namespace etalon::codec {
+
+// Whether the file starts with the PNG / JPEG signature.
+bool LooksLikePng(const std::string& path);
+bool LooksLikeJpeg(const std::string& path);
+
+// Reads `path` into CV_32F (R, G, B) in the file's units; false when the layout is declined.
+bool ReadPng(const std::string& path, cv::Mat* image, int* bitDepth);
+bool ReadJpeg(const std::string& path, cv::Mat* image, int* bitDepth);
+
+// Whether the light writers take this image (depth and channel count) for the given extension.
+bool CanWrite(const std::string& ext, const cv::Mat& image);
+
+// Writes `image` to `file` (the temporary); returns "" on success, else the reason.
+std::string WritePng(const std::string& file, const cv::Mat& image);
+std::string WriteJpeg(const std::string& file, const cv::Mat& image);
+
+}  // namespace etalon::codec

@@ -1,0 +1,197 @@
+// Image I/O (renderer/src/image_io.cpp, image_codecs.cpp, oiio_module.cpp): PNG and JPEG through the light
+// libpng / libjpeg path — exact round trips of 8/16-bit grey and RGB, JPEG read, corrupt and truncated
+// files as one InputError — and the layouts and formats it hands to the lazily loaded OpenImageIO module
+// (RGBA, float data, TIFF), which must keep OpenImageIO out of a process that only touches PNG and JPEG.
+// ctest runs every case in its own process, so "loaded" below is the state this case left.
+#include "etalon/renderer/image_io.h"
+
+#include "etalon/renderer/error.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <vector>
+#include <string>
+
+#include <stdlib.h>
+
+namespace etalon {
+namespace {
+
+namespace fs = std::filesystem;
+
+class ImageIo : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    char tmpl[] = "/tmp/etalon-imageio-XXXXXX";
+    ASSERT_NE(::mkdtemp(tmpl), nullptr);
+    dir_ = tmpl;
+  }
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
+  fs::path dir_;
+};
+
+// Whether OpenImageIO is mapped into this process.
+bool OiioLoaded() {
+  std::ifstream maps("/proc/self/maps");
+  std::ostringstream text;
+  text << maps.rdbuf();
+  return text.str().find("libOpenImageIO") != std::string::npos;
+}
+
+// Random pixels of the given type, seeded.
+cv::Mat RandomImage(int type, unsigned seed, int rows = 37, int cols = 53) {
+  cv::Mat m(rows, cols, type);
+  cv::RNG rng(seed);
+  rng.fill(m, cv::RNG::UNIFORM, 0, CV_MAT_DEPTH(type) == CV_16U ? 65536 : 256);
+  return m;
+}
+
+std::string Slurp(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+void Spit(const std::string& path, const std::string& bytes) { std::ofstream(path, std::ios::binary) << bytes; }
+
+void ExpectSameValues(const cv::Mat& written, const cv::Mat& read) {
+  ASSERT_EQ(read.size(), written.size());
+  ASSERT_EQ(read.channels(), written.channels());
+  ASSERT_EQ(read.depth(), CV_32F);
+  cv::Mat w;
+  written.convertTo(w, CV_32F);
+  EXPECT_EQ(cv::norm(w, read, cv::NORM_INF), 0.0);
+}
+
+TEST_F(ImageIo, PngRoundTripsExactly8And16BitGreyAndRgbWithoutOpenImageIO) {
+  const unsigned seed = 2026;
+  SCOPED_TRACE("seed " + std::to_string(seed));
+  for (const int type : {CV_8UC1, CV_8UC3, CV_16UC1, CV_16UC3}) {
+    SCOPED_TRACE("type " + std::to_string(type));
+    const cv::Mat img = RandomImage(type, seed + static_cast<unsigned>(type));
+    const std::string p = Path("img.png");
+    WriteImage(p, img);
+    int bits = 0;
+    const cv::Mat back = ReadImage(p, &bits);
+    EXPECT_EQ(bits, CV_MAT_DEPTH(type) == CV_16U ? 16 : 8);
+    ExpectSameValues(img, back);
+  }
+  // A non-continuous view (a region of a larger image) is written as its own pixels.
+  const cv::Mat big = RandomImage(CV_8UC3, seed, 60, 80);
+  const cv::Mat roi = big(cv::Rect(5, 7, 31, 17));
+  WriteImage(Path("roi.png"), roi);
+  ExpectSameValues(roi, ReadImage(Path("roi.png")));
+  EXPECT_FALSE(OiioLoaded());
+  for (const auto& e : fs::directory_iterator(dir_)) EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << e.path();
+}
+
+TEST_F(ImageIo, JpegReadsBackCloseWithoutOpenImageIO) {
+  // A smooth image survives quality-98 JPEG within a few levels; grey stays one channel.
+  cv::Mat rgb(48, 64, CV_8UC3), grey(48, 64, CV_8UC1);
+  for (int i = 0; i < rgb.rows; ++i)
+    for (int j = 0; j < rgb.cols; ++j) {
+      rgb.at<cv::Vec3b>(i, j) = cv::Vec3b(static_cast<uchar>(40 + 3 * j), static_cast<uchar>(200 - 2 * i), 90);
+      grey.at<uchar>(i, j) = static_cast<uchar>(30 + 2 * i + j);
+    }
+  for (const cv::Mat& img : {rgb, grey}) {
+    WriteImage(Path("img.jpg"), img);
+    int bits = 0;
+    const cv::Mat back = ReadImage(Path("img.jpg"), &bits);
+    EXPECT_EQ(bits, 8);
+    ASSERT_EQ(back.channels(), img.channels());
+    cv::Mat w;
+    img.convertTo(w, CV_32F);
+    EXPECT_LE(cv::norm(w, back, cv::NORM_INF), 6.0);
+    EXPECT_LE(cv::norm(w, back, cv::NORM_L1) / static_cast<double>(w.total() * w.channels()), 1.5);
+  }
+  // The channel order is R, G, B: the red ramp is in channel 0.
+  WriteImage(Path("rgb.jpeg"), rgb);
+  const cv::Vec3f p = ReadImage(Path("rgb.jpeg")).at<cv::Vec3f>(10, 50);
+  EXPECT_NEAR(p[0], 40 + 150, 6.0);
+  EXPECT_NEAR(p[1], 200 - 20, 6.0);
+  EXPECT_NEAR(p[2], 90, 6.0);
+  EXPECT_FALSE(OiioLoaded());
+}
+
+TEST_F(ImageIo, PngChannelOrderIsRgb) {
+  cv::Mat img(4, 4, CV_8UC3, cv::Scalar(10, 20, 30));  // channel 0 = 10 is red
+  WriteImage(Path("c.png"), img);
+  const cv::Vec3f p = ReadImage(Path("c.png")).at<cv::Vec3f>(1, 1);
+  EXPECT_EQ(p, cv::Vec3f(10, 20, 30));
+}
+
+TEST_F(ImageIo, CorruptOrTruncatedFilesAreOneInputError) {
+  const std::string sig("\x89PNG\r\n\x1a\n", 8);
+  Spit(Path("junk.png"), sig + "this is not image data at all");
+  const cv::Mat img = RandomImage(CV_8UC3, 7, 64, 64);
+  WriteImage(Path("good.png"), img);
+  WriteImage(Path("good.jpg"), img);
+  const std::string png = Slurp(Path("good.png")), jpg = Slurp(Path("good.jpg"));
+  Spit(Path("cut.png"), png.substr(0, png.size() / 2));
+  Spit(Path("cut.jpg"), jpg.substr(0, jpg.size() / 2));
+  Spit(Path("empty.png"), "");
+  for (const std::string name : {"junk.png", "cut.png", "cut.jpg", "empty.png", "missing.png"}) {
+    SCOPED_TRACE(name);
+    try {
+      ReadImage(Path(name));
+      ADD_FAILURE() << "no error";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), Path(name));
+      EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
+      EXPECT_FALSE(e.problem().empty());
+    }
+  }
+}
+
+TEST_F(ImageIo, RgbaFloatAndTiffGoThroughOpenImageIO) {
+  // Opaque RGBA, 8 and 16 bit: exact.
+  for (const int type : {CV_8UC4, CV_16UC4}) {
+    cv::Mat img = RandomImage(type, 11);
+    std::vector<cv::Mat> ch;
+    cv::split(img, ch);
+    ch[3].setTo(CV_MAT_DEPTH(type) == CV_16U ? 65535 : 255);
+    cv::merge(ch, img);
+    WriteImage(Path("a.png"), img);
+    int bits = 0;
+    const cv::Mat back = ReadImage(Path("a.png"), &bits);
+    EXPECT_EQ(bits, CV_MAT_DEPTH(type) == CV_16U ? 16 : 8);
+    ExpectSameValues(img, back);
+  }
+  // Float data to PNG: 8-bit, [0, 1] scaled to 0–255.
+  WriteImage(Path("f.png"), cv::Mat(3, 3, CV_32FC3, cv::Scalar(0.0, 0.5, 1.0)));
+  int bits = 0;
+  const cv::Vec3f f = ReadImage(Path("f.png"), &bits).at<cv::Vec3f>(1, 1);
+  EXPECT_EQ(bits, 8);
+  EXPECT_EQ(f[0], 0.0f);
+  EXPECT_NEAR(f[1], 127.5f, 0.5f);
+  EXPECT_EQ(f[2], 255.0f);
+  // TIFF 16-bit RGB: exact.
+  const cv::Mat tif = RandomImage(CV_16UC3, 13);
+  WriteImage(Path("t.tif"), tif);
+  ExpectSameValues(tif, ReadImage(Path("t.tif"), &bits));
+  EXPECT_EQ(bits, 16);
+  EXPECT_TRUE(OiioLoaded());
+}
+
+TEST_F(ImageIo, FormatIsTakenFromTheContentNotTheName) {
+  // A TIFF named .png is still read (by OpenImageIO, as before); a PNG named .tif by libpng.
+  const cv::Mat img = RandomImage(CV_8UC3, 17);
+  WriteImage(Path("t.tif"), img);
+  fs::rename(dir_ / "t.tif", dir_ / "t_really_tiff.png");
+  ExpectSameValues(img, ReadImage(Path("t_really_tiff.png")));
+  WriteImage(Path("p.png"), img);
+  fs::rename(dir_ / "p.png", dir_ / "p_really_png.tif");
+  ExpectSameValues(img, ReadImage(Path("p_really_png.tif")));
+}
+
+}  // namespace
+}  // namespace etalon
