@@ -80,9 +80,10 @@ void WriteOverlay(const std::string& path, const cv::Mat& photo, int bits, const
     rq.pose = Pose{b.ground, b.azimuth_deg};
     rq.includeShadow = false;
     const Reference ref = RenderReference(rq);
-    if (!ref.mask.empty()) {
+    if (!ref.objectMask.empty()) {
+      // The object's own outline (id image), not the shadow that Reference::mask also holds.
       cv::Mat full = cv::Mat::zeros(photo.size(), CV_8U);
-      ref.mask.copyTo(full(ref.rect));
+      ref.objectMask.copyTo(full(ref.rect));
       std::vector<std::vector<cv::Point>> contours;
       cv::findContours(full, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
       cv::drawContours(disp, contours, -1, r.detected ? cv::Scalar(0, 255, 0) : cv::Scalar(0, 165, 255), 1, cv::LINE_AA);

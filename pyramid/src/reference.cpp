@@ -107,10 +107,12 @@ Reference RenderReference(const ReferenceRequest& req) {
   ref.stats.shadowRaysSkipped = sh.stats.shadowRaysSkipped;
   ref.image = GaussianBlurSigma(Luminance(sh.radiance), LevelSigma(req.psfSigma_px, req.level, req.samplesPerSide));
   ref.mask = cv::Mat(vs.height, vs.width, CV_8U);
+  ref.objectMask = cv::Mat(vs.height, vs.width, CV_8U);
   const int aov = vs.AovSample();
   for (int i = 0; i < vs.height; ++i)
     for (int j = 0; j < vs.width; ++j) {
       const SurfaceSample& a = vs.At(i, j, aov);
+      ref.objectMask.at<std::uint8_t>(i, j) = a.id >= 2 ? 255 : 0;
       ref.mask.at<std::uint8_t>(i, j) = (a.id >= 2 || (a.id == 1 && sh.shadow.at<std::uint8_t>(i, j))) ? 255 : 0;
     }
   ref.visible = cv::countNonZero(ref.mask) > 0;

@@ -1,5 +1,5 @@
 # The etalon program run as a subprocess (ETALON_BINARY): bad input, exit codes, output files.
-etalon_add_test(NAME apps_tests SOURCES render_cli_test.cpp recognize_cli_test.cpp evaluate_cli_test.cpp DEPS etalon::renderer nlohmann_json::nlohmann_json)
+etalon_add_test(NAME apps_tests SOURCES render_cli_test.cpp recognize_cli_test.cpp evaluate_cli_test.cpp DEPS etalon::renderer opencv_imgproc nlohmann_json::nlohmann_json)
 add_dependencies(apps_tests etalon)
 # The applications (apps/demo): tiny streams of both demos, and `etalon demo` on bad input.
 etalon_add_test(NAME demo_tests SOURCES demo_test.cpp DEPS etalon::demo)

@@ -4,8 +4,11 @@
 // and a sun below the horizon, which is legitimate: the part is still recognised on sky light alone.
 #include "cli_run.h"
 
+#include "etalon/renderer/image_io.h"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cstdlib>
@@ -138,6 +141,38 @@ TEST_F(RecognizeCli, SunBelowTheHorizonStillRecognisesOnSkyLight) {
   EXPECT_EQ(j["type"], "bracket");
   const double az = j["azimuth_deg"].get<double>();
   EXPECT_LT(std::fabs(std::remainder(az - 120.0, 360.0)), 3.0) << az;
+}
+
+// The overlay outlines the object itself (its id-image pixels), not its cast shadow: with the sun at 25° the
+// bracket's shadow reaches well beyond the part, and every outline pixel must lie next to the part.
+TEST_F(RecognizeCli, OverlayOutlinesTheObjectNotItsShadow) {
+  Write("scene.json", PhotoScene(25));
+  RunResult r = RunEtalon({"render", "scene.json", "-o", "photo.png", "--id", "id.png", "--shadow", "shadow.png", "-q"}, dir_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  Write("cond.json", Conditions(25));
+  r = RunEtalon({"recognize", "--photo", "photo.png", "--conditions", "cond.json", "--models", kParts + "bracket.json",
+                 "--overlay", "overlay.png", "-q"}, dir_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const cv::Mat ov = etalon::ReadImage((dir_ / "overlay.png").string());
+  const cv::Mat id = etalon::ReadImage((dir_ / "id.png").string());
+  const cv::Mat shadow = etalon::ReadImage((dir_ / "shadow.png").string());
+  ASSERT_EQ(ov.size(), id.size());
+  cv::Mat object = id >= 2.0f, near;  // CV_8U 255 on the part
+  cv::dilate(object, near, cv::Mat::ones(5, 5, CV_8U));  // 2 px: the outline is drawn around the pixels
+  // The ground in shadow, more than 2 px from the part: where an outline of object ∪ shadow would run.
+  const cv::Mat groundShadow = (id == 1.0f) & (shadow > 127.0f) & ~near;
+  ASSERT_GT(cv::countNonZero(groundShadow), 40) << "the test scene needs a visible cast shadow";
+  int outline = 0, strays = 0;
+  for (int i = 0; i < ov.rows; ++i)
+    for (int j = 0; j < ov.cols; ++j) {
+      const cv::Vec3f p = ov.at<cv::Vec3f>(i, j);  // R, G, B
+      if (!(p[1] > 200.0f && p[0] < 90.0f && p[2] < 90.0f)) continue;  // the green outline
+      if (i < 28) continue;                                               // the caption band
+      ++outline;
+      if (!near.at<std::uint8_t>(i, j)) ++strays;
+    }
+  EXPECT_GT(outline, 20);
+  EXPECT_EQ(strays, 0) << "outline pixels away from the part (on its shadow?) out of " << outline;
 }
 
 }  // namespace

@@ -30,6 +30,7 @@ struct ReferenceRequest {
 struct Reference {
   cv::Mat image;        // CV_32F linear luminance, PSF-adapted (blurred, never noised: §6.2.4)
   cv::Mat mask;         // CV_8U: 255 where the object or its shadow is seen
+  cv::Mat objectMask;   // CV_8U: 255 where the object itself is seen (id ≥ 2), without its shadow
   cv::Rect rect;        // the window in full-resolution receptors; rect.x, rect.y are multiples of 2^level
   Vec2 origin_px{0.0};  // full-resolution image position of the model origin
   bool visible = false; // the object projects into the image
