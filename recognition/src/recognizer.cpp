@@ -53,12 +53,25 @@ std::vector<Match> MatchReference(const Reference& ref, const cv::Mat& photoLeve
   int u1 = static_cast<int>(std::ceil((originRegion.x + originRegion.width - d.x) / s));
   int v1 = static_cast<int>(std::ceil((originRegion.y + originRegion.height - d.y) / s));
   // Placements that would push the template over the photo's border keep only the part of the template
-  // that stays inside (at most half of it is cut away): a part near the border is still found.
+  // that stays inside: a part near the border is still found, also when its shadow runs out of the image.
+  // Each side is cut by what the region's extreme placement needs, but never so far that the template
+  // loses more than 40 % of the object itself (the object, not object ∪ shadow: a low sun's shadow can be
+  // several times the object's area) — the deepest placements beyond that are simply not searched.
   cv::Rect keep(0, 0, ref.image.cols, ref.image.rows);
   const int W = photoLevel.cols, H = photoLevel.rows;
-  const int cutL = std::clamp(-u0, 0, keep.width / 2), cutT = std::clamp(-v0, 0, keep.height / 2);
+  const cv::Mat& body = ref.objectMask.empty() ? ref.mask : ref.objectMask;
+  const double bodyNeed = 0.6 * cv::countNonZero(body);
+  // The largest cut ≤ need (in steps of at most 1/16 of it) that keeps enough of the object.
+  auto largestCut = [&](int need, int extent, auto&& cutRect) {
+    int cut = std::clamp(need, 0, extent - 4);
+    const int step = std::max(1, cut / 16);
+    while (cut > 0 && cv::countNonZero(body(cutRect(cut))) < bodyNeed) cut = std::max(0, cut - step);
+    return cut;
+  };
+  const int cutL = largestCut(-u0, keep.width, [&](int c) { return cv::Rect(keep.x + c, keep.y, keep.width - c, keep.height); });
   keep.x += cutL;
   keep.width -= cutL;
+  const int cutT = largestCut(-v0, keep.height, [&](int c) { return cv::Rect(keep.x, keep.y + c, keep.width, keep.height - c); });
   keep.y += cutT;
   keep.height -= cutT;
   u0 += cutL;
@@ -66,22 +79,8 @@ std::vector<Match> MatchReference(const Reference& ref, const cv::Mat& photoLeve
   v0 += cutT;
   v1 += cutT;
   d -= Vec2(cutL * s, cutT * s);
-  const int cutR = std::clamp(u1 + keep.width - W, 0, keep.width / 2);
-  const int cutB = std::clamp(v1 + keep.height - H, 0, keep.height / 2);
-  keep.width -= cutR;
-  keep.height -= cutB;
-  // The cut template must still hold most of the object and its shadow, else the placements near the
-  // border are simply not searched.
-  const int maskAll = cv::countNonZero(ref.mask);
-  if (static_cast<size_t>(keep.area()) < ref.image.total() &&
-      (keep.width < 4 || keep.height < 4 || cv::countNonZero(ref.mask(keep)) < 0.6 * maskAll)) {
-    u0 -= cutL;
-    u1 -= cutL;
-    v0 -= cutT;
-    v1 -= cutT;
-    d += Vec2(cutL * s, cutT * s);
-    keep = cv::Rect(0, 0, ref.image.cols, ref.image.rows);
-  }
+  keep.width -= largestCut(u1 + keep.width - W, keep.width, [&](int c) { return cv::Rect(keep.x, keep.y, keep.width - c, keep.height); });
+  keep.height -= largestCut(v1 + keep.height - H, keep.height, [&](int c) { return cv::Rect(keep.x, keep.y, keep.width, keep.height - c); });
   const cv::Mat templ = ref.image(keep);
   const cv::Rect want(u0, v0, u1 - u0 + templ.cols, v1 - v0 + templ.rows);
   const cv::Rect search = want & cv::Rect(0, 0, W, H);

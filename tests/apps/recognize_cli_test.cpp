@@ -175,4 +175,30 @@ TEST_F(RecognizeCli, OverlayOutlinesTheObjectNotItsShadow) {
   EXPECT_EQ(strays, 0) << "outline pixels away from the part (on its shadow?) out of " << outline;
 }
 
+// A part near the image border whose long shadow runs out of the image (case part_00135 of the seed-2026
+// set): the template keeps the part of the reference that stays inside as long as it holds most of the
+// object itself. The old rule (≥ 60 % of object ∪ shadow, all-or-nothing) never placed the template there
+// and returned a wrong azimuth and position (230°, 14 mm off, score 0.69).
+TEST_F(RecognizeCli, PartWhoseShadowLeavesTheImageIsFound) {
+  const std::string cond = R"({ "camera": { "position": [0.24366, 0.08772, 0.61341], "look_at": [0.22257, -0.10852, 0.0],
+    "width": 640, "height": 480, "hfov_deg": 33.458997 },
+    "sun": { "azimuth_deg": 270.64, "elevation_deg": 29.8 }, "ground": { "height": 0, "albedo": 0.222 },
+    "sky": { "diffuse_ratio": 0.3126 } })";
+  nlohmann::json scene = nlohmann::json::parse(cond);
+  scene["objects"] = {{{"model", kParts + "bracket.json"}, {"position", {0.35188, -0.08706, 0}}, {"azimuth_deg", 255.79}}};
+  scene["render"] = {{"samples_per_pixel", 4}};
+  Write("scene.json", scene.dump());
+  RunResult r = RunEtalon({"render", "scene.json", "-o", "photo.png", "-q"}, dir_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  Write("cond.json", cond);
+  r = Recognize({kParts + "cube.json", kParts + "bracket.json", kParts + "prism.json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(std::ifstream(dir_ / "out.json"));
+  EXPECT_TRUE(j["detected"].get<bool>());
+  EXPECT_EQ(j["type"], "bracket");
+  EXPECT_LT(std::fabs(std::remainder(j["azimuth_deg"].get<double>() - 255.79, 360.0)), 2.0) << j["azimuth_deg"];
+  EXPECT_NEAR(j["position_world"][0].get<double>(), 0.35188, 0.002);
+  EXPECT_NEAR(j["position_world"][1].get<double>(), -0.08706, 0.002);
+}
+
 }  // namespace
