@@ -6,7 +6,9 @@ set -euo pipefail
 PACKAGES=(
   build-essential cmake ninja-build pkg-config git python3
   libopencv-dev          # correlation, filtering, image pyramids
-  libopenimageio-dev     # EXR/PNG/TIFF/JPEG I/O
+  libopenimageio-dev     # every image format but PNG/JPEG (loaded lazily: libetalon_oiio.so)
+  libpng-dev             # PNG read/write (the photos, overlays, id masks)
+  libjpeg-dev            # JPEG read/write (libjpeg-turbo)
   openimageio-tools
   libeigen3-dev          # small dense linear algebra (fits, PSF inversion)
   libglm-dev             # vector math in the renderer

@@ -52,13 +52,16 @@ std::vector<Match> MatchReference(const Reference& ref, const cv::Mat& photoLeve
   int v0 = static_cast<int>(std::floor((originRegion.y - d.y) / s));
   int u1 = static_cast<int>(std::ceil((originRegion.x + originRegion.width - d.x) / s));
   int v1 = static_cast<int>(std::ceil((originRegion.y + originRegion.height - d.y) / s));
-  // Placements that would push the template over the photo's border keep only the part of the template
-  // that stays inside: a part near the border is still found, also when its shadow runs out of the image.
-  // Each side is cut by what the region's extreme placement needs, but never so far that the template
-  // loses more than 40 % of the object itself (the object, not object ∪ shadow: a low sun's shadow can be
-  // several times the object's area) — the deepest placements beyond that are simply not searched.
-  cv::Rect keep(0, 0, ref.image.cols, ref.image.rows);
+  // The whole template is correlated wherever it fits in the photo. Placements that would push it over
+  // the photo's border are searched with a cut template, the part that stays inside: a part near the
+  // border is still found, also when its shadow runs out of the image. Each side is cut by what the
+  // region's extreme placement needs, but never so far that the template loses more than 40 % of the
+  // object itself (the object, not object ∪ shadow: a low sun's shadow can be several times the object's
+  // area). The cut template only adds placements the whole one cannot reach, so it never replaces the
+  // whole template's shadow evidence where that fits.
   const int W = photoLevel.cols, H = photoLevel.rows;
+  const cv::Rect whole(0, 0, ref.image.cols, ref.image.rows);
+  cv::Rect keep = whole;
   const cv::Mat& body = ref.objectMask.empty() ? ref.mask : ref.objectMask;
   const double bodyNeed = 0.6 * cv::countNonZero(body);
   // The largest cut ≤ need (in steps of at most 1/16 of it) that keeps enough of the object.
@@ -74,27 +77,40 @@ std::vector<Match> MatchReference(const Reference& ref, const cv::Mat& photoLeve
   const int cutT = largestCut(-v0, keep.height, [&](int c) { return cv::Rect(keep.x, keep.y + c, keep.width, keep.height - c); });
   keep.y += cutT;
   keep.height -= cutT;
-  u0 += cutL;
-  u1 += cutL;
-  v0 += cutT;
-  v1 += cutT;
-  d -= Vec2(cutL * s, cutT * s);
-  keep.width -= largestCut(u1 + keep.width - W, keep.width, [&](int c) { return cv::Rect(keep.x, keep.y, keep.width - c, keep.height); });
-  keep.height -= largestCut(v1 + keep.height - H, keep.height, [&](int c) { return cv::Rect(keep.x, keep.y, keep.width, keep.height - c); });
-  const cv::Mat templ = ref.image(keep);
-  const cv::Rect want(u0, v0, u1 - u0 + templ.cols, v1 - v0 + templ.rows);
-  const cv::Rect search = want & cv::Rect(0, 0, W, H);
-  if (search.width < templ.cols || search.height < templ.rows) return out;
-  const cv::Mat corr = CorrelateNormed(photoLevel(search), templ);
-  if (!corr.empty()) {
-    if (corrOut) *corrOut = corr;
-    for (const Peak& p : FindPeaks(corr, maxPeaks, 3)) {
+  keep.width -= largestCut(u1 + cutL + keep.width - W, keep.width, [&](int c) { return cv::Rect(keep.x, keep.y, keep.width - c, keep.height); });
+  keep.height -= largestCut(v1 + cutT + keep.height - H, keep.height, [&](int c) { return cv::Rect(keep.x, keep.y, keep.width, keep.height - c); });
+
+  cv::Rect2d reach;  // the origins the whole template reaches (full-res px)
+  bool haveReach = false;
+  // Correlates the template window `k` for the region's placements; `addOnly`: keep only the peaks
+  // outside `reach`.
+  auto correlate = [&](const cv::Rect& k, bool addOnly) {
+    const int dx = k.x - whole.x, dy = k.y - whole.y;
+    const Vec2 dk = d - Vec2(dx * s, dy * s);
+    const cv::Mat templ = ref.image(k);
+    const cv::Rect want(u0 + dx, v0 + dy, u1 - u0 + templ.cols, v1 - v0 + templ.rows);
+    const cv::Rect search = want & cv::Rect(0, 0, W, H);
+    if (search.width < templ.cols || search.height < templ.rows) return;
+    const cv::Mat corr = CorrelateNormed(photoLevel(search), templ);
+    if (corr.empty()) return;
+    if (corrOut && corrOut->empty()) *corrOut = corr;
+    const Vec2 first = Vec2(search.x * s, search.y * s) + dk;
+    if (!addOnly) {
+      reach = cv::Rect2d(first.x - 0.5 * s, first.y - 0.5 * s, corr.cols * s, corr.rows * s);
+      haveReach = true;
+    }
+    for (const Peak& p : FindPeaks(corr, maxPeaks + (addOnly ? 4 : 0), 3)) {
       Match m;
       m.score = p.score;
-      m.origin_px = Vec2((search.x + p.at.x) * s, (search.y + p.at.y) * s) + d;
+      m.origin_px = Vec2((search.x + p.at.x) * s, (search.y + p.at.y) * s) + dk;
+      if (addOnly && haveReach && reach.contains(cv::Point2d(m.origin_px.x, m.origin_px.y))) continue;
       out.push_back(m);
     }
-  }
+  };
+  correlate(whole, false);
+  if (keep != whole) correlate(keep, true);
+  std::stable_sort(out.begin(), out.end(), [](const Match& a, const Match& b) { return a.score > b.score; });
+  if (static_cast<int>(out.size()) > maxPeaks) out.resize(static_cast<size_t>(maxPeaks));
   acc.correlateNs += std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count();
   return out;
 }
