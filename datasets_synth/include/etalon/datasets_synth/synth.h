@@ -58,7 +58,7 @@ struct SynthOptions {
   // Render the photos with POV-Ray 3.7 instead of etalon (`etalon synth --povray`, docs/datasets.md): the same
   // drawn scene exported with radiosity on (povray_export.h, PovMode::kRadiosity), rendered linear (Radiance
   // HDR) with the same n×n supersampling, then the same photo chain (PSF, exposure, sRGB, noise, 8 bits).
-  // Needs `povray` on PATH. POV-Ray's radiosity is not bit-reproducible across runs and thread schedules.
+  // Needs `povray` on PATH. Unlike etalon's photos these are not promised bit-identical across runs.
   bool povray = false;
 
   // Execution (no effect on the output).
