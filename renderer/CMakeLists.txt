@@ -11,6 +11,7 @@ etalon_add_module(NAME renderer
     src/json_reader.cpp
     src/patch.cpp
     src/primitive.cpp
+    src/ray_tree.cpp
     src/render.cpp
     src/scene.cpp
     src/scene_io.cpp

@@ -2,6 +2,7 @@
 
 #include "etalon/renderer/bvh.h"
 #include "hull2d.h"
+#include "ray_tree.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -12,6 +13,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <memory>
 #include <mutex>
 #include <new>
 #include <utility>
@@ -214,27 +216,7 @@ ShadowShell MakeShadowShell(const Bounds3& b, const Vec3& toSun, double groundZ)
   return s;
 }
 
-// The top level of the hierarchy of shells (§5.3): a BVH over the objects' boxes, for shadow rays.
-struct ObjectIndex {
-  Bvh bvh;
-  std::vector<int> items;      // BVH item → object index
-  std::vector<int> unbounded;  // objects with an infinite box (complements), tested by every ray
-
-  explicit ObjectIndex(const Scene& scene) {
-    std::vector<Bounds3> boxes;
-    for (size_t i = 0; i < scene.objects().size(); ++i) {
-      const Bounds3& b = scene.objects()[i].bounds;
-      if (b.IsEmpty()) continue;  // nothing to hit
-      if (b.IsBounded()) {
-        boxes.push_back(b);
-        items.push_back(static_cast<int>(i));
-      } else {
-        unbounded.push_back(static_cast<int>(i));
-      }
-    }
-    if (!boxes.empty()) bvh.Build(boxes, 1);
-  }
-};
+using detail::ObjectIndex;
 
 // What a primary ray is traced against: a whole object, or one top-level part of an object that is a
 // union seen from outside its box (its first surface point is then the nearest first point of any part,
@@ -602,9 +584,14 @@ bool NeverReentered(const Primitive& p) {
 }
 
 // Lighting of visible points, tile by tile (shared by Shade and the fused Render).
-class Shader {
+class Shader final : public detail::LocalShading {
  public:
   Shader(const Scene& scene, const Lighting& lighting) : scene_(scene), lighting_(lighting), index_(scene) {
+    // Mirrors and transparent bodies: the ray tree, only for a scene that has them.
+    if (detail::RayTree::Needed(scene)) {
+      tree_ = std::make_unique<detail::RayTree>(scene, lighting, index_);
+      partialSun_ = detail::RayTree::AnyTransparent(scene);
+    }
     // Shadow shells of all objects for this sun (§5.3); only ground points inside one need a shadow ray.
     if (lighting.sun && scene.ground) {
       for (const SceneObject& o : scene.objects()) {
@@ -650,7 +637,7 @@ class Shader {
     // A matte ground under sun and sky alone has two radiances, lit and shadowed (the same sums as below).
     if (scene.ground && lighting.points.empty()) {
       const Material& gm = scene.materials()[static_cast<size_t>(scene.groundMaterial())];
-      if (!gm.HasSpecular() && !gm.HasRetro()) {
+      if (!gm.HasSpecular() && !gm.HasRetro() && !gm.IsOptical() && !partialSun_) {
         const Vec3 up(0, 0, 1);
         groundConst_ = true;
         groundSky_ = Rgb(0.0);
@@ -725,48 +712,32 @@ class Shader {
             const Vec3 n(smp.n);
             const bool flatGround = smp.id == 1 && groundConst_;  // radiance groundLit_ or groundSky_
             const Vec3 v = flatGround ? n : scene.camera.ViewVector(smp.p);
-            if (lighting.sky.IsOn() && !flatGround) L += SkyRadiance(m, n, lighting.sky);
-            if (groundLight_) L += GroundReflectedRadiance(m, n, lighting);
             const Vec3& origin = pp->origin;
-            inShadow = true;
-            if (sunUp_) {
-              const Vec3& u = lighting.sun->dirToSun;
-              if (glm::dot(n, u) > 0.0) {
-                bool occluded = false;
-                if (shadows && !scene.objects().empty()) {
-                  if (byShells && origin.z >= scene.ground->height) {
-                    // Only the objects whose shadow shell holds the ray's projection, and whose box reaches
-                    // above its origin, can shadow the point.
-                    casters.clear();
-                    for (int k : tileShells) AddCasters(k, origin, pp->q, pp->pad, smp.prim, smp.outward != 0, casters);
-                    if (casters.empty()) ++st.shadowRaysSkipped;
-                    else occluded = OccludedBy(scene, casters.data(), static_cast<int>(casters.size()), origin, u, gap,
-                                               lastPart, st);
-                  } else {
-                    occluded = Occluded(scene, index_, origin, u, kInf, gap, lastOccluder, st);
-                  }
-                }
-                if (!occluded) {
-                  if (!flatGround) L += DirectRadiance(m, n, v, u, lighting.sun->irradiance);
-                  inShadow = false;
+            // The sun ray of a primary hit: tested against the shadow shells' casters when it can be.
+            auto sunBlocked = [&](const Vec3& u) {
+              bool occluded = false;
+              if (shadows && !scene.objects().empty()) {
+                if (byShells && origin.z >= scene.ground->height) {
+                  // Only the objects whose shadow shell holds the ray's projection, and whose box reaches
+                  // above its origin, can shadow the point.
+                  casters.clear();
+                  for (int k : tileShells) AddCasters(k, origin, pp->q, pp->pad, smp.prim, smp.outward != 0, casters);
+                  if (casters.empty()) ++st.shadowRaysSkipped;
+                  else occluded = OccludedBy(scene, casters.data(), static_cast<int>(casters.size()), origin, u, gap,
+                                             lastPart, st);
+                } else {
+                  occluded = Occluded(scene, index_, origin, u, kInf, gap, lastOccluder, st);
                 }
               }
+              return occluded;
+            };
+            L = Local(m, smp.p, n, v, origin, pp->pad, flatGround, sunBlocked, lastOccluder, st, inShadow);
+            if (tree_ && m.IsOptical()) {
+              // Mirror and transparent surfaces: the ray tree (§3.5) around the local shading.
+              const bool ground = smp.id == 1, thin = !ground && prims[static_cast<size_t>(smp.prim)].kind == PrimitiveKind::kPolygon;
+              const Vec3 nOut = ground ? Vec3(0, 0, 1) : (smp.outward || thin ? n : -n);
+              L = tree_->Shade(*this, smp.p, -v, nOut, thin, ground, m, L, st);
             }
-            for (const PointLight& pl : lighting.points) {
-              const Vec3 toLight = pl.position - smp.p;
-              const double r2 = glm::dot(toLight, toLight);
-              if (!(r2 > 0.0)) continue;
-              const double r = std::sqrt(r2);
-              const Vec3 u = toLight / r;
-              if (!(glm::dot(n, u) > 0.0)) continue;
-              const double q = glm::dot(glm::normalize(pl.axis), -u);
-              const double ind = pl.Indicatrix(q);
-              if (!(ind > 0.0)) continue;
-              if (shadows && Occluded(scene, index_, origin, u, r - pp->pad, gap, lastOccluder, st))
-                continue;
-              L += DirectRadiance(m, n, v, u, pl.intensity * (ind / r2));
-            }
-            if (flatGround) L = inShadow ? groundSky_ : groundLit_;
             if (haze_) L = lighting.haze.Apply(L, smp.depth);  // extinction and airlight (§1.7)
           }
           sum += L;
@@ -777,6 +748,66 @@ class Shader {
             cv::Vec3f(static_cast<float>(sum.r), static_cast<float>(sum.g), static_cast<float>(sum.b));
         shadow.at<std::uint8_t>(i, j) = (at(i, j, aov).id != 0 && aovShadow) ? 255 : 0;
       }
+  }
+
+  // The local shading of a surface point (the bracket of (1.4.9) summed over the sources): sky, ground light,
+  // the sun unless `sunBlocked(u)` says its ray is occluded (partially transmitted through transparent bodies
+  // when the scene has any), point lights with their shadow rays from `origin` (the point offset by `pad`
+  // along n). `flatGround`: the matte ground's precomputed radiances. The same code for primary hits and for
+  // the ray tree's secondary hits.
+  template <class SunBlocked>
+  Rgb Local(const Material& m, const Vec3& p, const Vec3& n, const Vec3& v, const Vec3& origin, double pad,
+            bool flatGround, SunBlocked&& sunBlocked, int& lastOccluder, RenderStats& st, bool& inShadow) const {
+    const Lighting& lighting = lighting_;
+    Rgb L(0.0);
+    if (lighting.sky.IsOn() && !flatGround) L += SkyRadiance(m, n, lighting.sky);
+    if (groundLight_) L += GroundReflectedRadiance(m, n, lighting);
+    inShadow = true;
+    if (sunUp_) {
+      const Vec3& u = lighting.sun->dirToSun;
+      if (glm::dot(n, u) > 0.0) {
+        if (!partialSun_) {
+          if (!sunBlocked(u)) {
+            if (!flatGround) L += DirectRadiance(m, n, v, u, lighting.sun->irradiance);
+            inShadow = false;
+          }
+        } else {
+          // Transparent bodies: an occluded sun ray may still bring part of the light (ray_tree.h).
+          const Rgb T = sunBlocked(u) ? tree_->SunTransmittance(origin, u, st) : Rgb(1.0);
+          if (T.r > 0.0 || T.g > 0.0 || T.b > 0.0) L += DirectRadiance(m, n, v, u, lighting.sun->irradiance) * T;
+          inShadow = glm::dot(T, Rgb(0.2126, 0.7152, 0.0722)) < 0.5;
+        }
+      }
+    }
+    const bool shadows = scene_.settings.shadows;
+    for (const PointLight& pl : lighting.points) {
+      const Vec3 toLight = pl.position - p;
+      const double r2 = glm::dot(toLight, toLight);
+      if (!(r2 > 0.0)) continue;
+      const double r = std::sqrt(r2);
+      const Vec3 u = toLight / r;
+      if (!(glm::dot(n, u) > 0.0)) continue;
+      const double q = glm::dot(glm::normalize(pl.axis), -u);
+      const double ind = pl.Indicatrix(q);
+      if (!(ind > 0.0)) continue;
+      if (shadows && Occluded(scene_, index_, origin, u, r - pad, scene_.joinGap(), lastOccluder, st)) continue;
+      L += DirectRadiance(m, n, v, u, pl.intensity * (ind / r2));
+    }
+    if (flatGround) L = inShadow ? groundSky_ : groundLit_;
+    return L;
+  }
+
+  // A secondary hit of the ray tree: Local with the sun ray tested through the object hierarchy.
+  Rgb LocalRadiance(const Material& m, const Vec3& p, const Vec3& n, const Vec3& v, RenderStats& st) const override {
+    const double pad = OffsetAt(p);
+    const Vec3 origin = p + n * pad;
+    int lastOccluder = -1;
+    bool inShadow = false;
+    auto sunBlocked = [&](const Vec3& u) {
+      return scene_.settings.shadows && !scene_.objects().empty() &&
+             Occluded(scene_, index_, origin, u, kInf, scene_.joinGap(), lastOccluder, st);
+    };
+    return Local(m, p, n, v, origin, pad, false, sunBlocked, lastOccluder, st, inShadow);
   }
 
  private:
@@ -837,6 +868,8 @@ class Shader {
   bool sunUp_ = false;
   bool skyDist_ = false, groundLight_ = false, haze_ = false;
   bool groundConst_ = false;
+  bool partialSun_ = false;  // sun rays may be partially transmitted (transparent bodies)
+  std::unique_ptr<detail::RayTree> tree_;
   double invSunZ_ = 0.0;
   Rgb groundSky_{0.0}, groundLit_{0.0};
 };

@@ -322,7 +322,16 @@ Material ParseMaterial(const JsonReader& j, const Material& base) {
   if (j.Has("mirror")) m.mirror = j["mirror"].NumberIn(0, 1);
   if (j.Has("transparency")) m.transparency = j["transparency"].NumberIn(0, 1);
   if (j.Has("ior")) m.ior = j["ior"].Positive();
-  if (j.Has("absorption")) m.absorption = j["absorption"].NonNegative();
+  if (j.Has("absorption")) {
+    // A number (the same α for every channel) or [r, g, b].
+    m.absorption = j["absorption"].RgbValue();
+    for (int c = 0; c < 3; ++c)
+      if (!(m.absorption[c] >= 0) || !std::isfinite(m.absorption[c]))
+        j["absorption"].Fail(fmt::format("must be finite and >= 0, got {}", m.absorption[c]));
+  }
+  if (m.mirror + m.transparency > 1.0)
+    j.Fail(fmt::format("mirror + transparency must be <= 1 (the fractions of the surface), got {} + {}", m.mirror,
+                       m.transparency));
   if (j.Has("fresnel")) {
     const std::string f = j["fresnel"].String();
     if (f == "none") m.fresnel = Fresnel::kNone;
@@ -652,7 +661,7 @@ SceneDescription ParseSceneDescription(const JsonReader& j, std::initializer_lis
   }
   if (j.Has("render")) {
     const JsonReader r = j["render"];
-    r.CheckKeys({"shadows", "samples_per_pixel", "exposure", "response"});
+    r.CheckKeys({"shadows", "samples_per_pixel", "exposure", "response", "max_depth", "min_weight"});
     if (r.Has("response")) {
       const JsonReader c = r["response"];
       ResponseCurve curve;
@@ -688,6 +697,8 @@ SceneDescription ParseSceneDescription(const JsonReader& j, std::initializer_lis
       d.settings.samplesPerPixel = spp;
     }
     if (r.Has("exposure")) d.settings.exposure = r["exposure"].Positive();
+    if (r.Has("max_depth")) d.settings.maxDepth = r["max_depth"].IntIn(0, 64);
+    if (r.Has("min_weight")) d.settings.minWeight = r["min_weight"].NumberIn(0, 1);
   }
   if (allowObjects && j.Has("objects")) {
     const JsonReader objs = j["objects"];

@@ -268,6 +268,89 @@ class PovrayCrossCheck : public ::testing::Test {
   fs::path dir_;
 };
 
+// The ray tree (§3.5) against POV-Ray's: a mirror sphere and a glass sphere over a black-and-white checker
+// board, lit by a uniform sky only (POV: ambient only), so that every radiance is a fixed fraction of the sky
+// and the board's pattern is unambiguous. Both images are thresholded at half the sky; the pattern seen in
+// (reflected by, refracted through) each sphere must agree on ≥ 98 % of its pixels away from the pattern's
+// edges and the silhouettes. The board is a union of 24 × 24 tiles (1.5 units) of two materials.
+nlohmann::json CheckerSpheres(const nlohmann::json& glass) {
+  nlohmann::json tiles = nlohmann::json::array();
+  for (int y = -8; y < 16; ++y)
+    for (int x = -12; x < 12; ++x)
+      tiles.push_back({{"box", {{"min", {1.5 * x, 1.5 * y, -0.2}}, {"max", {1.5 * (x + 1), 1.5 * (y + 1), 0}}}},
+                       {"material", {{"albedo", (x + y) % 2 == 0 ? 0.9 : 0.1}}}});
+  nlohmann::json j = {
+      {"camera", {{"position", {0.4, -8, 2.2}}, {"look_at", {0, 0, 1.1}}, {"hfov_deg", 40}, {"width", 240}, {"height", 180}}},
+      {"ground", nullptr},
+      {"render", {{"max_depth", 8}, {"min_weight", 1.0 / 255}}},
+      {"objects",
+       {{{"model", {{"name", "board"}, {"csg", {{"union", tiles}}}}}},
+        {{"model", {{"name", "mirror"}, {"material", {{"albedo", 0.0}, {"mirror", 1.0}}},
+                    {"csg", {{"sphere", {{"center", {0, 0, 0}}, {"radius", 1.3}}}}}}},
+         {"position", {-1.6, 0.3, 1.4}}},
+        {{"model", {{"name", "glass"}, {"material", glass}, {"csg", {{"sphere", {{"center", {0, 0, 0}}, {"radius", 1.3}}}}}}},
+         {"position", {1.6, -0.2, 1.4}}}}}};
+  return j;
+}
+
+TEST_F(PovrayCrossCheck, MirrorAndGlassSpheresOverACheckerBoard) {
+  for (const auto& [name, glass] :
+       {std::pair<std::string, nlohmann::json>{"clear_glass", {{"albedo", 0.0}, {"transparency", 1.0}, {"ior", 1.5}}},
+        std::pair<std::string, nlohmann::json>{"dense_glass", {{"albedo", 0.0}, {"transparency", 1.0}, {"ior", 1.9}}}}) {
+    Scene scene = BuildFromJson(CheckerSpheres(glass), name);
+    scene.lighting = Lighting{};
+    scene.lighting.sky.radiance = Rgb(1.0);  // the sky only: radiance = albedo × sky on the board's top
+    const RenderOutput e = Render(scene);
+    const cv::Mat pov = RenderPov(scene, PovMode::kShaded, name);
+    ASSERT_FALSE(pov.empty());
+    ASSERT_EQ(pov.size(), e.radiance.size());
+    // AutoExposure maps the sky to 1 in POV's output (0–65535).
+    cv::Mat eG, pG;
+    cv::extractChannel(e.radiance, eG, 1);
+    cv::extractChannel(pov, pG, 1);
+    const cv::Mat eBin = eG > 0.5, pBin = pG > 0.5 * 65535.0;
+    WriteImage((dir_ / (name + "_etalon.png")).string(), eBin);
+    WriteImage((dir_ / (name + "_pov.png")).string(), pBin);
+    // Away from edges: 3×3-uniform in both patterns; 5×5-uniform id (2 px from the silhouettes).
+    const cv::Mat ids = e.id;
+    cv::Mat idInner(ids.size(), CV_8U, cv::Scalar(0));
+    for (int i = 2; i < ids.rows - 2; ++i)
+      for (int j = 2; j < ids.cols - 2; ++j) {
+        bool same = true;
+        for (int di = -2; di <= 2 && same; ++di)
+          for (int dj = -2; dj <= 2 && same; ++dj) same = ids.at<std::uint16_t>(i + di, j + dj) == ids.at<std::uint16_t>(i, j);
+        idInner.at<std::uint8_t>(i, j) = same ? 255 : 0;
+      }
+    const cv::Mat mask = idInner & Interior<std::uint8_t>(eBin) & Interior<std::uint8_t>(pBin);
+    for (const auto& [sphere, id] : {std::pair<std::string, std::uint16_t>{"mirror", 3}, {"glass", 4}}) {
+      int n = 0, agree = 0, white = 0;
+      for (int i = 0; i < ids.rows; ++i)
+        for (int j = 0; j < ids.cols; ++j) {
+          if (ids.at<std::uint16_t>(i, j) != id || !mask.at<std::uint8_t>(i, j)) continue;
+          ++n;
+          agree += eBin.at<std::uint8_t>(i, j) == pBin.at<std::uint8_t>(i, j);
+          white += eBin.at<std::uint8_t>(i, j) != 0;
+        }
+      const double frac = n ? static_cast<double>(agree) / n : 0.0;
+      std::cout << fmt::format("[ povray  ] {} {} sphere: pattern agreement {:.2f}% of {} px ({} white)\n", name, sphere,
+                               100 * frac, n, white);
+      EXPECT_GT(n, 800) << name << " " << sphere;
+      EXPECT_GT(white, n / 10) << name << " " << sphere;  // the pattern is really there: both colours
+      EXPECT_LT(white, n - n / 10) << name << " " << sphere;
+      EXPECT_GE(frac, 0.98) << name << " " << sphere;
+    }
+    // And the board seen directly.
+    int n = 0, agree = 0;
+    for (int i = 0; i < ids.rows; ++i)
+      for (int j = 0; j < ids.cols; ++j)
+        if (ids.at<std::uint16_t>(i, j) == 2 && mask.at<std::uint8_t>(i, j)) {
+          ++n;
+          agree += eBin.at<std::uint8_t>(i, j) == pBin.at<std::uint8_t>(i, j);
+        }
+    EXPECT_GE(static_cast<double>(agree) / std::max(n, 1), 0.99) << name;
+  }
+}
+
 TEST_F(PovrayCrossCheck, BoxesAndSpheres) { CheckScene(kBoxesAndSpheres, "boxes_spheres"); }
 TEST_F(PovrayCrossCheck, CylindersAndCones) { CheckScene(kCylindersAndCones, "cylinders_cones"); }
 TEST_F(PovrayCrossCheck, Polyhedra) { CheckScene(kPolyhedra, "polyhedra"); }

@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -173,7 +174,27 @@ struct Writer {
     const double skyShare = sun + sky > 0 ? sky / (sun + sky) : 1.0;
     std::string f = fmt::format("finish {{ ambient {} diffuse 1", Num(skyShare));
     if (m.HasSpecular()) f += fmt::format(" phong {} phong_size {}", Num(m.specular), Num(m.shininess));
-    return fmt::format("texture {{ pigment {{ {} }} {} }} }}", Rgbs(m.albedo), f);
+    if (!m.IsOptical()) return fmt::format("texture {{ pigment {{ {} }} {} }} }}", Rgbs(m.albedo), f);
+    // The ray tree (renderer/src/ray_tree.h): L = (1 − ρ − τ) L_local + (ρ + τ R) L(r) + τ (1 − R) L(t).
+    // POV: transmit τ keeps (1 − τ) of the pigment's shading, so the pigment is scaled by (1 − ρ − τ)/(1 − τ);
+    // reflection { ρ, ρ + τ fresnel on } is ρ + τ R; conserve_energy takes the reflected share from the
+    // transmitted light; the interior's ior drives refraction and Fresnel.
+    const double tau = m.transparency;
+    const double keep = tau < 1.0 ? std::max(0.0, 1.0 - m.mirror - tau) / (1.0 - tau) : 0.0;
+    const Rgb a = m.albedo * keep;
+    if (tau > 0.0) f += fmt::format(" reflection {{ {}, {} fresnel on }} conserve_energy", Num(m.mirror), Num(m.mirror + tau));
+    else f += fmt::format(" reflection {{ {} }}", Num(m.mirror));
+    std::string interior;
+    if (tau > 0.0) {
+      interior = fmt::format(" interior {{ ior {}", Num(m.ior));
+      // Bouguer–Lambert e^(−α r): POV's exponential fade (fade_power ≥ 1000) e^(−r/fade_distance), grey only
+      // (the mean α of the channels).
+      const double alpha = (m.absorption.r + m.absorption.g + m.absorption.b) / 3.0;
+      if (alpha > 0.0) interior += fmt::format(" fade_distance {} fade_power 1001 fade_color rgb 0", Num(1.0 / alpha));
+      interior += " }";
+    }
+    return fmt::format("texture {{ pigment {{ rgbt <{}, {}, {}, {}> }} {} }} }}{}", Num(a.r), Num(a.g), Num(a.b), Num(tau),
+                       f, interior);
   }
 
   std::string FlatTexture(int id) const {
@@ -220,7 +241,9 @@ struct Writer {
     const bool flat = opt.mode != PovMode::kShaded;
     const Lighting& L = scene.lighting;
     out << "// Exported from an etalon scene (tests/support/povray_export.cpp).\n#version 3.7;\n";
-    out << fmt::format("global_settings {{ assumed_gamma 1.0 max_trace_level 5 ambient_light rgb {} }}\n",
+    // POV counts the primary ray as level 1; etalon's max_depth counts the secondary generations.
+    out << fmt::format("global_settings {{ assumed_gamma 1.0 max_trace_level {} adc_bailout {} ambient_light rgb {} }}\n",
+                       scene.settings.maxDepth + 1, Num(scene.settings.minWeight),
                        opt.mode == PovMode::kId ? 1 : opt.mode == PovMode::kShadow ? 0 : 1);
     if (opt.mode == PovMode::kShaded) {
       const double e = AutoExposure(L);

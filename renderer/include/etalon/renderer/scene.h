@@ -41,6 +41,10 @@ struct RenderSettings {
   int samplesPerPixel = 1;
   double exposure = 0;  // display scale: 0 = automatic (a white surface facing the sun and sky maps to 1)
   std::optional<ResponseCurve> response;  // render.response: the display curve of .png/.tif output (absent: sRGB)
+  // The ray tree of mirror/transparent surfaces (§3.5, docs/optics.md): at most `maxDepth` generations of
+  // secondary rays; a branch whose weight falls below `minWeight` is not traced.
+  int maxDepth = 5;
+  double minWeight = 1.0 / 255.0;
 };
 
 class Scene {
