@@ -4,6 +4,7 @@ etalon_add_module(NAME renderer
     src/bvh.cpp
     src/camera.cpp
     src/camera_physics.cpp
+    src/clouds.cpp
     src/csg.cpp
     src/datetime.cpp
     src/error.cpp

@@ -27,10 +27,11 @@ bool RayTree::AnyTransparent(const Scene& scene) {
   return false;
 }
 
-RayTree::RayTree(const Scene& scene, const Lighting& lighting, const ObjectIndex& index)
+RayTree::RayTree(const Scene& scene, const Lighting& lighting, const ObjectIndex& index, const CloudLayer* clouds)
     : scene_(scene),
       lighting_(lighting),
       index_(index),
+      clouds_(clouds),
       maxDepth_(scene.settings.maxDepth),
       minWeight_(scene.settings.minWeight) {
   // The sun seen along a secondary ray (a mirror image of the sun): a disc of angular radius ρ_sun and
@@ -91,7 +92,10 @@ Rgb RayTree::Radiance(const LocalShading& host, const Ray& ray, const Rgb& weigh
                       RenderStats& st) const {
   ++st.primaryRays;  // counted with the primary rays: every ray traced for the picture
   const std::optional<Hit> hit = Nearest(ray, st);
-  if (!hit) return Escape(ray.d);  // (a ray leaving the scene from inside a body: an unbounded solid only)
+  if (!hit) {  // (a ray leaving the scene from inside a body: an unbounded solid only)
+    const Rgb sky = Escape(ray.d);
+    return clouds_ ? clouds_->Composite(ray.o, ray.d, kInf, sky) : sky;
+  }
   // Bouguer–Lambert along the path inside the medium (ray.d is a unit vector: t is the distance).
   const Rgb atten = medium ? BouguerLambert(medium->absorption, hit->t) : Rgb(1.0);
   const Vec3 p = ray.At(hit->t);
@@ -106,7 +110,7 @@ Rgb RayTree::Radiance(const LocalShading& host, const Ray& ray, const Rgb& weigh
   if (localWeight > 0.0) L += localWeight * host.LocalRadiance(m, p, nf, -ray.d, st);
   if (m.mirror > 0.0 || tau > 0.0)
     L += Branches(host, p, ray.d, hit->nOut, hit->thin, ground, m, weight * atten, depth, medium, st);
-  return atten * L;
+  return clouds_ ? clouds_->Composite(ray.o, ray.d, hit->t, atten * L) : atten * L;
 }
 
 Rgb RayTree::Branches(const LocalShading& host, const Vec3& p, const Vec3& d, const Vec3& nOut, bool thin, bool ground,

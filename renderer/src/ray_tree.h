@@ -66,8 +66,9 @@ class RayTree {
   // True when some object material is transparent (sun rays then cross such bodies, see SunTransmittance).
   static bool AnyTransparent(const Scene& scene);
 
-  // `index` (the renderer's, for shadow rays) must outlive the tree.
-  RayTree(const Scene& scene, const Lighting& lighting, const ObjectIndex& index);
+  // `index` (the renderer's, for shadow rays) and `clouds` (null: none; blended over what secondary rays
+  // see) must outlive the tree.
+  RayTree(const Scene& scene, const Lighting& lighting, const ObjectIndex& index, const CloudLayer* clouds);
 
   // The radiance seen along the unit direction d at a primary hit p on material m, given its local shading
   // `local`: the whole formula above. `nOut` is the solid's outward unit normal at p (a polygon's plane normal,
@@ -102,6 +103,7 @@ class RayTree {
   const Scene& scene_;
   const Lighting& lighting_;
   const ObjectIndex& index_;
+  const CloudLayer* clouds_;
   int maxDepth_;
   double minWeight_;
   bool sunVisible_ = false;

@@ -588,10 +588,13 @@ class Shader final : public detail::LocalShading {
  public:
   Shader(const Scene& scene, const Lighting& lighting) : scene_(scene), lighting_(lighting), index_(scene) {
     // Mirrors and transparent bodies: the ray tree, only for a scene that has them.
+    // Clouds (§6.5.2), only for a scene that has them.
+    if (!scene.clouds.empty()) clouds_ = std::make_unique<CloudLayer>(scene.clouds, lighting);
     if (detail::RayTree::Needed(scene)) {
-      tree_ = std::make_unique<detail::RayTree>(scene, lighting, index_);
-      partialSun_ = detail::RayTree::AnyTransparent(scene);
+      tree_ = std::make_unique<detail::RayTree>(scene, lighting, index_, clouds_.get());
+      transparentBodies_ = detail::RayTree::AnyTransparent(scene);
     }
+    partialSun_ = transparentBodies_ || clouds_;
     // Shadow shells of all objects for this sun (§5.3); only ground points inside one need a shadow ray.
     if (lighting.sun && scene.ground) {
       for (const SceneObject& o : scene.objects()) {
@@ -706,6 +709,8 @@ class Shader final : public detail::LocalShading {
           bool inShadow = false;
           if (smp.id == 0) {
             L = skyDist_ ? SkyBackground(lighting.sky, smp.p) : lighting.sky.radiance;  // the sky seen directly
+            // Clouds against the sky (the ray's origin: the camera's centre; exact for a single-centre camera).
+            if (clouds_) L = clouds_->Composite(scene.camera.position(), glm::normalize(smp.p), kInf, L);
           } else {
             const Material& m = mats[static_cast<size_t>(smp.id == 1 ? scene.groundMaterial()
                                                                      : prims[static_cast<size_t>(smp.prim)].material)];
@@ -737,6 +742,12 @@ class Shader final : public detail::LocalShading {
               const bool ground = smp.id == 1, thin = !ground && prims[static_cast<size_t>(smp.prim)].kind == PrimitiveKind::kPolygon;
               const Vec3 nOut = ground ? Vec3(0, 0, 1) : (smp.outward || thin ? n : -n);
               L = tree_->Shade(*this, smp.p, -v, nOut, thin, ground, m, L, st);
+            }
+            if (clouds_) {
+              // The clouds in front of the point, blended over it.
+              const Vec3 d = -scene.camera.ViewVector(smp.p);
+              const double dist = smp.depth;
+              L = clouds_->Composite(smp.p - d * dist, d, dist, L);
             }
             if (haze_) L = lighting.haze.Apply(L, smp.depth);  // extinction and airlight (§1.7)
           }
@@ -772,8 +783,11 @@ class Shader final : public detail::LocalShading {
             inShadow = false;
           }
         } else {
-          // Transparent bodies: an occluded sun ray may still bring part of the light (ray_tree.h).
-          const Rgb T = sunBlocked(u) ? tree_->SunTransmittance(origin, u, st) : Rgb(1.0);
+          // Transparent bodies: an occluded sun ray may still bring part of the light (ray_tree.h); clouds
+          // pass the fraction a of each ellipsoid crossed (clouds.h).
+          Rgb T(1.0);
+          if (sunBlocked(u)) T = transparentBodies_ ? tree_->SunTransmittance(origin, u, st) : Rgb(0.0);
+          if (clouds_ && (T.r > 0.0 || T.g > 0.0 || T.b > 0.0)) T *= clouds_->SunTransmittance(origin, u);
           if (T.r > 0.0 || T.g > 0.0 || T.b > 0.0) L += DirectRadiance(m, n, v, u, lighting.sun->irradiance) * T;
           inShadow = glm::dot(T, Rgb(0.2126, 0.7152, 0.0722)) < 0.5;
         }
@@ -868,7 +882,9 @@ class Shader final : public detail::LocalShading {
   bool sunUp_ = false;
   bool skyDist_ = false, groundLight_ = false, haze_ = false;
   bool groundConst_ = false;
-  bool partialSun_ = false;  // sun rays may be partially transmitted (transparent bodies)
+  bool partialSun_ = false;         // sun rays may be partially transmitted (transparent bodies, clouds)
+  bool transparentBodies_ = false;  // some object material is transparent
+  std::unique_ptr<CloudLayer> clouds_;
   std::unique_ptr<detail::RayTree> tree_;
   double invSunZ_ = 0.0;
   Rgb groundSky_{0.0}, groundLit_{0.0};

@@ -548,10 +548,66 @@ std::shared_ptr<const Model> LoadReferencedModel(const JsonReader& m, const std:
 
 }  // namespace
 
+namespace {
+
+// "clouds": [{"ellipsoids": [{"center", "radii"}, ...], "albedo", "texture_share", "terms", "frequency",
+// "contrast", "threshold_centre", "threshold_edge", "range"}, ...] (§6.5.2, docs/file-formats.md).
+std::vector<Cloud> ParseClouds(const JsonReader& j) {
+  j.ExpectArray();
+  std::vector<Cloud> clouds;
+  size_t total = 0;
+  for (size_t i = 0; i < j.Size(); ++i) {
+    const JsonReader c = j.At(i);
+    c.CheckKeys({"ellipsoids", "albedo", "texture_share", "terms", "frequency", "contrast", "threshold_centre",
+                 "threshold_edge", "range"});
+    Cloud cl;
+    const JsonReader es = c["ellipsoids"];
+    es.ExpectArray();
+    if (es.Size() == 0) es.Fail("must list at least one ellipsoid");
+    for (size_t k = 0; k < es.Size(); ++k) {
+      const JsonReader e = es.At(k);
+      e.CheckKeys({"center", "radii"});
+      CloudEllipsoid ce;
+      ce.center = e["center"].Vec3Value();
+      ce.radii = e["radii"].Vec3Value();
+      for (int a = 0; a < 3; ++a) {
+        if (!std::isfinite(ce.center[a])) e["center"].Fail("must be finite");
+        if (!(ce.radii[a] > 0) || !std::isfinite(ce.radii[a])) e["radii"].Fail(fmt::format("must be finite and > 0, got {}", ce.radii[a]));
+      }
+      cl.ellipsoids.push_back(ce);
+    }
+    total += cl.ellipsoids.size();
+    if (total > static_cast<size_t>(kMaxCloudEllipsoids))
+      es.Fail(fmt::format("too many cloud ellipsoids in the scene (at most {} in all)", kMaxCloudEllipsoids));
+    if (c.Has("albedo")) {
+      cl.albedo = c["albedo"].RgbValue();
+      for (int a = 0; a < 3; ++a)
+        if (!(cl.albedo[a] >= 0 && cl.albedo[a] <= 1)) c["albedo"].Fail(fmt::format("must be in [0, 1], got {}", cl.albedo[a]));
+    }
+    if (c.Has("texture_share")) cl.textureShare = c["texture_share"].NumberIn(0, 1);
+    if (c.Has("terms")) cl.terms = c["terms"].IntIn(1, 12);
+    if (c.Has("frequency")) cl.frequency = c["frequency"].Positive();
+    if (c.Has("threshold_centre")) cl.thresholdCentre = c["threshold_centre"].NumberIn(-10, 10);
+    if (c.Has("threshold_edge")) cl.thresholdEdge = c["threshold_edge"].NumberIn(-10, 10);
+    if (c.Has("range")) cl.range = c["range"].Positive();
+    double sumC = 0.0, amp = 1.0;
+    for (int t = 0; t < cl.terms; ++t, amp /= std::sqrt(2.0)) sumC += amp;
+    if (c.Has("contrast")) cl.contrast = c["contrast"].NumberIn(0, 1e6);
+    if (cl.contrast < sumC / cl.terms)
+      (c.Has("contrast") ? c["contrast"] : c).Fail(fmt::format(
+          "contrast T0 = {} must be >= {:.4f} (the sum of the {} amplitudes / {}) so that the texture is >= 0",
+          cl.contrast, sumC / cl.terms, cl.terms, cl.terms));
+    clouds.push_back(std::move(cl));
+  }
+  return clouds;
+}
+
+}  // namespace
+
 SceneDescription ParseSceneDescription(const JsonReader& j, std::initializer_list<const char*> extraKeys,
                                        bool allowObjects) {
   j.ExpectObject();
-  std::vector<const char*> keys = {"camera", "sun", "sky", "atmosphere", "ground", "lights", "render"};
+  std::vector<const char*> keys = {"camera", "sun", "sky", "atmosphere", "ground", "lights", "render", "clouds"};
   if (allowObjects) keys.push_back("objects");
   for (const char* k : extraKeys) keys.push_back(k);
   for (auto it = j.json().begin(); it != j.json().end(); ++it) {
@@ -636,6 +692,7 @@ SceneDescription ParseSceneDescription(const JsonReader& j, std::initializer_lis
       d.ground = gr;
     }
   }
+  if (j.Has("clouds")) d.clouds = ParseClouds(j["clouds"]);
   if (j.Has("lights")) {
     const JsonReader L = j["lights"];
     for (size_t i = 0; i < L.Size(); ++i) {
@@ -808,6 +865,7 @@ Scene BuildScene(const SceneDescription& d) {
   s.ground = d.ground;
   s.settings = d.settings;
   s.optics = d.optics;
+  s.clouds = d.clouds;
   for (const PlacedModel& pm : d.objects) s.AddObject(*pm.model, pm.position, pm.azimuth_deg);
   s.Finalize();
   return s;

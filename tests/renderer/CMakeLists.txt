@@ -14,4 +14,4 @@ etalon_add_test(NAME renderer_povray_tests SOURCES povray_crosscheck_test.cpp
   DEPS etalon::renderer etalon_test_support opencv_imgproc nlohmann_json::nlohmann_json)
 etalon_add_test(NAME renderer_io_tests SOURCES scene_io_test.cpp DEPS etalon::renderer)
 etalon_add_test(NAME renderer_physics_tests SOURCES physics_test.cpp DEPS etalon::renderer nlohmann_json::nlohmann_json)
-etalon_add_test(NAME renderer_optics_tests SOURCES optics_test.cpp DEPS etalon::renderer nlohmann_json::nlohmann_json)
+etalon_add_test(NAME renderer_optics_tests SOURCES optics_test.cpp clouds_test.cpp DEPS etalon::renderer nlohmann_json::nlohmann_json)

@@ -3,6 +3,7 @@
 
 #include "etalon/renderer/camera.h"
 #include "etalon/renderer/camera_physics.h"
+#include "etalon/renderer/clouds.h"
 #include "etalon/renderer/csg.h"
 #include "etalon/renderer/lighting.h"
 #include "etalon/renderer/material.h"
@@ -54,6 +55,7 @@ class Scene {
   std::optional<Ground> ground = Ground{};
   RenderSettings settings;
   std::optional<CameraOptics> optics;  // camera.optics: output image irradiance / exposure (1.7.4)
+  std::vector<Cloud> clouds;           // cumulus clouds (§6.5.2): not objects, no id
 
   // Places a model: rotate by azimuth about +Z (counter-clockwise seen from above), then translate.
   // Returns the object's index (its id image value is index + 2).

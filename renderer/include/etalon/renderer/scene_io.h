@@ -55,6 +55,7 @@ struct SceneDescription {
   std::optional<Ground> ground = Ground{};
   std::vector<PointLight> lights;
   RenderSettings settings;
+  std::vector<Cloud> clouds;            // "clouds" (§6.5.2)
   std::vector<PlacedModel> objects;
 };
 
