@@ -2,6 +2,7 @@
 
 #include "etalon/renderer/optics.h"
 #include "etalon/renderer/sun_position.h"
+#include "etalon/renderer/texture.h"
 
 #include <algorithm>
 #include <cmath>
@@ -100,10 +101,17 @@ Rgb RayTree::Radiance(const LocalShading& host, const Ray& ray, const Rgb& weigh
   const Rgb atten = medium ? BouguerLambert(medium->absorption, hit->t) : Rgb(1.0);
   const Vec3 p = ray.At(hit->t);
   const bool ground = hit->prim < 0;
-  const Material& m =
-      scene_.materials()[static_cast<size_t>(ground ? scene_.groundMaterial()
-                                                    : scene_.primitives()[static_cast<size_t>(hit->prim)].material)];
-  const Vec3 nf = glm::dot(ray.d, hit->nOut) > 0.0 ? -hit->nOut : hit->nOut;  // facing the incoming ray
+  const int mi = ground ? scene_.groundMaterial() : scene_.primitives()[static_cast<size_t>(hit->prim)].material;
+  const Material* mp = &scene_.materials()[static_cast<size_t>(mi)];
+  Vec3 nf = glm::dot(ray.d, hit->nOut) > 0.0 ? -hit->nOut : hit->nOut;  // facing the incoming ray
+  Material textured;
+  if (scene_.HasTextures()) {
+    // The same texture hook as primary hits (texture.h): albedo and bumped normal for the local shading;
+    // the branches keep the geometric normal.
+    textured = *mp;
+    if (ApplyTexture(scene_, mi, ground ? -1 : scene_.ObjectOfPrimitive(hit->prim), p, textured, nf)) mp = &textured;
+  }
+  const Material& m = *mp;
   const double tau = ground ? 0.0 : m.transparency;
   const double localWeight = std::max(0.0, 1.0 - m.mirror - tau);
   Rgb L(0.0);

@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <tuple>
 
 #include <fmt/format.h>
 #include <opencv2/imgproc.hpp>
@@ -273,7 +274,7 @@ class PovrayCrossCheck : public ::testing::Test {
 // and the board's pattern is unambiguous. Both images are thresholded at half the sky; the pattern seen in
 // (reflected by, refracted through) each sphere must agree on ≥ 98 % of its pixels away from the pattern's
 // edges and the silhouettes. The board is a union of 24 × 24 tiles (1.5 units) of two materials.
-nlohmann::json CheckerSpheres(const nlohmann::json& glass) {
+nlohmann::json CheckerSpheres(const nlohmann::json& glass, bool groundTexture) {
   nlohmann::json tiles = nlohmann::json::array();
   for (int y = -8; y < 16; ++y)
     for (int x = -12; x < 12; ++x)
@@ -290,14 +291,23 @@ nlohmann::json CheckerSpheres(const nlohmann::json& glass) {
          {"position", {-1.6, 0.3, 1.4}}},
         {{"model", {{"name", "glass"}, {"material", glass}, {"csg", {{"sphere", {{"center", {0, 0, 0}}, {"radius", 1.3}}}}}}},
          {"position", {1.6, -0.2, 1.4}}}}}};
+  if (groundTexture) {
+    // The same board as the ground's checker texture (texture.h), exported as POV's checker pigment.
+    j["ground"] = {{"height", 0}, {"texture", {{"type", "checker"}, {"size", 1.5}, {"albedo", 0.9}, {"albedo2", 0.1}}}};
+    j["objects"].erase(0);
+  }
   return j;
 }
 
 TEST_F(PovrayCrossCheck, MirrorAndGlassSpheresOverACheckerBoard) {
-  for (const auto& [name, glass] :
-       {std::pair<std::string, nlohmann::json>{"clear_glass", {{"albedo", 0.0}, {"transparency", 1.0}, {"ior", 1.5}}},
-        std::pair<std::string, nlohmann::json>{"dense_glass", {{"albedo", 0.0}, {"transparency", 1.0}, {"ior", 1.9}}}}) {
-    Scene scene = BuildFromJson(CheckerSpheres(glass), name);
+  const nlohmann::json clear = {{"albedo", 0.0}, {"transparency", 1.0}, {"ior", 1.5}};
+  const nlohmann::json dense = {{"albedo", 0.0}, {"transparency", 1.0}, {"ior", 1.9}};
+  for (const auto& [name, glass, groundTexture] :
+       {std::tuple<std::string, nlohmann::json, bool>{"checker_ground", clear, true},
+        std::tuple<std::string, nlohmann::json, bool>{"dense_glass_ground", dense, true},
+        std::tuple<std::string, nlohmann::json, bool>{"tile_board", clear, false}}) {
+    Scene scene = BuildFromJson(CheckerSpheres(glass, groundTexture), name);
+    const std::uint16_t base = groundTexture ? 1 : 2;  // the board's id: the ground, or an object
     scene.lighting = Lighting{};
     scene.lighting.sky.radiance = Rgb(1.0);  // the sky only: radiance = albedo × sky on the board's top
     const RenderOutput e = Render(scene);
@@ -322,7 +332,7 @@ TEST_F(PovrayCrossCheck, MirrorAndGlassSpheresOverACheckerBoard) {
         idInner.at<std::uint8_t>(i, j) = same ? 255 : 0;
       }
     const cv::Mat mask = idInner & Interior<std::uint8_t>(eBin) & Interior<std::uint8_t>(pBin);
-    for (const auto& [sphere, id] : {std::pair<std::string, std::uint16_t>{"mirror", 3}, {"glass", 4}}) {
+    for (const auto& [sphere, id] : {std::pair<std::string, int>{"mirror", base + 1}, {"glass", base + 2}}) {
       int n = 0, agree = 0, white = 0;
       for (int i = 0; i < ids.rows; ++i)
         for (int j = 0; j < ids.cols; ++j) {
@@ -343,7 +353,7 @@ TEST_F(PovrayCrossCheck, MirrorAndGlassSpheresOverACheckerBoard) {
     int n = 0, agree = 0;
     for (int i = 0; i < ids.rows; ++i)
       for (int j = 0; j < ids.cols; ++j)
-        if (ids.at<std::uint16_t>(i, j) == 2 && mask.at<std::uint8_t>(i, j)) {
+        if (ids.at<std::uint16_t>(i, j) == base && mask.at<std::uint8_t>(i, j)) {
           ++n;
           agree += eBin.at<std::uint8_t>(i, j) == pBin.at<std::uint8_t>(i, j);
         }

@@ -1,6 +1,7 @@
 #include "povray_export.h"
 
 #include "etalon/renderer/render.h"
+#include "etalon/renderer/texture.h"
 
 #include <fmt/format.h>
 
@@ -166,13 +167,17 @@ struct Writer {
   const PovExportOptions& opt;
   std::ostringstream out;
 
-  std::string Texture(const Material& m) const {
-    // kShaded: the display mapping of AutoExposure (a white surface facing the sun and sky maps to 1).
+  // kShaded: the display mapping of AutoExposure (a white surface facing the sun and sky maps to 1): the sky's
+  // share of that white, POV's ambient.
+  double SkyShare() const {
     const Lighting& L = scene.lighting;
     const double sun = L.sun ? glm::dot(L.sun->irradiance, Rgb(0.2126, 0.7152, 0.0722)) : 0.0;
     const double sky = kPi * glm::dot(L.sky.radiance, Rgb(0.2126, 0.7152, 0.0722));
-    const double skyShare = sun + sky > 0 ? sky / (sun + sky) : 1.0;
-    std::string f = fmt::format("finish {{ ambient {} diffuse 1", Num(skyShare));
+    return sun + sky > 0 ? sky / (sun + sky) : 1.0;
+  }
+
+  std::string Texture(const Material& m) const {
+    std::string f = fmt::format("finish {{ ambient {} diffuse 1", Num(SkyShare()));
     if (m.HasSpecular()) f += fmt::format(" phong {} phong_size {}", Num(m.specular), Num(m.shininess));
     if (!m.IsOptical()) return fmt::format("texture {{ pigment {{ {} }} {} }} }}", Rgbs(m.albedo), f);
     // The ray tree (renderer/src/ray_tree.h): L = (1 − ρ − τ) L_local + (ρ + τ R) L(r) + τ (1 − R) L(t).
@@ -195,6 +200,29 @@ struct Writer {
     }
     return fmt::format("texture {{ pigment {{ rgbt <{}, {}, {}, {}> }} {} }} }}{}", Num(a.r), Num(a.g), Num(a.b), Num(tau),
                        f, interior);
+  }
+
+  // A planar checker texture of the ground (texture.h) as POV's checker pigment; "" for any other texture.
+  // etalon: s = A (X, Y) + b, a1 where ⌊s₀⌋ + ⌊s₁⌋ is even. POV evaluates its checker (colour 1 where
+  // ⌊x⌋ + ⌊y⌋ + ⌊z⌋ is even) at M⁻¹ p for a pigment transformed by M: M⁻¹ p = (A (x, y) + b, z − h + ½), the
+  // ground plane in the middle of a layer of cubes.
+  std::string GroundChecker() const {
+    const etalon::Texture* t = scene.MaterialTexture(scene.groundMaterial());
+    if (!t || !t->albedo || t->bump || t->albedo->kind != TextureField::Kind::kChecker ||
+        t->mapping != TextureMapping::kPlanar)
+      return "";
+    const Affine& w = t->toTexture;  // the ground's texture transform: only the identity here
+    if (w.L != Mat3(1.0) || w.t != Vec3(0.0)) return "";
+    const TextureField& f = *t->albedo;
+    const glm::dmat2 A(f.row0.x, f.row1.x, f.row0.y, f.row1.y);  // column-major: A[c][r]
+    const glm::dmat2 Ai = glm::inverse(A);
+    const glm::dvec2 ti = -(Ai * glm::dvec2(f.row0.z, f.row1.z));
+    // POV's matrix maps p (row vector) to p·M + t: the rows of M's linear part are the images of x, y, z.
+    const double h = scene.ground->height;
+    const std::string m = fmt::format("matrix <{}, {}, 0, {}, {}, 0, 0, 0, 1, {}, {}, {}>", Num(Ai[0][0]), Num(Ai[0][1]),
+                                      Num(Ai[1][0]), Num(Ai[1][1]), Num(ti.x), Num(ti.y), Num(h - 0.5));
+    return fmt::format("texture {{ pigment {{ checker {}, {} {} }} finish {{ ambient {} diffuse 1 }} }}", Rgbs(f.a1),
+                       Rgbs(f.a2), m, Num(SkyShare()));
   }
 
   std::string FlatTexture(int id) const {
@@ -278,7 +306,11 @@ struct Writer {
                          scene.settings.shadows ? "" : " shadowless");
     }
     if (scene.ground) {
-      const std::string tex = flat ? FlatTexture(1) : Texture(scene.ground->material);
+      std::string tex = flat ? FlatTexture(1) : Texture(scene.ground->material);
+      if (!flat) {
+        const std::string checker = GroundChecker();
+        if (!checker.empty()) tex = checker;
+      }
       out << fmt::format("plane {{ z, {} {} }}\n", Num(scene.ground->height), tex);
     }
     for (size_t i = 0; i < scene.objects().size(); ++i) {
