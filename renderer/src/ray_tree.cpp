@@ -91,7 +91,6 @@ Rgb RayTree::Escape(const Vec3& d) const {
 
 Rgb RayTree::Radiance(const LocalShading& host, const Ray& ray, const Rgb& weight, int depth, const Material* medium,
                       RenderStats& st) const {
-  ++st.primaryRays;  // counted with the primary rays: every ray traced for the picture
   const std::optional<Hit> hit = Nearest(ray, st);
   if (!hit) {  // (a ray leaving the scene from inside a body: an unbounded solid only)
     const Rgb sky = Escape(ray.d);

@@ -146,7 +146,7 @@ TEST_F(RenderCli, SceneIsADirectory) {
 
 TEST_F(RenderCli, UnknownTopLevelKey) {
   EXPECT_EQ(BadInput(Render(std::string("{") + kCamera + R"(, "light": []})")),
-            "scene.json: light: unknown key (expected one of: camera, sun, sky, atmosphere, ground, lights, render, "
+            "scene.json: light: unknown key (expected one of: camera, sun, sky, atmosphere, ground, lights, render, clouds, "
             "objects)");
 }
 
