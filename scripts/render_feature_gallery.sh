@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Renders the renderer-feature gallery of docs/features.md (bicubic patches, camera projections, textures) from
-# models/scenes/features/*.json into docs/images/feature_*.png with the project's own `etalon render`.
+# Renders the renderer-feature gallery of docs/features.md (bicubic patches, camera projections, textures,
+# mirrors, glass and clouds) from models/scenes/features/*.json into docs/images/feature_*.png with the
+# project's own `etalon render`.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin=${ETALON_BIN:-build/bin/etalon}

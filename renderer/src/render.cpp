@@ -660,10 +660,19 @@ class Shader final : public detail::LocalShading {
   }
 
   // Shades the output pixels [x0, x1) × [y0, y1) of `perPixel` samples each (`at(i, j, s)`), writing
-  // radiance(i, j) (CV_32FC3) and shadow(i, j) (CV_8U, from sample `aov`).
+  // radiance(i, j) (CV_32FC3) and shadow(i, j) (CV_8U, from sample `aov`). A scene without mirrors,
+  // transparent bodies and clouds runs an instantiation without their tests.
   template <class At>
   void ShadeTile(int x0, int y0, int x1, int y1, int perPixel, int aov, At&& at, cv::Mat& radiance, cv::Mat& shadow,
                  RenderStats& st) const {
+    if (tree_ || clouds_) ShadeTileOf<true>(x0, y0, x1, y1, perPixel, aov, at, radiance, shadow, st);
+    else ShadeTileOf<false>(x0, y0, x1, y1, perPixel, aov, at, radiance, shadow, st);
+  }
+
+ private:
+  template <bool kExtras, class At>
+  void ShadeTileOf(int x0, int y0, int x1, int y1, int perPixel, int aov, At&& at, cv::Mat& radiance, cv::Mat& shadow,
+                   RenderStats& st) const {
     const Scene& scene = scene_;
     const Lighting& lighting = lighting_;
     const bool shadows = scene.settings.shadows;
@@ -718,7 +727,8 @@ class Shader final : public detail::LocalShading {
           if (smp.id == 0) {
             L = skyDist_ ? SkyBackground(lighting.sky, smp.p) : lighting.sky.radiance;  // the sky seen directly
             // Clouds against the sky (the ray's origin: the camera's centre; exact for a single-centre camera).
-            if (clouds_) L = clouds_->Composite(scene.camera.position(), glm::normalize(smp.p), kInf, L);
+            if constexpr (kExtras)
+              if (clouds_) L = clouds_->Composite(scene.camera.position(), glm::normalize(smp.p), kInf, L);
           } else {
             const int mi = smp.id == 1 ? scene.groundMaterial() : prims[static_cast<size_t>(smp.prim)].material;
             const Material* mp = &mats[static_cast<size_t>(mi)];
@@ -749,18 +759,20 @@ class Shader final : public detail::LocalShading {
               }
               return occluded;
             };
-            L = Local(m, smp.p, n, v, origin, pp->pad, flatGround, sunBlocked, lastOccluder, st, inShadow);
-            if (tree_ && m.IsOptical()) {
-              // Mirror and transparent surfaces: the ray tree (§3.5) around the local shading.
-              const bool ground = smp.id == 1, thin = !ground && prims[static_cast<size_t>(smp.prim)].kind == PrimitiveKind::kPolygon;
-              const Vec3 nOut = ground ? Vec3(0, 0, 1) : (smp.outward || thin ? n : -n);
-              L = tree_->Shade(*this, smp.p, -v, nOut, thin, ground, m, L, st);
-            }
-            if (clouds_) {
-              // The clouds in front of the point, blended over it.
-              const Vec3 d = -scene.camera.ViewVector(smp.p);
-              const double dist = smp.depth;
-              L = clouds_->Composite(smp.p - d * dist, d, dist, L);
+            L = Local<kExtras>(m, smp.p, n, v, origin, pp->pad, flatGround, sunBlocked, lastOccluder, st, inShadow);
+            if constexpr (kExtras) {  // mirrors, glass, clouds (an instantiation of their own)
+              if (tree_ && m.IsOptical()) {
+                // Mirror and transparent surfaces: the ray tree (§3.5) around the local shading.
+                const bool ground = smp.id == 1, thin = !ground && prims[static_cast<size_t>(smp.prim)].kind == PrimitiveKind::kPolygon;
+                const Vec3 nOut = ground ? Vec3(0, 0, 1) : (smp.outward || thin ? n : -n);
+                L = tree_->Shade(*this, smp.p, -v, nOut, thin, ground, m, L, st);
+              }
+              if (clouds_) {
+                // The clouds in front of the point, blended over it.
+                const Vec3 d = -scene.camera.ViewVector(smp.p);
+                const double dist = smp.depth;
+                L = clouds_->Composite(smp.p - d * dist, d, dist, L);
+              }
             }
             if (haze_) L = lighting.haze.Apply(L, smp.depth);  // extinction and airlight (§1.7)
           }
@@ -779,7 +791,7 @@ class Shader final : public detail::LocalShading {
   // when the scene has any), point lights with their shadow rays from `origin` (the point offset by `pad`
   // along n). `flatGround`: the matte ground's precomputed radiances. The same code for primary hits and for
   // the ray tree's secondary hits.
-  template <class SunBlocked>
+  template <bool kExtras, class SunBlocked>
   Rgb Local(const Material& m, const Vec3& p, const Vec3& n, const Vec3& v, const Vec3& origin, double pad,
             bool flatGround, SunBlocked&& sunBlocked, int& lastOccluder, RenderStats& st, bool& inShadow) const {
     const Lighting& lighting = lighting_;
@@ -790,7 +802,7 @@ class Shader final : public detail::LocalShading {
     if (sunUp_) {
       const Vec3& u = lighting.sun->dirToSun;
       if (glm::dot(n, u) > 0.0) {
-        if (!partialSun_) {
+        if (!kExtras || !partialSun_) {
           if (!sunBlocked(u)) {
             if (!flatGround) L += DirectRadiance(m, n, v, u, lighting.sun->irradiance);
             inShadow = false;
@@ -837,7 +849,7 @@ class Shader final : public detail::LocalShading {
       return scene_.settings.shadows && !scene_.objects().empty() &&
              Occluded(scene_, index_, origin, u, kInf, scene_.joinGap(), lastOccluder, st);
     };
-    return Local(m, p, n, v, origin, pad, false, sunBlocked, lastOccluder, st, inShadow);
+    return Local<true>(m, p, n, v, origin, pad, false, sunBlocked, lastOccluder, st, inShadow);
   }
 
  private:
