@@ -4,6 +4,7 @@ etalon_add_module(NAME renderer
     src/bvh.cpp
     src/camera.cpp
     src/camera_physics.cpp
+    src/clouds.cpp
     src/csg.cpp
     src/datetime.cpp
     src/error.cpp
@@ -12,6 +13,7 @@ etalon_add_module(NAME renderer
     src/json_reader.cpp
     src/patch.cpp
     src/primitive.cpp
+    src/ray_tree.cpp
     src/render.cpp
     src/scene.cpp
     src/scene_io.cpp

@@ -1,9 +1,11 @@
 #include "etalon/datasets_synth/povray_export.h"
 
 #include "etalon/renderer/render.h"
+#include "etalon/renderer/texture.h"
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -165,16 +167,63 @@ struct Writer {
   const PovExportOptions& opt;
   std::ostringstream out;
 
-  std::string Texture(const Material& m) const {
-    // kShaded: the display mapping of AutoExposure (a white surface facing the sun and sky maps to 1).
+  // kShaded: the display mapping of AutoExposure (a white surface facing the sun and sky maps to 1): the sky's
+  // share of that white, POV's ambient.
+  double SkyShare() const {
     const Lighting& L = scene.lighting;
     const double sun = L.sun ? glm::dot(L.sun->irradiance, Rgb(0.2126, 0.7152, 0.0722)) : 0.0;
     const double sky = kPi * glm::dot(L.sky.radiance, Rgb(0.2126, 0.7152, 0.0722));
-    const double skyShare = sun + sky > 0 ? sky / (sun + sky) : 1.0;
+    return sun + sky > 0 ? sky / (sun + sky) : 1.0;
+  }
+
+  std::string Texture(const Material& m) const {
     // kRadiosity: no ambient term; the sky reaches the surface through radiosity gathering.
-    std::string f = fmt::format("finish {{ ambient {} diffuse 1", opt.mode == PovMode::kRadiosity ? "0" : Num(skyShare));
+    std::string f = fmt::format("finish {{ ambient {} diffuse 1", opt.mode == PovMode::kRadiosity ? "0" : Num(SkyShare()));
     if (m.HasSpecular()) f += fmt::format(" phong {} phong_size {}", Num(m.specular), Num(m.shininess));
-    return fmt::format("texture {{ pigment {{ {} }} {} }} }}", Rgbs(m.albedo), f);
+    if (!m.IsOptical()) return fmt::format("texture {{ pigment {{ {} }} {} }} }}", Rgbs(m.albedo), f);
+    // The ray tree (renderer/src/ray_tree.h): L = (1 − ρ − τ) L_local + (ρ + τ R) L(r) + τ (1 − R) L(t).
+    // POV: transmit τ keeps (1 − τ) of the pigment's shading, so the pigment is scaled by (1 − ρ − τ)/(1 − τ);
+    // reflection { ρ, ρ + τ fresnel on } is ρ + τ R; conserve_energy takes the reflected share from the
+    // transmitted light; the interior's ior drives refraction and Fresnel.
+    const double tau = m.transparency;
+    const double keep = tau < 1.0 ? std::max(0.0, 1.0 - m.mirror - tau) / (1.0 - tau) : 0.0;
+    const Rgb a = m.albedo * keep;
+    if (tau > 0.0) f += fmt::format(" reflection {{ {}, {} fresnel on }} conserve_energy", Num(m.mirror), Num(m.mirror + tau));
+    else f += fmt::format(" reflection {{ {} }}", Num(m.mirror));
+    std::string interior;
+    if (tau > 0.0) {
+      interior = fmt::format(" interior {{ ior {}", Num(m.ior));
+      // Bouguer–Lambert e^(−α r): POV's exponential fade (fade_power ≥ 1000) e^(−r/fade_distance), grey only
+      // (the mean α of the channels).
+      const double alpha = (m.absorption.r + m.absorption.g + m.absorption.b) / 3.0;
+      if (alpha > 0.0) interior += fmt::format(" fade_distance {} fade_power 1001 fade_color rgb 0", Num(1.0 / alpha));
+      interior += " }";
+    }
+    return fmt::format("texture {{ pigment {{ rgbt <{}, {}, {}, {}> }} {} }} }}{}", Num(a.r), Num(a.g), Num(a.b), Num(tau),
+                       f, interior);
+  }
+
+  // A planar checker texture of the ground (texture.h) as POV's checker pigment; "" for any other texture.
+  // etalon: s = A (X, Y) + b, a1 where ⌊s₀⌋ + ⌊s₁⌋ is even. POV evaluates its checker (colour 1 where
+  // ⌊x⌋ + ⌊y⌋ + ⌊z⌋ is even) at M⁻¹ p for a pigment transformed by M: M⁻¹ p = (A (x, y) + b, z − h + ½), the
+  // ground plane in the middle of a layer of cubes.
+  std::string GroundChecker() const {
+    const etalon::Texture* t = scene.MaterialTexture(scene.groundMaterial());
+    if (!t || !t->albedo || t->bump || t->albedo->kind != TextureField::Kind::kChecker ||
+        t->mapping != TextureMapping::kPlanar)
+      return "";
+    const Affine& w = t->toTexture;  // the ground's texture transform: only the identity here
+    if (w.L != Mat3(1.0) || w.t != Vec3(0.0)) return "";
+    const TextureField& f = *t->albedo;
+    const glm::dmat2 A(f.row0.x, f.row1.x, f.row0.y, f.row1.y);  // column-major: A[c][r]
+    const glm::dmat2 Ai = glm::inverse(A);
+    const glm::dvec2 ti = -(Ai * glm::dvec2(f.row0.z, f.row1.z));
+    // POV's matrix maps p (row vector) to p·M + t: the rows of M's linear part are the images of x, y, z.
+    const double h = scene.ground->height;
+    const std::string m = fmt::format("matrix <{}, {}, 0, {}, {}, 0, 0, 0, 1, {}, {}, {}>", Num(Ai[0][0]), Num(Ai[0][1]),
+                                      Num(Ai[1][0]), Num(Ai[1][1]), Num(ti.x), Num(ti.y), Num(h - 0.5));
+    return fmt::format("texture {{ pigment {{ checker {}, {} {} }} finish {{ ambient {} diffuse 1 }} }}", Rgbs(f.a1),
+                       Rgbs(f.a2), m, Num(SkyShare()));
   }
 
   std::string FlatTexture(int id) const {
@@ -221,18 +270,21 @@ struct Writer {
     const bool flat = opt.mode == PovMode::kId || opt.mode == PovMode::kShadow;
     const Lighting& L = scene.lighting;
     out << "// Exported from an etalon scene (datasets_synth/src/povray_export.cpp).\n#version 3.7;\n";
+    // POV counts the primary ray as level 1; etalon's max_depth counts the secondary generations.
+    const int traceLevel = scene.settings.maxDepth + 1;
     if (opt.mode == PovMode::kRadiosity) {
       // Radiosity gathers the sky_sphere and the interreflections; a Lambert surface (pigment ρ, diffuse 1)
       // under a uniform sky of radiance L returns ρ·L — etalon's ρ/π · πL. Two bounces, POV's defaults
       // tightened (count, error bound) for a smooth indirect term on the part's faces.
-      out << "global_settings { assumed_gamma 1.0 max_trace_level 5 ambient_light rgb 0\n"
-             "  radiosity { pretrace_start 0.08 pretrace_end 0.01 count 200 nearest_count 10 error_bound 0.5\n"
+      out << fmt::format("global_settings {{ assumed_gamma 1.0 max_trace_level {} ambient_light rgb 0\n", traceLevel)
+          << "  radiosity { pretrace_start 0.08 pretrace_end 0.01 count 200 nearest_count 10 error_bound 0.5\n"
              "              recursion_limit 2 low_error_factor 0.5 gray_threshold 0 minimum_reuse 0.015\n"
              "              brightness 1 adc_bailout 0.005 always_sample off normal off media off } }\n";
       const double e = AutoExposure(L);
       out << fmt::format("sky_sphere {{ pigment {{ {} }} }}\n", Rgbs(L.sky.radiance * e));
     } else {
-      out << fmt::format("global_settings {{ assumed_gamma 1.0 max_trace_level 5 ambient_light rgb {} }}\n",
+      out << fmt::format("global_settings {{ assumed_gamma 1.0 max_trace_level {} adc_bailout {} ambient_light rgb {} }}\n",
+                         traceLevel, Num(scene.settings.minWeight),
                          opt.mode == PovMode::kId ? 1 : opt.mode == PovMode::kShadow ? 0 : 1);
       out << fmt::format("background {{ {} }}\n",
                          opt.mode == PovMode::kShaded ? Rgbs(L.sky.radiance * AutoExposure(L)) : std::string("rgb 0"));
@@ -264,7 +316,11 @@ struct Writer {
                          scene.settings.shadows ? "" : " shadowless");
     }
     if (scene.ground) {
-      const std::string tex = flat ? FlatTexture(1) : Texture(scene.ground->material);
+      std::string tex = flat ? FlatTexture(1) : Texture(scene.ground->material);
+      if (!flat) {
+        const std::string checker = GroundChecker();
+        if (!checker.empty()) tex = checker;
+      }
       out << fmt::format("plane {{ z, {} {} }}\n", Num(scene.ground->height), tex);
     }
     for (size_t i = 0; i < scene.objects().size(); ++i) {

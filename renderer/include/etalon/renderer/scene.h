@@ -3,6 +3,7 @@
 
 #include "etalon/renderer/camera.h"
 #include "etalon/renderer/camera_physics.h"
+#include "etalon/renderer/clouds.h"
 #include "etalon/renderer/csg.h"
 #include "etalon/renderer/lighting.h"
 #include "etalon/renderer/material.h"
@@ -46,6 +47,10 @@ struct RenderSettings {
   int samplesPerPixel = 1;
   double exposure = 0;  // display scale: 0 = automatic (a white surface facing the sun and sky maps to 1)
   std::optional<ResponseCurve> response;  // render.response: the display curve of .png/.tif output (absent: sRGB)
+  // The ray tree of mirror/transparent surfaces (§3.5, docs/optics.md): at most `maxDepth` generations of
+  // secondary rays; a branch whose weight falls below `minWeight` is not traced.
+  int maxDepth = 5;
+  double minWeight = 1.0 / 255.0;
 };
 
 class Scene {
@@ -55,6 +60,7 @@ class Scene {
   std::optional<Ground> ground = Ground{};
   RenderSettings settings;
   std::optional<CameraOptics> optics;  // camera.optics: output image irradiance / exposure (1.7.4)
+  std::vector<Cloud> clouds;           // cumulus clouds (§6.5.2): not objects, no id
 
   // Places a model: rotate by azimuth about +Z (counter-clockwise seen from above), then translate.
   // Returns the object's index (its id image value is index + 2).
