@@ -143,11 +143,12 @@ int RunBench(const BenchArgs& a) {
   info.setsMs = setsMs;
   info.totalMs = std::chrono::duration<double, std::milli>(Clock::now() - tStart).count();
   WriteBenchOutputs(a.out, records, info);
-  const ParetoStatus ps = DefaultParetoStatus(records);
-  std::cout << fmt::format("bench: {} configurations × {} photos in {}; default {} the Pareto front (time gap {:+.0f} %); "
-                           "results in {}\n",
+  const ParetoStatus ps = DefaultParetoStatus(records), pj = DefaultJointParetoStatus(records);
+  std::cout << fmt::format("bench: {} configurations × {} photos in {}; default {} the wrong-answer Pareto front (time "
+                           "gap {:+.0f} %), {} the joint front of every error measure (time gap {:+.0f} %); results in {}\n",
                            records.size(), sets.cases.size(), Duration(info.totalMs / 1000),
-                           ps.onFront ? "on" : "not on", 100 * ps.timeGap, a.out);
+                           ps.onFront ? "on" : "not on", 100 * ps.timeGap, pj.onFront ? "on" : "not on",
+                           100 * pj.timeGap, a.out);
   return 0;
 }
 

@@ -77,6 +77,50 @@ TEST(BenchPareto, DefaultStatusMeasuresTheTimeGap) {
   EXPECT_FALSE(DefaultParetoStatus(rs).withinTenPercent);
 }
 
+TEST(BenchPareto, JointFrontWeighsEveryErrorMeasure) {
+  // "fast" has as few wrong answers as the default but a worse azimuth: it does not dominate the default on
+  // the joint front (it does on the wrong-answer front). "same" is the default's twin, 5 % faster.
+  std::vector<BenchRecord> rs = {Record("default", 100, 0.0), Record("fast", 80, 0.0), Record("same", 95, 0.0),
+                                 Record("slow", 200, 0.0)};
+  rs[1].metrics.azimuthMedian_deg = 2.5;
+  rs[3].metrics.azimuthMedian_deg = 1.0;
+  CompareRecords(rs);
+  EXPECT_EQ((std::vector<bool>{rs[0].pareto, rs[1].pareto, rs[2].pareto, rs[3].pareto}),
+            (std::vector<bool>{false, true, false, false}));
+  EXPECT_EQ((std::vector<bool>{rs[0].paretoJoint, rs[1].paretoJoint, rs[2].paretoJoint, rs[3].paretoJoint}),
+            (std::vector<bool>{false, true, true, true}));
+  EXPECT_FALSE(DefaultParetoStatus(rs).withinTenPercent);  // 25 % slower than "fast"
+  const ParetoStatus j = DefaultJointParetoStatus(rs);
+  EXPECT_FALSE(j.onFront);
+  EXPECT_NEAR(j.timeGap, 100.0 / 95.0 - 1.0, 1e-12);
+  EXPECT_TRUE(j.withinTenPercent);
+}
+
+TEST(BenchPareto, RandomJointFrontsHoldNoDominatedPair) {
+  const std::uint64_t seed = 20261214;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int trial = 0; trial < 100; ++trial) {
+    std::vector<double> t(10);
+    std::vector<std::vector<double>> ys(10, std::vector<double>(3));
+    for (size_t i = 0; i < t.size(); ++i) {
+      t[i] = std::round(u(rng) * 8);
+      for (double& y : ys[i]) y = std::round(u(rng) * 3);
+    }
+    const std::vector<bool> f = NonDominated(t, ys);
+    for (size_t i = 0; i < t.size(); ++i) {
+      bool dominated = false;
+      for (size_t j = 0; j < t.size(); ++j) {
+        if (j == i) continue;
+        bool le = t[j] <= t[i], lt = t[j] < t[i];
+        for (size_t k = 0; k < 3; ++k) le = le && ys[j][k] <= ys[i][k], lt = lt || ys[j][k] < ys[i][k];
+        dominated = dominated || (le && lt);
+      }
+      EXPECT_EQ(f[i], !dominated) << "seed " << seed << " trial " << trial << " point " << i;
+    }
+  }
+}
+
 TEST(BenchError, CountsEveryKindOfWrongAnswer) {
   Outcome right;
   right.typeCorrect = true;

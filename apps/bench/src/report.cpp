@@ -82,6 +82,21 @@ ParetoStatus DefaultParetoStatus(const std::vector<BenchRecord>& records, ErrorM
   return s;
 }
 
+ParetoStatus DefaultJointParetoStatus(const std::vector<BenchRecord>& records) {
+  ParetoStatus s;
+  const BenchRecord* def = nullptr;
+  for (const BenchRecord& r : records)
+    if (r.config.name == "default") def = &r;
+  if (!def) return s;
+  s.onFront = def->paretoJoint;
+  double tBest = TimeOf(*def);
+  for (const BenchRecord& r : records)
+    if (r.paretoJoint && AtMostAsWrong(r, *def)) tBest = std::min(tBest, TimeOf(r));
+  s.timeGap = tBest > 0 ? TimeOf(*def) / tBest - 1.0 : 0.0;
+  s.withinTenPercent = s.onFront || s.timeGap <= 0.10 * (1 + 1e-9);
+  return s;
+}
+
 nlohmann::json KnobsJson(const BenchConfig& c, double conditionsStep) {
   const RecognizeOptions& o = c.options;
   return {{"method", MethodName(c.method)},
@@ -130,7 +145,8 @@ nlohmann::json RecordJson(const BenchRecord& r, double conditionsStep) {
                       {"setup_ms", r.setupMs},
                       {"pareto", r.pareto},
                       {"pareto_type_accuracy", r.paretoAccuracy},
-                      {"pareto_azimuth", r.paretoAzimuth}});
+                      {"pareto_azimuth", r.paretoAzimuth},
+                      {"pareto_joint", r.paretoJoint}});
   return j;
 }
 
@@ -141,6 +157,7 @@ nlohmann::json ResultsJson(const std::vector<BenchRecord>& records, const BenchR
   for (const UnsweptKnob& k : UnsweptKnobs()) unswept.push_back({{"knob", k.knob}, {"reason", k.reason}});
   const ParetoStatus ps = DefaultParetoStatus(records);
   const ParetoStatus pz = DefaultParetoStatus(records, ErrorMeasure::kAzimuthMedian);
+  const ParetoStatus pj = DefaultJointParetoStatus(records);
   return {{"mode", info.mode},
           {"command", info.command},
           {"machine", info.machine},
@@ -154,11 +171,14 @@ nlohmann::json ResultsJson(const std::vector<BenchRecord>& records, const BenchR
                                            kAzimuthTolerance_deg, kPositionTolerance_px)},
           {"pareto_definition", "pareto: non-dominated in (cpu_median_ms, error); pareto_type_accuracy: in "
                                 "(cpu_median_ms, 1 - type_accuracy); pareto_azimuth: in (cpu_median_ms, "
-                                "azimuth_median_deg, 180 when no photo is typed right)"},
+                                "azimuth_median_deg, 180 when no photo is typed right); pareto_joint: in (cpu_median_ms, error, "
+                                "1 - type_accuracy, azimuth_median_deg, azimuth_p95_deg, position_median_px, "
+                                "false_alarm_rate, miss_rate) jointly"},
           {"default_pareto", {{"on_front", ps.onFront}, {"time_gap", ps.timeGap}, {"error_gap", ps.errorGap},
                               {"within_10_percent", ps.withinTenPercent}}},
           {"default_pareto_azimuth", {{"on_front", pz.onFront}, {"time_gap", pz.timeGap}, {"error_gap", pz.errorGap},
                                       {"within_10_percent", pz.withinTenPercent}}},
+          {"default_pareto_joint", {{"on_front", pj.onFront}, {"time_gap", pj.timeGap}, {"within_10_percent", pj.withinTenPercent}}},
           {"unswept_knobs", unswept},
           {"sets_ms", info.setsMs},
           {"total_ms", info.totalMs},
@@ -171,19 +191,19 @@ std::string ResultsCsv(const std::vector<BenchRecord>& records, const BenchRunIn
       "final_samples_per_side,refine_azimuth,azimuth_step_deg,localise_step_deg,sweep_step_deg,kernel_precision,photos,latency_median_ms,"
       "latency_p95_ms,cpu_median_ms,cpu_p95_ms,type_accuracy,azimuth_median_deg,azimuth_p95_deg,position_median_px,position_p95_px,"
       "false_alarm_rate,miss_rate,error,time_ratio,latency_ratio,error_ratio,error_delta,setup_ms,pareto,pareto_type_accuracy,"
-      "pareto_azimuth\n";
+      "pareto_azimuth,pareto_joint\n";
   for (const BenchRecord& r : records) {
     const RecognizeOptions& o = r.config.options;
     const Metrics& m = r.metrics;
     s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.3f},{:.3f},{:.3f},{:.3f},{:.4f},{:.3f},{:.3f},{:.3f},{:.3f},"
-                     "{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{},{:.4f},{:.1f},{},{},{}\n",
+                     "{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{},{:.4f},{:.1f},{},{},{},{}\n",
                      r.config.name, r.config.baseline, r.config.knob, MethodName(r.config.method), o.pyramid,
                      o.coarsestLevel, o.maxLevel, o.topK, o.perType, o.earlyStopScore, o.psfAdaptation,
                      o.finalSamplesPerSide, o.refineAzimuth, Step(r.config, info.conditionsAzimuthStep_deg), o.localiseStep_deg, o.sweepStep_deg, "fixed",
                      m.photos, m.latencyMedian_ms, m.latencyP95_ms, r.cpuMedian_ms, r.cpuP95_ms, m.typeAccuracy, m.azimuthMedian_deg,
                      m.azimuthP95_deg, m.positionMedian_px, m.positionP95_px, m.falseAlarmRate, m.missRate, r.error,
                      r.timeRatio, r.latencyRatio, r.errorRatio < 0 ? std::string() : fmt::format("{:.4f}", r.errorRatio), r.errorDelta,
-                     r.setupMs, r.pareto, r.paretoAccuracy, r.paretoAzimuth);
+                     r.setupMs, r.pareto, r.paretoAccuracy, r.paretoAzimuth, r.paretoJoint);
   }
   return s;
 }
@@ -200,18 +220,18 @@ std::string ResultsMarkdown(const std::vector<BenchRecord>& records, const Bench
                    kAzimuthTolerance_deg, kPositionTolerance_px);
   s += "- time = process CPU time per photo (with one worker thread: the latency's work without other programs' "
        "load); latency = wall time; ratios are against `default`; Pareto = not dominated in (median CPU time, "
-       "error) and in (median CPU time, azimuth median)\n\n";
+       "error), in (median CPU time, azimuth median), and jointly in (median CPU time, every error measure)\n\n";
   s += "| configuration | CPU med. ms | CPU p95 ms | latency med. ms | latency p95 ms | time ratio | type acc. | azimuth med. ° | azimuth p95 ° | position med. px "
-       "| false alarms | misses | error | Δerror | Pareto (error) | Pareto (azimuth) |\n";
-  s += "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|:-:|:-:|\n";
+       "| false alarms | misses | error | Δerror | Pareto (error) | Pareto (azimuth) | Pareto (joint) |\n";
+  s += "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|:-:|:-:|:-:|\n";
   for (const BenchRecord& r : records) {
     const Metrics& m = r.metrics;
     const std::string name = r.config.name == "default" ? "**default**" : r.config.name;
     s += fmt::format("| {} | {:.0f} | {:.0f} | {:.0f} | {:.0f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | "
-                     "{:+.2f} | {} | {} |\n",
+                     "{:+.2f} | {} | {} | {} |\n",
                      name, r.cpuMedian_ms, r.cpuP95_ms, m.latencyMedian_ms, m.latencyP95_ms, r.timeRatio, m.typeAccuracy, m.azimuthMedian_deg,
                      m.azimuthP95_deg, m.positionMedian_px, m.falseAlarmRate, m.missRate, r.error, r.errorDelta,
-                     r.pareto ? "yes" : "", r.paretoAzimuth ? "yes" : "");
+                     r.pareto ? "yes" : "", r.paretoAzimuth ? "yes" : "", r.paretoJoint ? "yes" : "");
   }
   s += "\n## Baselines against the default\n\n| baseline | time ratio (CPU) | latency ratio | error ratio | Δerror | "
        "azimuth ratio | setup ms |\n|---|---:|---:|---:|---:|---:|---:|\n";
@@ -228,6 +248,11 @@ std::string ResultsMarkdown(const std::vector<BenchRecord>& records, const Bench
                      label, ps.onFront ? "on the front" : "not on the front", 100 * ps.timeGap, ps.errorGap,
                      ps.withinTenPercent ? "yes" : "no");
   }
+  const ParetoStatus pj = DefaultJointParetoStatus(records);
+  s += fmt::format("- CPU time against every error measure jointly (wrong answers, type accuracy, azimuth median and "
+                   "p95, position median, false alarms, misses): {} (time gap to the fastest front point at most as "
+                   "wrong in every measure: {:+.0f} %); within 10 %: {}\n",
+                   pj.onFront ? "on the front" : "not on the front", 100 * pj.timeGap, pj.withinTenPercent ? "yes" : "no");
   s += "\n## Knobs that cannot be swept\n\n";
   for (const UnsweptKnob& k : UnsweptKnobs()) s += fmt::format("- {}: {}\n", k.knob, k.reason);
   return s;

@@ -170,18 +170,55 @@ std::vector<bool> NonDominated(const std::vector<double>& x, const std::vector<d
   return front;
 }
 
+std::vector<bool> NonDominated(const std::vector<double>& x, const std::vector<std::vector<double>>& ys) {
+  std::vector<bool> front(x.size(), true);
+  for (size_t i = 0; i < x.size(); ++i)
+    for (size_t j = 0; j < x.size() && front[i]; ++j) {
+      if (j == i || x[j] > x[i]) continue;
+      bool noWorse = true, better = x[j] < x[i];
+      for (size_t k = 0; k < ys[i].size() && noWorse; ++k) {
+        noWorse = ys[j][k] <= ys[i][k];
+        better = better || ys[j][k] < ys[i][k];
+      }
+      if (noWorse && better) front[i] = false;
+    }
+  return front;
+}
+
+std::vector<double> JointErrors(const BenchRecord& r) {
+  const Metrics& m = r.metrics;
+  const bool typed = m.typeAccuracy > 0;
+  return {r.error,
+          1.0 - m.typeAccuracy,
+          typed ? m.azimuthMedian_deg : 180.0,
+          typed ? m.azimuthP95_deg : 180.0,
+          typed ? m.positionMedian_px : 1e9,
+          m.falseAlarmRate,
+          m.missRate};
+}
+
+bool AtMostAsWrong(const BenchRecord& a, const BenchRecord& b) {
+  const std::vector<double> ea = JointErrors(a), eb = JointErrors(b);
+  for (size_t k = 0; k < ea.size(); ++k)
+    if (ea[k] > eb[k]) return false;
+  return true;
+}
+
 void CompareRecords(std::vector<BenchRecord>& records) {
   const BenchRecord* def = nullptr;
   for (const BenchRecord& r : records)
     if (r.config.name == "default") def = &r;
   std::vector<double> t, e, a, z;
+  std::vector<std::vector<double>> joint;
   for (const BenchRecord& r : records) {
+    joint.push_back(JointErrors(r));
     t.push_back(TimeOf(r));
     e.push_back(r.error);
     a.push_back(1.0 - r.metrics.typeAccuracy);
     z.push_back(ErrorOf(r, ErrorMeasure::kAzimuthMedian));
   }
-  const std::vector<bool> front = NonDominated(t, e), frontAcc = NonDominated(t, a), frontAz = NonDominated(t, z);
+  const std::vector<bool> front = NonDominated(t, e), frontAcc = NonDominated(t, a), frontAz = NonDominated(t, z),
+                          frontJoint = NonDominated(t, joint);
   const double t0 = def ? TimeOf(*def) : 0, w0 = def ? def->metrics.latencyMedian_ms : 0, e0 = def ? def->error : 0;
   const double a0 = def ? def->metrics.azimuthMedian_deg : 0;
   for (size_t i = 0; i < records.size(); ++i) {
@@ -189,6 +226,7 @@ void CompareRecords(std::vector<BenchRecord>& records) {
     r.pareto = front[i];
     r.paretoAccuracy = frontAcc[i];
     r.paretoAzimuth = frontAz[i];
+    r.paretoJoint = frontJoint[i];
     r.timeRatio = t0 > 0 ? TimeOf(r) / t0 : 0;
     r.latencyRatio = w0 > 0 ? r.metrics.latencyMedian_ms / w0 : 0;
     r.errorRatio = e0 > 0 ? r.error / e0 : -1;

@@ -31,6 +31,9 @@ struct ParetoStatus {
   bool withinTenPercent = false;  // on the front, or timeGap ≤ 10 % (relative tolerance 1e-9)
 };
 ParetoStatus DefaultParetoStatus(const std::vector<BenchRecord>& records, ErrorMeasure measure = ErrorMeasure::kWrongAnswers);
+// Against the joint front (JointErrors): timeGap against the fastest front point at most as wrong in every
+// measure; errorGap is not defined there (0).
+ParetoStatus DefaultJointParetoStatus(const std::vector<BenchRecord>& records);
 
 nlohmann::json KnobsJson(const BenchConfig& c, double conditionsAzimuthStep_deg);
 nlohmann::json RecordJson(const BenchRecord& r, double conditionsAzimuthStep_deg);

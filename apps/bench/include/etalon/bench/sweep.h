@@ -51,6 +51,7 @@ struct BenchRecord {
   bool pareto = false;              // non-dominated in (latency median, error)
   bool paretoAccuracy = false;      // non-dominated in (latency median, 1 − type accuracy)
   bool paretoAzimuth = false;       // non-dominated in (latency median, azimuth median error)
+  bool paretoJoint = false;         // non-dominated in (latency median, every error measure of JointErrors)
   std::vector<Outcome> outcomes;
 };
 
@@ -78,6 +79,14 @@ std::vector<BenchRecord> RunConfigs(const std::vector<BenchConfig>& configs, con
 enum class ErrorMeasure { kWrongAnswers, kAzimuthMedian };
 double ErrorOf(const BenchRecord& r, ErrorMeasure m);
 
+// Every error measure at once, each lower-is-better: wrong-answer rate, 1 − type accuracy, azimuth median
+// and p95, position median, false-alarm and miss rates (the azimuth and position ones 180° / 1e9 px when
+// no photo is typed right). The joint front: a configuration is dominated when another is at most as slow
+// and at most as wrong in every measure, and better in one.
+std::vector<double> JointErrors(const BenchRecord& r);
+// True when a is at most as wrong as b in every measure of JointErrors.
+bool AtMostAsWrong(const BenchRecord& a, const BenchRecord& b);
+
 // The time the fronts and ratios are taken against: the median CPU time per photo.
 inline double TimeOf(const BenchRecord& r) { return r.cpuMedian_ms; }
 
@@ -87,5 +96,7 @@ void CompareRecords(std::vector<BenchRecord>& records);
 // Indices of the points not dominated in (x ↓, y ↓): no other point is at most as large in both and
 // smaller in one.
 std::vector<bool> NonDominated(const std::vector<double>& x, const std::vector<double>& y);
+// The same with several y measures per point (ys[i] has the same length for every i).
+std::vector<bool> NonDominated(const std::vector<double>& x, const std::vector<std::vector<double>>& ys);
 
 }  // namespace etalon
