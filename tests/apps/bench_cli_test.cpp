@@ -20,17 +20,8 @@ namespace {
 using etalon::test::RunEtalon;
 using etalon::test::RunResult;
 
-class BenchCli : public ::testing::Test {
+class BenchCli : public etalon::test::TempDirTest {
  protected:
-  void SetUp() override {
-    char tmpl[] = "/tmp/etalon-bench-XXXXXX";
-    ASSERT_NE(::mkdtemp(tmpl), nullptr);
-    dir_ = tmpl;
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
   static std::string Read(const fs::path& p) {
     std::ifstream f(p, std::ios::binary);
     std::stringstream s;
@@ -43,7 +34,6 @@ class BenchCli : public ::testing::Test {
     EXPECT_EQ(r.err.rfind("etalon: ", 0), 0u) << r.err;
     EXPECT_NE(r.err.find(mention), std::string::npos) << r.err;
   }
-  fs::path dir_;
 };
 
 TEST_F(BenchCli, SmallestQuickRunWritesAllOutputs) {
