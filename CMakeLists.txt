@@ -20,7 +20,7 @@ include(EtalonHelpers)
 
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc)
 # PNG and JPEG are read and written through libpng / libjpeg directly; OpenImageIO (every other format) is
-# linked only into the module libetalon_oiio.so, loaded on first use (renderer/src/image_io.cpp).
+# linked only into the module libetalon_oiio.so, loaded on first use (core/src/image_io.cpp).
 find_package(PNG REQUIRED)
 find_package(JPEG REQUIRED)
 find_package(OpenImageIO REQUIRED)
@@ -31,6 +31,7 @@ find_package(CLI11 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(fmt REQUIRED)
 
+add_subdirectory(core)
 add_subdirectory(renderer)
 add_subdirectory(pyramid)
 add_subdirectory(recognition)

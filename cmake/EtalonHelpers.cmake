@@ -30,6 +30,7 @@ function(etalon_add_test)
   cmake_parse_arguments(T "" "NAME" "SOURCES;DEPS" ${ARGN})
   add_executable(${T_NAME} ${T_SOURCES})
   target_link_libraries(${T_NAME} PRIVATE ${T_DEPS} GTest::gtest GTest::gtest_main etalon_options)
+  target_include_directories(${T_NAME} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${T_NAME} PRIVATE
     ETALON_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     ETALON_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"

@@ -1,7 +1,6 @@
 # Seeded synthetic photos with ground truth (docs/datasets.md).
 etalon_add_module(NAME datasets_synth
   SOURCES
-    src/geometry2d.cpp
     src/photo_chain.cpp
     src/povray_export.cpp
     src/sun_sampling.cpp

@@ -2,6 +2,7 @@
 # The POV-Ray exporter/runner of the cross-check tests is datasets_synth/include/etalon/datasets_synth/povray_export.h
 # (also behind `etalon synth --povray`).
 
+add_subdirectory(core)
 add_subdirectory(renderer)
 
 # Renderer benchmark smoke run (apps/bench): exit status only, never a timed assertion.

@@ -7,8 +7,10 @@
 // in-process with etalon (all cores, best of N, then one thread) and with `povray` (same size, no AA, all
 // cores), and prints the times, their ratio and etalon's rays per second per core. `--kernels` times the
 // ray–primitive kernels in float and in double on the same rays (the precision decision).
-#include "etalon/renderer/image_io.h"
-#include "etalon/renderer/json_reader.h"
+#include "etalon/core/atomic_file.h"
+#include "etalon/core/rng.h"
+#include "etalon/core/image_io.h"
+#include "etalon/core/json_interop.h"
 #include "etalon/renderer/render.h"
 #include "etalon/renderer/scene_io.h"
 #include "etalon/datasets_synth/povray_export.h"
@@ -36,24 +38,6 @@ namespace {
 using json = nlohmann::json;
 namespace fs = std::filesystem;
 
-// --- A seeded, platform-independent random source --------------------------------------------------------
-
-class Rng {
- public:
-  explicit Rng(std::uint64_t seed) : s_(seed) {}
-  std::uint64_t Next() {  // splitmix64
-    std::uint64_t z = (s_ += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-  }
-  double U(double lo, double hi) { return lo + (hi - lo) * static_cast<double>(Next() >> 11) * 0x1.0p-53; }
-  int I(int n) { return static_cast<int>(Next() % static_cast<std::uint64_t>(n)); }
-
- private:
-  std::uint64_t s_;
-};
-
 // --- CSG node builders (the model file format of ../shared/contract.md) -------------------------------------
 
 json A(double x, double y, double z) { return json::array({x, y, z}); }
@@ -79,14 +63,14 @@ json WithMaterial(json node, const json& m) {
 }
 
 json RandomMaterial(Rng& rng, double specular) {
-  return {{"albedo", A(rng.U(0.35, 0.85), rng.U(0.35, 0.85), rng.U(0.35, 0.85))},
-          {"specular", specular * rng.U(0.7, 1.3)},
-          {"shininess", rng.U(20, 90)}};
+  return {{"albedo", A(rng.Uniform(0.35, 0.85), rng.Uniform(0.35, 0.85), rng.Uniform(0.35, 0.85))},
+          {"specular", specular * rng.Uniform(0.7, 1.3)},
+          {"shininess", rng.Uniform(20, 90)}};
 }
 
 // Tank: 6 quadric primitives + 1 planar (a banded cylinder with a conical roof, a ladder, a pipe, a valve).
 json Tank(Rng& rng) {
-  const double r = rng.U(1.0, 1.6), h = rng.U(1.8, 3.5), zb = 0.4 * h;
+  const double r = rng.Uniform(1.0, 1.6), h = rng.Uniform(1.8, 3.5), zb = 0.4 * h;
   return Union({Cyl(A(0, 0, 0), A(0, 0, h), r), Cone(A(0, 0, h), 1.02 * r, A(0, 0, h + 0.6 * r), 0.15 * r),
                 WithMaterial(Difference({Cyl(A(0, 0, zb), A(0, 0, zb + 0.25), r + 0.08),
                                          Cyl(A(0, 0, zb - 0.1), A(0, 0, zb + 0.35), r - 0.02)}),
@@ -97,7 +81,7 @@ json Tank(Rng& rng) {
 
 // Hall: 7 planar + 2 quadric (a box with three windows and a door cut out, a gable roof, chimney, vent, lamp).
 json Hall(Rng& rng) {
-  const double L = rng.U(3.0, 4.5), W = rng.U(2.0, 3.0), H = rng.U(1.8, 3.0), roof = rng.U(0.6, 1.2);
+  const double L = rng.Uniform(3.0, 4.5), W = rng.Uniform(2.0, 3.0), H = rng.Uniform(1.8, 3.0), roof = rng.Uniform(0.6, 1.2);
   std::vector<json> body = {Box(-L / 2, -W / 2, 0, L / 2, W / 2, H)};
   for (int i = 0; i < 3; ++i) {
     const double x = -L / 2 + L * (i + 1) / 4.0;
@@ -113,7 +97,7 @@ json Hall(Rng& rng) {
 // Machine: 4 planar + 4 quadric (a base, a horizontal drum, a dome, a funnel, a drilled bracket, a hopper,
 // a cabinet).
 json Machine(Rng& rng) {
-  const double s = rng.U(0.8, 1.15);
+  const double s = rng.Uniform(0.8, 1.15);
   auto P = [&](double x, double y, double z) { return A(s * x, s * y, s * z); };
   return Union({Box(-1.5 * s, -1 * s, 0, 1.5 * s, 1 * s, 0.6 * s), Cyl(P(-1.2, 0, 1.3), P(1.2, 0, 1.3), 0.7 * s),
                 Sphere(P(-0.9, 0, 1.9), 0.5 * s), Cone(P(1.0, 0, 1.9), 0.2 * s, P(1.0, 0, 2.7), 0.5 * s),
@@ -125,7 +109,7 @@ json Machine(Rng& rng) {
 
 // Pipe rack: 6 planar + 3 quadric (four posts, two beams, three pipes).
 json Rack(Rng& rng) {
-  const double h = rng.U(1.8, 2.6);
+  const double h = rng.Uniform(1.8, 2.6);
   std::vector<json> parts;
   for (int i = 0; i < 4; ++i) {
     const double x = i < 2 ? -1.8 : 1.8, y = i % 2 ? 0.6 : -0.6;
@@ -133,7 +117,7 @@ json Rack(Rng& rng) {
   }
   for (double y : {-0.6, 0.6}) parts.push_back(Box(-2.0, y - 0.1, h - 0.2, 2.0, y + 0.1, h));
   for (int i = 0; i < 3; ++i) {
-    const double r = rng.U(0.12, 0.22), y = -0.45 + 0.45 * i;
+    const double r = rng.Uniform(0.12, 0.22), y = -0.45 + 0.45 * i;
     parts.push_back(WithMaterial(Cyl(A(-2.4, y, h + r), A(2.4, y, h + r), r), RandomMaterial(rng, 0.7)));
   }
   return Union(std::move(parts));
@@ -146,7 +130,7 @@ json MakeBenchScene(std::uint64_t seed, int size, int objects) {
   constexpr double kCell = 6.5;
   std::vector<int> cells(kGrid * kGrid);
   for (int i = 0; i < kGrid * kGrid; ++i) cells[static_cast<size_t>(i)] = i;
-  for (int i = kGrid * kGrid - 1; i > 0; --i) std::swap(cells[static_cast<size_t>(i)], cells[static_cast<size_t>(rng.I(i + 1))]);
+  for (int i = kGrid * kGrid - 1; i > 0; --i) std::swap(cells[static_cast<size_t>(i)], cells[static_cast<size_t>(rng.UniformInt(0, i))]);
   json objs = json::array();
   const char* kinds[] = {"tank", "hall", "machine", "rack"};
   for (int k = 0; k < std::min(objects, kGrid * kGrid); ++k) {
@@ -155,8 +139,8 @@ json MakeBenchScene(std::uint64_t seed, int size, int objects) {
     json csg = kind == 0 ? Tank(rng) : kind == 1 ? Hall(rng) : kind == 2 ? Machine(rng) : Rack(rng);
     json model = {{"name", fmt::format("{}_{}", kinds[kind], k)}, {"material", RandomMaterial(rng, 0.4)}, {"csg", csg}};
     objs.push_back({{"model", model},
-                    {"position", A((cell % kGrid) * kCell + rng.U(-0.6, 0.6), (cell / kGrid) * kCell + rng.U(-0.6, 0.6), 0)},
-                    {"azimuth_deg", rng.U(0, 360)}});
+                    {"position", A((cell % kGrid) * kCell + rng.Uniform(-0.6, 0.6), (cell / kGrid) * kCell + rng.Uniform(-0.6, 0.6), 0)},
+                    {"azimuth_deg", rng.Uniform(0, 360)}});
   }
   const double c = 0.5 * (kGrid - 1) * kCell;
   return {{"_comment", fmt::format("etalon_render_bench plant, seed {}", seed)},
@@ -457,9 +441,9 @@ int Run(const Args& args) {
   // The scene, through the file format (the parser builds exactly what `etalon render` would).
   const json sceneJson = MakeBenchScene(args.seed, args.size, args.objects);
   const std::string scenePath = outDir + "/bench_scene.json";
-  std::ofstream(scenePath) << sceneJson.dump(1) << "\n";
+  WriteFileAtomically(scenePath, sceneJson.dump(1) + "\n");
   const auto tb = Clock::now();
-  const Scene scene = BuildScene(ParseSceneDescription(JsonReader(sceneJson, scenePath, "")));
+  const Scene scene = BuildScene(ParseSceneDescription(ReadJson(sceneJson, scenePath, "")));
   const double buildMs = Ms(tb, Clock::now());
   const SceneCounts n = Count(scene);
   std::cout << fmt::format("  scene: {} objects, {} primitives ({} quadric, {} planar), {} surfaces ({} quadric, {} "
@@ -532,7 +516,7 @@ int Run(const Args& args) {
       opt.mode = pov::PovMode::kShaded;
       opt.nativeShapes = v.native;
       const std::string povPath = outDir + fmt::format("/bench_{}.pov", v.name);
-      std::ofstream(povPath) << pov::ExportPovScene(scene, opt);
+      WriteFileAtomically(povPath, pov::ExportPovScene(scene, opt));
       pov::PovRunOptions run;
       run.width = run.height = args.size;
       run.threads = cores;
@@ -576,7 +560,7 @@ int Run(const Args& args) {
     std::cout << "  ray–primitive kernels, float vs double (same rays, same primitives, one thread):\n";
     results["kernels"] = KernelBenchmark(scene, args.quick ? 32 : 128, true);
   }
-  std::ofstream(outDir + "/results.json") << results.dump(2) << "\n";
+  WriteFileAtomically(outDir + "/results.json", results.dump(2) + "\n");
   std::cout << "  wrote " << outDir << "/results.json\n";
   return 0;
 }

@@ -2,8 +2,9 @@
 // baselines of docs/benchmarks.md in the same run (../shared/contract.md).
 #include "commands.h"
 
+#include "etalon/core/atomic_file.h"
 #include "etalon/bench/report.h"
-#include "etalon/renderer/error.h"
+#include "etalon/core/error.h"
 
 #include <fmt/format.h>
 #include <opencv2/core.hpp>
@@ -55,7 +56,7 @@ std::string Duration(double s) {
 int RunBench(const BenchArgs& a) {
   using Clock = std::chrono::steady_clock;
   const auto tStart = Clock::now();
-  PrepareOutputDir(a.out);  // fail before the long run, not after it
+  PrepareOutputDirectory(a.out);  // fail before the long run, not after it
   // One worker thread by default: the process CPU time per photo is then the work behind the latency, without
   // the waiting and the idle spinning of a thread pool shared with other programs' load.
   std::unique_ptr<tbb::global_control> threadLimit;

@@ -7,7 +7,7 @@
 #include "commands.h"
 #include "etalon/demo/conveyor.h"
 #include "etalon/demo/landing.h"
-#include "etalon/renderer/error.h"
+#include "etalon/core/error.h"
 
 namespace etalon::app {
 namespace {

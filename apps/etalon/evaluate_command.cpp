@@ -2,10 +2,11 @@
 #include "commands.h"
 #include "photo_input.h"
 
+#include "etalon/core/atomic_file.h"
 #include "etalon/bench/run_case.h"
 #include "etalon/recognition/evaluation.h"
-#include "etalon/renderer/image_io.h"
-#include "etalon/renderer/json_reader.h"
+#include "etalon/core/image_io.h"
+#include "etalon/core/json_interop.h"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -33,7 +34,7 @@ struct EvaluateArgs {
 
 Truth ReadTruth(const std::string& file) {
   const nlohmann::json j = LoadJsonFile(file);
-  return ParseTruth(JsonReader(j, file, ""));
+  return ParseTruth(ReadJson(j, file, ""));
 }
 
 nlohmann::json TimingJson(const RecognitionTiming& t) {
@@ -56,7 +57,7 @@ int RunEvaluate(const EvaluateArgs& a) {
   namespace fs = std::filesystem;
   const std::string indexFile = (fs::path(a.set) / "index.json").string();
   const nlohmann::json index = LoadJsonFile(indexFile);
-  const JsonReader idx(index, indexFile, "");
+  const JsonReader idx = ReadJson(index, indexFile, "");
   std::vector<std::string> modelFiles = a.models;
   if (modelFiles.empty())
     for (size_t i = 0; i < idx["models"].Size(); ++i) modelFiles.push_back(idx["models"].At(i).String());
@@ -154,15 +155,11 @@ int RunEvaluate(const EvaluateArgs& a) {
     j["flat"] = f;
   }
   if (!a.outcomes.empty()) {
-    std::ofstream f(a.outcomes);
-    if (!f) throw InputError(a.outcomes, "", "cannot write the file");
-    for (const auto& l : lines) f << l.dump() << "\n";
+    std::string text;
+    for (const auto& l : lines) text += l.dump() + "\n";
+    WriteFileAtomically(a.outcomes, text);
   }
-  if (!a.out.empty()) {
-    std::ofstream f(a.out);
-    if (!f) throw InputError(a.out, "", "cannot write the file");
-    f << j.dump(2) << "\n";
-  }
+  if (!a.out.empty()) WriteFileAtomically(a.out, j.dump(2) + "\n");
   std::cout << j.dump(2) << "\n";
   return 0;
 }

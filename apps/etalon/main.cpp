@@ -4,7 +4,7 @@
 // path or flag, and the problem), 1 internal failure.
 #include "commands.h"
 
-#include "etalon/renderer/error.h"
+#include "etalon/core/error.h"
 
 #include <fmt/format.h>
 

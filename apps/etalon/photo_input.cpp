@@ -1,6 +1,6 @@
 #include "photo_input.h"
 
-#include "etalon/renderer/image_io.h"
+#include "etalon/core/image_io.h"
 
 #include <fcntl.h>
 #include <unistd.h>

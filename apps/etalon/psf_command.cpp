@@ -4,8 +4,8 @@
 
 #include "etalon/recognition/photometry.h"
 #include "etalon/recognition/psf.h"
-#include "etalon/renderer/error.h"
-#include "etalon/renderer/image_io.h"
+#include "etalon/core/error.h"
+#include "etalon/core/image_io.h"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>

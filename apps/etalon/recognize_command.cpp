@@ -2,9 +2,10 @@
 #include "commands.h"
 #include "photo_input.h"
 
+#include "etalon/core/atomic_file.h"
 #include "etalon/pyramid/reference.h"
 #include "etalon/recognition/recognizer.h"
-#include "etalon/renderer/image_io.h"
+#include "etalon/core/image_io.h"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -34,27 +35,6 @@ nlohmann::json CandidateJson(const Candidate& c) {
           {"score", c.score},
           {"joint_score", c.jointScore},
           {"level_scores", c.levelScores}};
-}
-
-// Atomic text write: a temporary beside the target, then rename.
-void WriteTextFile(const std::string& path, const std::string& text) {
-  const std::filesystem::path target(path);
-  std::filesystem::path dir = target.parent_path();
-  if (dir.empty()) dir = ".";
-  std::error_code ec;
-  if (!std::filesystem::is_directory(dir, ec)) throw InputError(path, "", "cannot write: the directory does not exist");
-  const std::filesystem::path tmp = dir / ("." + target.filename().string() + ".tmp");
-  {
-    std::ofstream f(tmp, std::ios::binary);
-    if (!f) throw InputError(path, "", "cannot write the file");
-    f << text;
-    if (!f) throw InputError(path, "", "cannot write the file");
-  }
-  std::filesystem::rename(tmp, target, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw InputError(path, "", "cannot write: " + ec.message());
-  }
 }
 
 void WriteOverlay(const std::string& path, const cv::Mat& photo, int bits, const Conditions& cond,
@@ -145,7 +125,7 @@ int RunRecognize(const RecognizeArgs& a) {
   j["work"] = {{"references", r.timing.references}, {"rays", r.timing.rays},
                {"rays_saved_by_reuse", r.timing.raysSavedByReuse}};
   const std::string text = j.dump(2) + "\n";
-  if (!a.out.empty()) WriteTextFile(a.out, text);
+  if (!a.out.empty()) WriteFileAtomically(a.out, text);
   if (!a.overlay.empty()) WriteOverlay(a.overlay, photo, bits, cond, models, r);
   if (!a.quiet) std::cout << text;
   return 0;

@@ -1,7 +1,8 @@
 // `etalon render SCENE.json -o OUT …`: renders a scene file (../shared/contract.md).
 #include "commands.h"
 
-#include "etalon/renderer/image_io.h"
+#include "etalon/core/atomic_file.h"
+#include "etalon/core/image_io.h"
 #include "etalon/renderer/render.h"
 #include "etalon/renderer/scene_io.h"
 
@@ -46,23 +47,9 @@ void CheckOutputPath(const std::string& path, const std::string& flag, std::init
   if (!ok)
     throw InputError(path, "", fmt::format("{} must be a {} file, got {}", flag, list,
                                            ext.empty() ? "no extension" : "\"" + ext + "\""));
-  const std::filesystem::path target(path);
-  std::filesystem::path dir = target.parent_path();
-  if (dir.empty()) dir = ".";
+  CheckWritable(path);
   std::error_code ec;
-  const auto st = std::filesystem::status(dir, ec);
-  if (!std::filesystem::exists(st))
-    throw InputError(path, "", fmt::format("cannot write: the directory {} does not exist", dir.string()));
-  if (!std::filesystem::is_directory(st))
-    throw InputError(path, "", fmt::format("cannot write: {} is not a directory", dir.string()));
-  if (std::filesystem::is_directory(target, ec)) throw InputError(path, "", "cannot write: this is a directory");
-  static int probes = 0;
-  const std::filesystem::path probe = dir / fmt::format(".etalon-probe-{}-{}", ::getpid(), probes++);
-  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
-  if (fd < 0)
-    throw InputError(path, "", fmt::format("cannot write: cannot create a file in {}: {}", dir.string(), std::strerror(errno)));
-  ::close(fd);
-  std::filesystem::remove(probe, ec);
+  std::filesystem::remove(CreateTemporaryBeside(path), ec);  // a file can be created there
 }
 
 // The output images of one run, all or none: each is written to a hidden staging file beside its target,

@@ -2,8 +2,8 @@
 // JSON, the same numbers a scene's {"latitude_deg", "longitude_deg", "time"} sun resolves to (docs/sun.md).
 #include "commands.h"
 
-#include "etalon/renderer/datetime.h"
-#include "etalon/renderer/error.h"
+#include "etalon/core/datetime.h"
+#include "etalon/core/error.h"
 #include "etalon/renderer/sun_position.h"
 
 #include <charconv>

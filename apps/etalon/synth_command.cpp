@@ -3,7 +3,7 @@
 #include "commands.h"
 
 #include "etalon/datasets_synth/synth.h"
-#include "etalon/renderer/error.h"
+#include "etalon/core/error.h"
 
 #include <fmt/format.h>
 

@@ -1,7 +1,7 @@
 #include "etalon/datasets_synth/photo_chain.h"
 
-#include "etalon/renderer/error.h"
-#include "etalon/renderer/image_io.h"
+#include "etalon/core/error.h"
+#include "etalon/core/image_io.h"
 
 #include <opencv2/imgproc.hpp>
 
@@ -10,53 +10,6 @@
 #include <limits>
 
 namespace etalon {
-
-double SynthRng::Uniform() {
-  // The top 53 bits as a double in [0, 1): exact, and the same on every platform.
-  return static_cast<double>(engine_() >> 11) * 0x1.0p-53;
-}
-
-double SynthRng::Uniform(double lo, double hi) { return lo + (hi - lo) * Uniform(); }
-
-int SynthRng::UniformInt(int lo, int hi) {
-  ETALON_CHECK(lo <= hi, "UniformInt: empty range");
-  const std::uint64_t n = static_cast<std::uint64_t>(static_cast<std::int64_t>(hi) - lo) + 1;
-  // Rejection of the incomplete last block keeps every value equally likely.
-  const std::uint64_t limit = std::numeric_limits<std::uint64_t>::max() - std::numeric_limits<std::uint64_t>::max() % n;
-  std::uint64_t x;
-  do x = engine_();
-  while (x >= limit);
-  return static_cast<int>(static_cast<std::int64_t>(lo) + static_cast<std::int64_t>(x % n));
-}
-
-double SynthRng::Normal() {
-  if (hasSpare_) {
-    hasSpare_ = false;
-    return spare_;
-  }
-  // Box-Muller: u1 in (0, 1] so the logarithm is finite.
-  const double u1 = 1.0 - Uniform();
-  const double u2 = Uniform();
-  const double r = std::sqrt(-2.0 * std::log(u1));
-  const double a = 2.0 * 3.14159265358979323846 * u2;
-  spare_ = r * std::sin(a);
-  hasSpare_ = true;
-  return r * std::cos(a);
-}
-
-std::uint64_t SplitMix64(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
-
-std::uint64_t StreamSeed(std::uint64_t seed, std::uint64_t kind, std::uint64_t k, std::uint64_t stream) {
-  std::uint64_t h = SplitMix64(seed);
-  h = SplitMix64(h ^ (kind * 0xD1B54A32D192ED03ull));
-  h = SplitMix64(h ^ k);
-  return SplitMix64(h ^ (stream * 0x8CB92BA72F3D8DD7ull));
-}
 
 int GaussianKernelRadius(double sigma_px) {
   if (!(sigma_px > 0) || !std::isfinite(sigma_px)) return 0;
@@ -90,7 +43,7 @@ cv::Mat GaussianBlurLinear(const cv::Mat& image, double sigma_px) {
   return out;
 }
 
-cv::Mat ExposeEncodeQuantise(const cv::Mat& radiance, const SensorParams& sensor, SynthRng& rng, cv::Mat* clean) {
+cv::Mat ExposeEncodeQuantise(const cv::Mat& radiance, const SensorParams& sensor, Rng& rng, cv::Mat* clean) {
   ETALON_CHECK(radiance.type() == CV_32FC3, "ExposeEncodeQuantise expects CV_32FC3");
   cv::Mat out(radiance.size(), CV_8UC3);
   if (clean) clean->create(radiance.size(), CV_32FC3);

@@ -1,3 +1,4 @@
+#include "etalon/core/colour.h"
 #include "etalon/datasets_synth/povray_export.h"
 
 #include "etalon/renderer/render.h"
@@ -171,8 +172,8 @@ struct Writer {
   // share of that white, POV's ambient.
   double SkyShare() const {
     const Lighting& L = scene.lighting;
-    const double sun = L.sun ? glm::dot(L.sun->irradiance, Rgb(0.2126, 0.7152, 0.0722)) : 0.0;
-    const double sky = kPi * glm::dot(L.sky.radiance, Rgb(0.2126, 0.7152, 0.0722));
+    const double sun = L.sun ? Luminance(L.sun->irradiance) : 0.0;
+    const double sky = kPi * Luminance(L.sky.radiance);
     return sun + sky > 0 ? sky / (sun + sky) : 1.0;
   }
 

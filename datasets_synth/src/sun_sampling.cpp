@@ -1,7 +1,7 @@
 #include "sun_sampling.h"
 
-#include "etalon/renderer/datetime.h"
-#include "etalon/renderer/error.h"
+#include "etalon/core/datetime.h"
+#include "etalon/core/error.h"
 #include "etalon/renderer/sun_position.h"
 
 #include <fmt/format.h>
@@ -25,7 +25,7 @@ void CivilFromDays(std::int64_t days, int& year, int& month, int& day) {
   year = static_cast<int>(yoe + era * 400 + (month <= 2 ? 1 : 0));
 }
 
-PlaceTimeSun DrawPlaceTimeSun(double target, SynthRng& rng) {
+PlaceTimeSun DrawPlaceTimeSun(double target, Rng& rng) {
   constexpr int kStep = 1800, kSamples = 86400 / kStep;
   for (int attempt = 0; attempt < 100000; ++attempt) {
     SunObserver obs;

@@ -17,7 +17,7 @@ struct PlaceTimeSun {
 // Latitude uniform in [-60, 60], longitude in [-180, 180), a date in 2000..2035; the day's elevation curve is
 // sampled every 30 min, one crossing of `elevation_deg` is chosen at random (morning or afternoon) and
 // bisected to the second. Places/dates whose sun never reaches the elevation are redrawn.
-PlaceTimeSun DrawPlaceTimeSun(double elevation_deg, SynthRng& rng);
+PlaceTimeSun DrawPlaceTimeSun(double elevation_deg, Rng& rng);
 
 // Proleptic Gregorian date of a day count from 1970-01-01 (the inverse of DaysFromCivil).
 void CivilFromDays(std::int64_t days, int& year, int& month, int& day);

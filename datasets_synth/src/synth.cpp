@@ -1,15 +1,17 @@
 // The case generator: draws a conveyor-cell configuration, writes it as a conditions file, renders it from
 // that very file and simulates the photo (docs/datasets.md describes the distributions).
+#include "etalon/core/atomic_file.h"
+#include "etalon/core/colour.h"
 #include "etalon/datasets_synth/synth.h"
 
 #include "etalon/datasets_synth/photo_chain.h"
 #include "etalon/datasets_synth/povray_export.h"
-#include "etalon/renderer/error.h"
-#include "etalon/renderer/image_io.h"
-#include "etalon/renderer/json_reader.h"
+#include "etalon/core/error.h"
+#include "etalon/core/image_io.h"
+#include "etalon/core/json_interop.h"
 #include "etalon/renderer/render.h"
 #include "etalon/renderer/scene_io.h"
-#include "geometry2d.h"
+#include "etalon/core/geometry2d.h"
 #include "sun_sampling.h"
 
 #include <fmt/format.h>
@@ -144,22 +146,22 @@ double ShadowInsideFraction(const Camera& cam, const std::array<Vec3, 8>& box, c
     ground.emplace_back(c.x - toSun.x * h / toSun.z, c.y - toSun.y * h / toSun.z);
   }
   std::vector<Vec2> image;
-  for (const Vec2& g : detail::ConvexHull(ground)) {
+  for (const Vec2& g : ConvexHull(ground)) {
     const auto q = cam.Project(Vec3(g.x, g.y, 0.0));
     if (!q) return 0.0;
     image.push_back(*q);
   }
   // A projective map keeps straight lines straight, so the projected hull is the hull of the projections.
-  const std::vector<Vec2> poly = detail::ConvexHull(image);
-  const double total = detail::PolygonArea(poly);
+  const std::vector<Vec2> poly = ConvexHull(image);
+  const double total = PolygonArea(poly);
   if (!(total > 0)) return 1.0;
   const double inside =
-      detail::PolygonArea(detail::ClipToRect(poly, -0.5, -0.5, cam.width() - 0.5, cam.height() - 0.5));
+      PolygonArea(ClipToRect(poly, -0.5, -0.5, cam.width() - 0.5, cam.height() - 0.5));
   return inside / total;
 }
 
 // Draws the camera pose, focal length and the part's position until the framing constraints hold.
-Framing DrawFraming(const SynthOptions& o, const Model& model, double azimuth_deg, const Vec3& toSun, SynthRng& rng,
+Framing DrawFraming(const SynthOptions& o, const Model& model, double azimuth_deg, const Vec3& toSun, Rng& rng,
                     int index) {
   const int W = o.width, H = o.height;
   const double spanScale = std::min(W / 640.0, H / 480.0);
@@ -256,7 +258,6 @@ RenderOutput RenderStrips(const Scene& scene, int threads) {
   return all;
 }
 
-double Luminance(const Rgb& c) { return 0.2126 * c.r + 0.7152 * c.g + 0.0722 * c.b; }
 
 }  // namespace
 
@@ -280,7 +281,7 @@ cv::Mat RenderWithPovray(const Scene& scene, int supersample, const std::string&
   ex.mode = pov::PovMode::kRadiosity;
   ex.nativeShapes = true;
   const std::string pov = (dir / "scene.pov").string(), hdr = (dir / "photo.hdr").string();
-  std::ofstream(pov) << pov::ExportPovScene(scene, ex);
+  WriteFileAtomically(pov, pov::ExportPovScene(scene, ex));
   pov::PovRunOptions run;
   run.width = scene.camera.width();
   run.height = scene.camera.height();
@@ -391,10 +392,10 @@ SynthCase SynthGenerator::Generate(int index) const {
   const bool objectFree = index >= o.count;
   const std::uint64_t kind = objectFree ? kEmptyCase : kPartCase;
   const std::uint64_t k = static_cast<std::uint64_t>(objectFree ? index - o.count : index);
-  SynthRng params(StreamSeed(o.seed, kind, k, kParams));
-  SynthRng noise(StreamSeed(o.seed, kind, k, kNoise));
-  SynthRng sunRng(StreamSeed(o.seed, kind, k, kSun));
-  SynthRng geometry(StreamSeed(o.seed, kind, k, kGeometry));
+  Rng params(StreamSeed(o.seed, kind, k, kParams));
+  Rng noise(StreamSeed(o.seed, kind, k, kNoise));
+  Rng sunRng(StreamSeed(o.seed, kind, k, kSun));
+  Rng geometry(StreamSeed(o.seed, kind, k, kGeometry));
 
   // Fixed draw order on the parameter stream (docs/datasets.md). An object-free case draws a part too: it
   // frames the camera exactly like a part case, and is simply not placed.
@@ -419,7 +420,7 @@ SynthCase SynthGenerator::Generate(int index) const {
     sunJson = {{"azimuth_deg", WrapDeg(Quantize(sunAzimuth, 4))}, {"elevation_deg", Quantize(sunElevation, 4)}};
   }
   // The sun exactly as the file will say it (place + time go through SPA).
-  const SunSpec sun = *ParseSun(JsonReader(sunJson, "", "sun"));
+  const SunSpec sun = *ParseSun(ReadJson(sunJson, "", "sun"));
 
   const Framing fr = DrawFraming(o, model, azimuth, sun.dirToSun, geometry, index);
   CameraSpec camSpec = MakeCameraSpec(fr.eye, fr.aim, o.width, o.height, 1.0);
@@ -444,7 +445,7 @@ SynthCase SynthGenerator::Generate(int index) const {
 
   // Render from the conditions as written (dumped and parsed back), so the files reproduce the photo.
   const nlohmann::json reread = ParseJsonText(cond.dump(), c.id + ".conditions.json");
-  SceneDescription d = ParseSceneDescription(JsonReader(reread, c.id + ".conditions.json", ""), {"search"}, false);
+  SceneDescription d = ParseSceneDescription(ReadJson(reread, c.id + ".conditions.json", ""), {"search"}, false);
   const Camera camera(d.camera);
   if (!objectFree)
     d.objects.push_back(PlacedModel{bank_->models[static_cast<size_t>(modelIndex)], fr.position, azimuth});

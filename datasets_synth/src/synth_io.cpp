@@ -1,46 +1,19 @@
 // Writing cases and sets: every file appears atomically (temporary beside it, then rename).
 #include "etalon/datasets_synth/synth.h"
 
-#include "etalon/renderer/error.h"
-#include "etalon/renderer/image_io.h"
+#include "etalon/core/atomic_file.h"
+#include "etalon/core/error.h"
+#include "etalon/core/image_io.h"
 
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
-#include <atomic>
 #include <filesystem>
-#include <fstream>
-#include <unistd.h>
 
 namespace etalon {
 
-void WriteJsonAtomic(const std::string& path, const nlohmann::json& j) {
-  static std::atomic<unsigned> counter{0};
-  const std::filesystem::path target(path);
-  std::filesystem::path dir = target.parent_path();
-  if (dir.empty()) dir = ".";
-  const std::filesystem::path tmp =
-      dir / fmt::format(".{}.tmp{}-{}", target.filename().string(), ::getpid(), counter++);
-  std::error_code ec;
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(path, "", "cannot write: cannot create a file in " + dir.string());
-    out << j.dump(2) << '\n';
-    out.flush();
-    if (!out) {
-      out.close();
-      std::filesystem::remove(tmp, ec);
-      throw InputError(path, "", "cannot write (disk full?)");
-    }
-  }
-  std::filesystem::rename(tmp, target, ec);
-  if (ec) {
-    std::error_code ec2;
-    std::filesystem::remove(tmp, ec2);
-    throw InputError(path, "", "cannot write: " + ec.message());
-  }
-}
+void WriteJsonAtomic(const std::string& path, const nlohmann::json& j) { WriteFileAtomically(path, j.dump(2) + "\n"); }
 
 void WriteCase(const SynthCase& c, const std::string& dir) {
   const std::filesystem::path d(dir);
@@ -82,9 +55,7 @@ nlohmann::json OptionsJson(const SynthOptions& o) {
 }  // namespace
 
 nlohmann::json WriteSet(const SynthOptions& options, const std::string& dir) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (!std::filesystem::is_directory(dir, ec)) throw InputError(dir, "", "cannot create the output directory");
+  PrepareOutputDirectory(dir);
   SynthOptions inner = options;
   inner.threads = 0;  // the renders join the set's arena
   inner.keepClean = false;

@@ -1,6 +1,6 @@
 #include "etalon/pyramid/image_pyramid.h"
 
-#include "etalon/renderer/error.h"
+#include "etalon/core/error.h"
 
 namespace etalon {
 

@@ -1,3 +1,4 @@
+#include "etalon/core/colour.h"
 #include "etalon/pyramid/reference.h"
 
 #include <opencv2/imgproc.hpp>
@@ -6,16 +7,6 @@
 #include <cmath>
 
 namespace etalon {
-
-cv::Mat Luminance(const cv::Mat& rgb) {
-  cv::Mat y(rgb.size(), CV_32F);
-  for (int i = 0; i < rgb.rows; ++i) {
-    const cv::Vec3f* s = rgb.ptr<cv::Vec3f>(i);
-    float* d = y.ptr<float>(i);
-    for (int j = 0; j < rgb.cols; ++j) d[j] = 0.2126f * s[j][0] + 0.7152f * s[j][1] + 0.0722f * s[j][2];
-  }
-  return y;
-}
 
 cv::Mat GaussianBlurSigma(const cv::Mat& image, double sigma) {
   if (!(sigma >= 0.05)) return image.clone();
@@ -105,7 +96,7 @@ Reference RenderReference(const ReferenceRequest& req) {
   ref.stats = vs.stats;
   ref.stats.shadowRays = sh.stats.shadowRays;
   ref.stats.shadowRaysSkipped = sh.stats.shadowRaysSkipped;
-  ref.image = GaussianBlurSigma(Luminance(sh.radiance), LevelSigma(req.psfSigma_px, req.level, req.samplesPerSide));
+  ref.image = GaussianBlurSigma(LuminanceImage(sh.radiance), LevelSigma(req.psfSigma_px, req.level, req.samplesPerSide));
   ref.mask = cv::Mat(vs.height, vs.width, CV_8U);
   ref.objectMask = cv::Mat(vs.height, vs.width, CV_8U);
   const int aov = vs.AovSample();

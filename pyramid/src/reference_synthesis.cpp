@@ -1,3 +1,4 @@
+#include "etalon/core/colour.h"
 #include "etalon/pyramid/reference_synthesis.h"
 
 #include <tbb/parallel_for.h>
@@ -154,7 +155,7 @@ Reference ReferenceSynthesizer::Level(int level) {
     const float* rad = sh.radiance.ptr<float>(0);
     for (size_t t = 0; t < todo.size(); ++t) {
       const size_t k = todo[t];
-      lum[k] = 0.2126f * rad[3 * t] + 0.7152f * rad[3 * t + 1] + 0.0722f * rad[3 * t + 2];
+      lum[k] = Luminance(rad[3 * t], rad[3 * t + 1], rad[3 * t + 2]);
       id[k] = vs.samples[t].id;
       shadow[k] = sh.shadow.at<std::uint8_t>(0, static_cast<int>(t));
     }

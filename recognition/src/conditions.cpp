@@ -21,7 +21,7 @@ Conditions ParseConditions(const JsonReader& j) {
     }
     if (s.Has("azimuth_range_deg")) {
       const JsonReader r = s["azimuth_range_deg"];
-      if (!r.json().is_array() || r.Size() != 2) r.Fail("must be [from, to] in degrees");
+      if (!r.IsArray() || r.Size() != 2) r.Fail("must be [from, to] in degrees");
       c.search.azimuthFrom_deg = r.At(0).Number();
       c.search.azimuthTo_deg = r.At(1).Number();
       if (c.search.azimuthTo_deg < c.search.azimuthFrom_deg) r.Fail("needs from <= to");
@@ -30,7 +30,7 @@ Conditions ParseConditions(const JsonReader& j) {
     }
     if (s.Has("region")) {
       const JsonReader r = s["region"];
-      if (!r.json().is_array() || r.Size() != 4) r.Fail("must be [x, y, w, h] in pixels");
+      if (!r.IsArray() || r.Size() != 4) r.Fail("must be [x, y, w, h] in pixels");
       const cv::Rect rr(r.At(0).Int(), r.At(1).Int(), r.At(2).Int(), r.At(3).Int());
       if (rr.width <= 0 || rr.height <= 0) r.Fail("width and height must be > 0");
       const cv::Rect img(0, 0, c.scene.camera.width, c.scene.camera.height);
@@ -46,7 +46,7 @@ Conditions ParseConditions(const JsonReader& j) {
   }
   if (j.Has("camera_response")) {
     const JsonReader r = j["camera_response"];
-    if (r.json().is_string()) {
+    if (r.IsString()) {
       const std::string s = r.String();
       if (s == "srgb") c.response.kind = CameraResponse::Kind::kSrgb;
       else if (s == "linear") c.response.kind = CameraResponse::Kind::kLinear;
@@ -63,8 +63,8 @@ Conditions ParseConditions(const JsonReader& j) {
 }
 
 Conditions LoadConditions(const std::string& file) {
-  const nlohmann::json j = LoadJsonFile(file);
-  return ParseConditions(JsonReader(j, file, ""));
+  const JsonDocument doc = JsonDocument::Load(file);
+  return ParseConditions(doc.Root());
 }
 
 }  // namespace etalon

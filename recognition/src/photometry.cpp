@@ -1,6 +1,7 @@
+#include "etalon/core/colour.h"
 #include "etalon/recognition/photometry.h"
 
-#include "etalon/renderer/image_io.h"
+#include "etalon/core/image_io.h"
 
 #include <cmath>
 #include <vector>
@@ -15,7 +16,7 @@ cv::Mat GreyInPhotoUnits(const cv::Mat& photo) {
     float* d = g.ptr<float>(i);
     for (int j = 0; j < photo.cols; ++j) {
       const float* p = s + j * nch;
-      d[j] = nch >= 3 ? 0.2126f * p[0] + 0.7152f * p[1] + 0.0722f * p[2] : p[0];
+      d[j] = nch >= 3 ? Luminance(p[0], p[1], p[2]) : p[0];
     }
   }
   return g;
@@ -54,7 +55,7 @@ cv::Mat LinearLuminance(const cv::Mat& photo, int bitDepth, const CameraResponse
     float* d = y.ptr<float>(i);
     for (int j = 0; j < photo.cols; ++j) {
       const float* p = s + j * nch;
-      d[j] = nch >= 3 ? 0.2126f * decode(p[0]) + 0.7152f * decode(p[1]) + 0.0722f * decode(p[2]) : decode(p[0]);
+      d[j] = nch >= 3 ? Luminance(decode(p[0]), decode(p[1]), decode(p[2])) : decode(p[0]);
     }
   }
   return y;

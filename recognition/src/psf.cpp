@@ -12,7 +12,7 @@
 #include <numeric>
 #include <string>
 
-#include "etalon/renderer/error.h"
+#include "etalon/core/error.h"
 
 namespace etalon {
 namespace {

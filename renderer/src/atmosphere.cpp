@@ -1,6 +1,6 @@
 #include "etalon/renderer/atmosphere.h"
 
-#include "etalon/renderer/error.h"
+#include "etalon/core/error.h"
 
 #include <algorithm>
 #include <cmath>

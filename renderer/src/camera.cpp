@@ -1,6 +1,6 @@
 #include "etalon/renderer/camera.h"
 
-#include "etalon/renderer/error.h"
+#include "etalon/core/error.h"
 
 #include <cmath>
 

@@ -1,8 +1,9 @@
+#include "etalon/core/colour.h"
 #include "etalon/renderer/camera_physics.h"
 
 #include "etalon/renderer/camera.h"
-#include "etalon/renderer/error.h"
-#include "etalon/renderer/image_io.h"
+#include "etalon/core/error.h"
+#include "etalon/core/image_io.h"
 #include "etalon/renderer/render.h"
 
 #include <algorithm>

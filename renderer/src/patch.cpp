@@ -1,6 +1,6 @@
 #include "etalon/renderer/patch.h"
 
-#include "etalon/renderer/error.h"
+#include "etalon/core/error.h"
 
 #include <fmt/format.h>
 

@@ -1,8 +1,9 @@
+#include "etalon/core/colour.h"
 #include "etalon/renderer/render.h"
 
 #include "etalon/renderer/bvh.h"
 #include "etalon/renderer/texture.h"
-#include "hull2d.h"
+#include "etalon/core/geometry2d.h"
 #include "ray_tree.h"
 
 #include <tbb/blocked_range.h>
@@ -203,7 +204,7 @@ ShadowShell MakeShadowShell(const Bounds3& b, const Vec3& toSun, double groundZ)
     pts.emplace_back(c.x - toSun.x * h / toSun.z, c.y - toSun.y * h / toSun.z);
   }
   s.top = b.hi.z;
-  const std::vector<Vec2> hull = detail::ConvexHull(pts);  // counter-clockwise: inside is on the left
+  const std::vector<Vec2> hull = ConvexHull(pts);  // counter-clockwise: inside is on the left
   for (size_t i = 0; i < hull.size(); ++i) {
     const Vec2& a = hull[i];
     const Vec2 e = hull[(i + 1) % hull.size()] - a;
@@ -814,7 +815,7 @@ class Shader final : public detail::LocalShading {
           if (sunBlocked(u)) T = transparentBodies_ ? tree_->SunTransmittance(origin, u, st) : Rgb(0.0);
           if (clouds_ && (T.r > 0.0 || T.g > 0.0 || T.b > 0.0)) T *= clouds_->SunTransmittance(origin, u);
           if (T.r > 0.0 || T.g > 0.0 || T.b > 0.0) L += DirectRadiance(m, n, v, u, lighting.sun->irradiance) * T;
-          inShadow = glm::dot(T, Rgb(0.2126, 0.7152, 0.0722)) < 0.5;
+          inShadow = Luminance(T) < 0.5;
         }
       }
     }
@@ -923,8 +924,8 @@ class Shader final : public detail::LocalShading {
 
 double AutoExposure(const Lighting& lighting) {
   double e = 0.0;
-  if (lighting.sun) e += glm::dot(lighting.sun->irradiance, Rgb(0.2126, 0.7152, 0.0722));
-  e += kPi * glm::dot(lighting.sky.radiance, Rgb(0.2126, 0.7152, 0.0722));
+  if (lighting.sun) e += Luminance(lighting.sun->irradiance);
+  e += kPi * Luminance(lighting.sky.radiance);
   return e > 0.0 ? kPi / e : 1.0;
 }
 

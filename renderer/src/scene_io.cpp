@@ -1,3 +1,4 @@
+#include "etalon/core/json_reader.h"
 #include "etalon/renderer/scene_io.h"
 
 #include "etalon/renderer/shapes.h"
@@ -20,7 +21,7 @@ Affine ParseTransform(const JsonReader& j) {
   Vec3 scale(1.0), rot(0.0), tr(0.0);
   if (j.Has("scale")) {
     const JsonReader s = j["scale"];
-    scale = s.json().is_number() ? Vec3(s.Number()) : s.Vec3Value();
+    scale = s.IsNumber() ? Vec3(s.Number()) : s.Vec3Value();
     for (int a = 0; a < 3; ++a)
       if (scale[a] == 0.0) s.Fail("scale factors must be non-zero (a zero scale flattens the solid)");
   }
@@ -55,16 +56,16 @@ Rgb AlbedoValue(const JsonReader& v) {
 
 // A size: one positive number (both axes) or [su, sw].
 Vec2 SizeValue(const JsonReader& v) {
-  if (v.json().is_number()) {
+  if (v.IsNumber()) {
     const double x = v.Positive();
     return {x, x};
   }
-  if (!v.json().is_array() || v.Size() != 2) v.Fail(fmt::format("must be a positive number or [su, sw], got {}", v.Describe()));
+  if (!v.IsArray() || v.Size() != 2) v.Fail(fmt::format("must be a positive number or [su, sw], got {}", v.Describe()));
   return {v.At(0).Positive(), v.At(1).Positive()};
 }
 
 Vec2 Vec2Value(const JsonReader& v) {
-  if (!v.json().is_array() || v.Size() != 2) v.Fail(fmt::format("must be [x, y], got {}", v.Describe()));
+  if (!v.IsArray() || v.Size() != 2) v.Fail(fmt::format("must be [x, y], got {}", v.Describe()));
   return {v.At(0).Number(), v.At(1).Number()};
 }
 
@@ -127,7 +128,7 @@ TextureField ParseTextureField(const JsonReader& j, bool ground, bool bump, cons
     if (g.Has("geotransform")) {
       if (g.Has("corner") || g.Has("pixel_size_m")) g.Fail("give either \"geotransform\" or \"corner\" + \"pixel_size_m\"");
       const JsonReader t = g["geotransform"];
-      if (!t.json().is_array() || t.Size() != 6) t.Fail(fmt::format("must be an array of 6 numbers, got {}", t.Describe()));
+      if (!t.IsArray() || t.Size() != 6) t.Fail(fmt::format("must be an array of 6 numbers, got {}", t.Describe()));
       for (size_t k = 0; k < 6; ++k) gt[k] = t.At(k).Number();
     } else {
       const Vec2 corner = Vec2Value(g["corner"]);  // world X, Y of the image's top-left (north-west) corner
@@ -209,7 +210,7 @@ std::vector<std::array<double, 4>> ParsePlanes(const JsonReader& j) {
   std::vector<std::array<double, 4>> out;
   for (size_t i = 0; i < j.Size(); ++i) {
     const JsonReader p = j.At(i);
-    if (!p.json().is_array() || p.Size() != 4) p.Fail(fmt::format("a plane must be [a, b, c, d], got {}", p.Describe()));
+    if (!p.IsArray() || p.Size() != 4) p.Fail(fmt::format("a plane must be [a, b, c, d], got {}", p.Describe()));
     out.push_back({p.At(0).Number(), p.At(1).Number(), p.At(2).Number(), p.At(3).Number()});
     const double n = std::hypot(out.back()[0], out.back()[1], out.back()[2]);
     if (!(n > 0) || !std::isfinite(n)) p.Fail("a plane needs a non-zero (and finite) normal (a, b, c)");
@@ -225,7 +226,7 @@ class ModelBuilder {
   static constexpr int kMaxDepth = 256;
 
   std::int32_t Node(const JsonReader& j, const Affine& parent, int parentMaterial, int depth = 0) {
-    if (!j.json().is_object()) j.Fail(fmt::format("a CSG node must be an object, got {}", j.Describe()));
+    if (!j.IsObject()) j.Fail(fmt::format("a CSG node must be an object, got {}", j.Describe()));
     if (depth >= kMaxDepth) j.Fail(fmt::format("the CSG tree is nested more than {} levels deep", kMaxDepth));
     static const char* kOps[] = {"union", "intersection", "difference", "complement", "box", "sphere", "ellipsoid",
                                  "cylinder", "cone", "double_cone", "polyhedron", "quadric", "polygon", "bezier_patch"};
@@ -237,15 +238,14 @@ class ModelBuilder {
       }
     }
     if (kind.empty()) {
-      for (auto it = j.json().begin(); it != j.json().end(); ++it)
-        if (it.key() != "transform" && it.key() != "material" && it.key() != "name" && it.key()[0] != '_')
-          throw InputError(j.file(), j.path() + "." + it.key(),
+      for (const std::string& k : j.Keys())
+        if (k != "transform" && k != "material" && k != "name" && k[0] != '_')
+          throw InputError(j.file(), j.path() + "." + k,
                            "unknown node kind (expected union, intersection, difference, complement, box, sphere, "
                            "ellipsoid, cylinder, cone, double_cone, polyhedron, quadric, polygon or bezier_patch)");
       j.Fail("a CSG node needs an operation or a primitive");
     }
-    for (auto it = j.json().begin(); it != j.json().end(); ++it) {
-      const std::string& k = it.key();
+    for (const std::string& k : j.Keys()) {
       if (k != kind && k != "transform" && k != "material" && k != "name" && k[0] != '_')
         throw InputError(j.file(), j.path() + "." + k,
                          fmt::format("unexpected key beside \"{}\" (a node holds one operation or primitive, "
@@ -270,7 +270,7 @@ class ModelBuilder {
     const JsonReader body = j[kind];
     CsgNode node;
     if (kind == "union" || kind == "intersection" || kind == "difference") {
-      if (!body.json().is_array())
+      if (!body.IsArray())
         body.Fail(fmt::format("must be an array of CSG nodes, got {}", body.Describe()));
       const size_t minChildren = kind == "difference" ? 2 : 1;
       if (body.Size() < minChildren)
@@ -279,13 +279,13 @@ class ModelBuilder {
       node.op = kind == "union" ? CsgOp::kUnion : kind == "intersection" ? CsgOp::kIntersection : CsgOp::kDifference;
       for (size_t i = 0; i < body.Size(); ++i) node.children.push_back(Node(body.At(i), chain, material, depth + 1));
     } else if (kind == "complement") {
-      if (!body.json().is_object())
+      if (!body.IsObject())
         body.Fail(fmt::format("complement takes one CSG node (an object), got {}", body.Describe()));
       node.op = CsgOp::kComplement;
       node.children.push_back(Node(body, chain, material, depth + 1));
     } else {
       node.op = CsgOp::kPrimitive;
-      if (!body.json().is_object()) body.Fail(fmt::format("must be an object, got {}", body.Describe()));
+      if (!body.IsObject()) body.Fail(fmt::format("must be an object, got {}", body.Describe()));
       Primitive p = MakePrimitiveAt(kind, body);
       try {
         p.Transform(chain);
@@ -447,7 +447,7 @@ class ModelBuilder {
     if (kind == "quadric") {
       b.CheckKeys({"coefficients", "bounds"});
       const JsonReader c = b["coefficients"];
-      if (!c.json().is_array() || c.Size() != 10)
+      if (!c.IsArray() || c.Size() != 10)
         c.Fail(fmt::format("must be an array of 10 numbers [A,B,C,D,E,F,G,H,J,K], got {}", c.Describe()));
       std::array<double, 10> k{};
       for (size_t i = 0; i < 10; ++i) k[i] = c.At(i).Number();
@@ -528,13 +528,13 @@ Model ParseModel(const JsonReader& j) {
 }
 
 Model LoadModel(const std::string& file) {
-  const nlohmann::json j = LoadJsonFile(file);
-  return ParseModel(JsonReader(j, file, ""));
+  const JsonDocument doc = JsonDocument::Load(file);
+  return ParseModel(doc.Root());
 }
 
 std::optional<SunSpec> ParseSun(const JsonReader& j) {
   if (j.IsNull()) return std::nullopt;
-  if (!j.json().is_object()) j.Fail(fmt::format("must be an object or null, got {}", j.Describe()));
+  if (!j.IsObject()) j.Fail(fmt::format("must be an object or null, got {}", j.Describe()));
   j.CheckKeys({"azimuth_deg", "elevation_deg", "direction", "latitude_deg", "longitude_deg", "time", "elevation_m",
                "pressure_hpa", "temperature_c"});
   const bool angles = j.Has("azimuth_deg") || j.Has("elevation_deg");
@@ -777,8 +777,7 @@ SceneDescription ParseSceneDescription(const JsonReader& j, std::initializer_lis
   std::vector<const char*> keys = {"camera", "sun", "sky", "atmosphere", "ground", "lights", "render", "clouds"};
   if (allowObjects) keys.push_back("objects");
   for (const char* k : extraKeys) keys.push_back(k);
-  for (auto it = j.json().begin(); it != j.json().end(); ++it) {
-    const std::string& k = it.key();
+  for (const std::string& k : j.Keys()) {
     bool ok = k[0] == '_';
     for (const char* a : keys) ok = ok || k == a;
     if (!ok) {
@@ -798,7 +797,7 @@ SceneDescription ParseSceneDescription(const JsonReader& j, std::initializer_lis
     if (s.Has("diffuse_ratio")) d.diffuseRatio = s["diffuse_ratio"].NumberIn(0, 100);
     if (s.Has("distribution")) {
       const JsonReader t = s["distribution"];
-      if (t.json().is_number()) {
+      if (t.IsNumber()) {
         d.cieSkyType = t.IntIn(1, 15);
       } else {
         const std::string name = t.String();
@@ -890,7 +889,7 @@ SceneDescription ParseSceneDescription(const JsonReader& j, std::initializer_lis
     if (r.Has("response")) {
       const JsonReader c = r["response"];
       ResponseCurve curve;
-      if (c.json().is_string()) {
+      if (c.IsString()) {
         const std::string k = c.String();
         if (k == "srgb") curve.kind = ResponseCurve::Kind::kSrgb;
         else if (k == "linear") curve.kind = ResponseCurve::Kind::kLinear;
@@ -934,9 +933,9 @@ SceneDescription ParseSceneDescription(const JsonReader& j, std::initializer_lis
       o.CheckKeys({"model", "position", "azimuth_deg"});
       PlacedModel pm;
       const JsonReader m = o["model"];
-      if (m.json().is_string()) {
+      if (m.IsString()) {
         pm.model = LoadReferencedModel(m, dir, cache);
-      } else if (m.json().is_object()) {
+      } else if (m.IsObject()) {
         pm.model = std::make_shared<const Model>(ParseModel(m));
       } else {
         m.Fail(fmt::format("must be a model file path or an inline model object, got {}", m.Describe()));
@@ -950,8 +949,8 @@ SceneDescription ParseSceneDescription(const JsonReader& j, std::initializer_lis
 }
 
 SceneDescription LoadSceneDescription(const std::string& file) {
-  const nlohmann::json j = LoadJsonFile(file);
-  return ParseSceneDescription(JsonReader(j, file, ""));
+  const JsonDocument doc = JsonDocument::Load(file);
+  return ParseSceneDescription(doc.Root());
 }
 
 namespace {

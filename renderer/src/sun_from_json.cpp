@@ -1,6 +1,6 @@
 #include "sun_from_json.h"
 
-#include "etalon/renderer/datetime.h"
+#include "etalon/core/datetime.h"
 #include "etalon/renderer/sun_position.h"
 
 #include <cmath>

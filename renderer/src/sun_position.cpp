@@ -1,8 +1,8 @@
 // NREL SPA (Reda & Andreas, NREL/TP-560-34302, rev. 2008). Equation numbers below are the paper's.
 #include "etalon/renderer/sun_position.h"
 
-#include "etalon/renderer/error.h"
-#include "etalon/renderer/math.h"
+#include "etalon/core/error.h"
+#include "etalon/core/math.h"
 
 #include <cmath>
 #include <cstdio>

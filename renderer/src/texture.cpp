@@ -1,7 +1,8 @@
+#include "etalon/core/colour.h"
 #include "etalon/renderer/texture.h"
 
-#include "etalon/renderer/image_io.h"
-#include "etalon/renderer/json_reader.h"
+#include "etalon/core/image_io.h"
+#include "etalon/core/json_reader.h"
 #include "etalon/renderer/render.h"
 #include "etalon/renderer/scene.h"
 
@@ -14,7 +15,6 @@
 namespace etalon {
 namespace {
 
-double Luma(const Rgb& c) { return 0.2126 * c.r + 0.7152 * c.g + 0.0722 * c.b; }
 
 // 32-bit integer mix (a bijective avalanche of the lattice point and the seed).
 std::uint32_t Hash(std::int64_t x, std::int64_t y, std::uint32_t seed) {
@@ -167,7 +167,7 @@ Rgb TextureField::Value(const Vec2& uw) const {
 double TextureField::Scalar(const Vec2& uw) const {
   switch (kind) {
     case Kind::kChecker: return Value(uw) == a1 ? 0.0 : 1.0;
-    case Kind::kImage: return Luma(Bilinear(*this, PatternCoords(uw)));
+    case Kind::kImage: return Luminance(Bilinear(*this, PatternCoords(uw)));
     case Kind::kNoise: return Fbm(*this, PatternCoords(uw));
   }
   return 0.0;

@@ -2,7 +2,7 @@
 // gives one line and exit code 2 (../shared/contract.md).
 #include "cli_run.h"
 
-#include "etalon/renderer/image_io.h"
+#include "etalon/core/image_io.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>

@@ -1,5 +1,6 @@
 // The pieces of `etalon bench` that decide what the report says: the Pareto front, the default's place
 // against it, the wrong-answer rate, the 2-D rotation of baseline (c), and the output formats.
+#include "etalon/core/json_interop.h"
 #include "etalon/bench/baselines.h"
 #include "etalon/bench/report.h"
 #include "etalon/pyramid/reference.h"
@@ -221,7 +222,7 @@ TEST(BenchRotate2D, NadirHighSunRotationMatchesTheRenderedAzimuth) {
       {"sun", {{"azimuth_deg", 180.0}, {"elevation_deg", 89.0}}},
       {"sky", {{"diffuse_ratio", 0.25}}},
       {"ground", {{"height", 0.0}, {"albedo", 0.3}}}};
-  const Conditions cond = ParseConditions(JsonReader(j, "test", ""));
+  const Conditions cond = ParseConditions(ReadJson(j, "test", ""));
   const Model model = LoadModel(std::string(ETALON_SOURCE_DIR) + "/models/parts/bracket.json");
   auto render = [&](double az) {
     ReferenceRequest rq;

@@ -72,7 +72,7 @@ void ExpectOneLineError(const CliResult& r, const std::string& mentions) {
 // the attitude (a camera elsewhere with the same orientation) and C's altitude, for random poses.
 TEST(LandingFix, RecoversTheCameraFromTheLandmarksPixelAndTheAltitude) {
   constexpr std::uint64_t kSeed = 20261213;
-  etalon::SynthRng rng(kSeed);
+  etalon::Rng rng(kSeed);
   for (int i = 0; i < 1000; ++i) {
     SCOPED_TRACE(::testing::Message() << "seed " << kSeed << ", case " << i);
     const etalon::Vec3 truth(rng.Uniform(-300, 300), rng.Uniform(-8000, -1000), rng.Uniform(50, 500));

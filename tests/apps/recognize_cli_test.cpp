@@ -4,7 +4,7 @@
 // and a sun below the horizon, which is legitimate: the part is still recognised on sky light alone.
 #include "cli_run.h"
 
-#include "etalon/renderer/image_io.h"
+#include "etalon/core/image_io.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>

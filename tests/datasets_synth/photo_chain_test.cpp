@@ -14,7 +14,7 @@ TEST(PhotoChain, LineCorrelatedNoiseIsOneOffsetPerRow) {
   SensorParams sensor;
   sensor.response.kind = ResponseCurve::Kind::kLinear;
   sensor.lineNoiseSigma = 6.0;
-  SynthRng rng(seed);
+  Rng rng(seed);
   const cv::Mat out = ExposeEncodeQuantise(flat, sensor, rng);
   double sum = 0, sum2 = 0;
   for (int y = 0; y < out.rows; ++y) {
@@ -32,7 +32,7 @@ TEST(PhotoChain, ResponseCurvesEncodeTheSignal) {
   cv::Mat ramp(1, 5, CV_32FC3);
   for (int x = 0; x < 5; ++x) ramp.at<cv::Vec3f>(0, x) = cv::Vec3f(0.25f * x, 0.25f * x, 0.25f * x);
   SensorParams sensor;
-  SynthRng rng(1);
+  Rng rng(1);
   sensor.response.kind = ResponseCurve::Kind::kGamma;
   sensor.response.gamma = 2.0;
   const cv::Mat g = ExposeEncodeQuantise(ramp, sensor, rng);

@@ -1,11 +1,12 @@
+#include "etalon/core/colour.h"
 #include "etalon/datasets_synth/synth.h"
 
 #include "etalon/datasets_synth/photo_chain.h"
 #include "etalon/datasets_synth/povray_export.h"
-#include "etalon/renderer/datetime.h"
-#include "etalon/renderer/error.h"
-#include "etalon/renderer/image_io.h"
-#include "etalon/renderer/json_reader.h"
+#include "etalon/core/datetime.h"
+#include "etalon/core/error.h"
+#include "etalon/core/image_io.h"
+#include "etalon/core/json_interop.h"
 #include "etalon/renderer/render.h"
 #include "etalon/renderer/scene_io.h"
 
@@ -56,7 +57,7 @@ const std::vector<SynthCase>& SmallSet() {
 
 SceneDescription ParseConditions(const SynthCase& c) {
   const nlohmann::json j = ParseJsonText(c.conditions.dump(2), c.id + ".conditions.json");
-  return ParseSceneDescription(JsonReader(j, c.id + ".conditions.json", ""), {"search", "psf", "camera_response"},
+  return ParseSceneDescription(ReadJson(j, c.id + ".conditions.json", ""), {"search", "psf", "camera_response"},
                                /*allowObjects=*/false);
 }
 
@@ -425,7 +426,7 @@ TEST(Synth, WriteCaseAndSet) {
   EXPECT_EQ(LoadJsonFile(base.string() + ".truth.json"), c.truth);
   // The file as written is a valid conditions file.
   EXPECT_NO_THROW(
-      ParseSceneDescription(JsonReader(LoadJsonFile(base.string() + ".conditions.json"), "c", ""), {"search"}, false));
+      ParseSceneDescription(ReadJson(LoadJsonFile(base.string() + ".conditions.json"), "c", ""), {"search"}, false));
 
   SynthOptions o = Small();
   o.count = 2;

@@ -1,3 +1,4 @@
+#include "etalon/core/json_interop.h"
 #include "etalon/pyramid/reference_synthesis.h"
 
 #include "etalon/pyramid/image_pyramid.h"
@@ -14,7 +15,7 @@ SceneDescription Conditions() {
   const nlohmann::json j = ParseJsonText(R"({ "camera": { "position": [0.05, -0.3, 0.4], "look_at": [0, 0, 0],
       "width": 256, "height": 192, "hfov_deg": 40 }, "sun": { "azimuth_deg": 210, "elevation_deg": 40 },
       "sky": { "diffuse_ratio": 0.2 }, "ground": { "height": 0, "albedo": 0.3 } })", "c.json");
-  return ParseSceneDescription(JsonReader(j, "c.json", ""));
+  return ParseSceneDescription(ReadJson(j, "c.json", ""));
 }
 
 ReferenceRequest Request(const SceneDescription& d, const Model& m) {

@@ -1,3 +1,5 @@
+#include "etalon/core/json_interop.h"
+#include "etalon/core/colour.h"
 #include "etalon/pyramid/reference.h"
 
 #include "etalon/pyramid/image_pyramid.h"
@@ -11,7 +13,7 @@ SceneDescription Conditions() {
   const nlohmann::json j = ParseJsonText(R"({ "camera": { "position": [0.05, -0.3, 0.4], "look_at": [0, 0, 0],
       "width": 256, "height": 192, "hfov_deg": 40 }, "sun": { "azimuth_deg": 210, "elevation_deg": 40 },
       "sky": { "diffuse_ratio": 0.2 }, "ground": { "height": 0, "albedo": 0.3 } })", "c.json");
-  return ParseSceneDescription(JsonReader(j, "c.json", ""));
+  return ParseSceneDescription(ReadJson(j, "c.json", ""));
 }
 
 TEST(LevelSigma, CombinesPsfAndBlockAperture) {
@@ -57,7 +59,7 @@ TEST(RenderReference, SupersampledLevelEqualsAveragedFinerLevel) {
   s4.AddObject(m, Vec3(0, 0, 0), 40);
   s4.Finalize();
   const RenderOutput b = Render(s4, coarse);
-  const cv::Mat ya = Luminance(a.radiance), yb = Luminance(b.radiance);
+  const cv::Mat ya = LuminanceImage(a.radiance), yb = LuminanceImage(b.radiance);
   const cv::Mat avg = Downsample2x2(ya);
   ASSERT_EQ(avg.size(), yb.size());
   double maxDiff = 0;

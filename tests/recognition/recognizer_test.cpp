@@ -1,7 +1,8 @@
+#include "etalon/core/json_interop.h"
 #include "etalon/recognition/recognizer.h"
 
 #include "etalon/recognition/evaluation.h"
-#include "etalon/renderer/image_io.h"
+#include "etalon/core/image_io.h"
 #include "etalon/renderer/render.h"
 
 #include <gtest/gtest.h>
@@ -29,7 +30,7 @@ Conditions MakeConditions(int w, int h) {
     "sun": { "azimuth_deg": 200, "elevation_deg": 45 }, "sky": { "diffuse_ratio": 0.25 },
     "ground": { "height": 0, "albedo": 0.3 }, "search": { "azimuth_step_deg": 5 } })";
   const nlohmann::json j = ParseJsonText(text, "conditions.json");
-  Conditions c = ParseConditions(JsonReader(j, "conditions.json", ""));
+  Conditions c = ParseConditions(ReadJson(j, "conditions.json", ""));
   c.scene.camera.width = w;
   c.scene.camera.height = h;
   return c;

@@ -1,5 +1,6 @@
 // Cumulus clouds (§6.5.2; docs/optics.md): the transparency and texture functions, the ray–ellipsoid
 // crossing, the blending over what lies behind, the soft shadows on the ground, finiteness, determinism.
+#include "etalon/core/json_interop.h"
 #include "etalon/renderer/clouds.h"
 #include "etalon/renderer/render.h"
 #include "etalon/renderer/scene_io.h"
@@ -15,7 +16,7 @@ namespace {
 
 using json = nlohmann::json;
 
-SceneDescription Describe(const json& j) { return ParseSceneDescription(JsonReader(j, "test.json", "")); }
+SceneDescription Describe(const json& j) { return ParseSceneDescription(ReadJson(j, "test.json", "")); }
 
 TEST(Clouds, TransparencyFunctionIsTheBooks) {
   Cloud c;

@@ -1,6 +1,7 @@
 // The ray tree of mirror and refracting surfaces (§3.5, §3.6; docs/optics.md): the Snell vector form, total
 // internal reflection, the Fresnel energy split, Bouguer–Lambert decay, termination, rays starting inside
 // solids, shadows of transparent bodies, determinism and finiteness.
+#include "etalon/core/json_interop.h"
 #include "etalon/renderer/optics.h"
 #include "etalon/renderer/render.h"
 #include "etalon/renderer/scene_io.h"
@@ -16,7 +17,7 @@ namespace {
 
 using json = nlohmann::json;
 
-SceneDescription Describe(const json& j) { return ParseSceneDescription(JsonReader(j, "test.json", "")); }
+SceneDescription Describe(const json& j) { return ParseSceneDescription(ReadJson(j, "test.json", "")); }
 
 json Camera(const Vec3& pos, const Vec3& at, int w, int h, double hfov, const Vec3& up = Vec3(0, 0, 1)) {
   return {{"position", {pos.x, pos.y, pos.z}}, {"look_at", {at.x, at.y, at.z}}, {"up", {up.x, up.y, up.z}},
@@ -319,7 +320,7 @@ TEST(OpticsRender, DeterministicAndFiniteWhateverTheThreads) {
 }
 
 TEST(OpticsIo, AbsorptionFormsAndLimits) {
-  auto material = [](const json& m) { return ParseMaterial(JsonReader(m, "m.json", ""), Material{}); };
+  auto material = [](const json& m) { return ParseMaterial(ReadJson(m, "m.json", ""), Material{}); };
   EXPECT_EQ(material({{"absorption", 0.5}}).absorption, Rgb(0.5));
   EXPECT_EQ(material({{"absorption", {0.1, 0.2, 0.3}}}).absorption, Rgb(0.1, 0.2, 0.3));
   EXPECT_THROW(material({{"absorption", -1}}), InputError);

@@ -1,7 +1,7 @@
 // Bicubic patches (§3.4.4): the basis changes against the book's forms, ray–patch Newton against points
 // known to lie on the surface, seams, closed patch solids in CSG, transforms.
 #include "etalon/renderer/csg.h"
-#include "etalon/renderer/error.h"
+#include "etalon/core/error.h"
 #include "etalon/renderer/patch.h"
 #include "etalon/renderer/shapes.h"
 

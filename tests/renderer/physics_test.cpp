@@ -1,4 +1,5 @@
 // Analytic checks of the light, atmosphere, reflectance and camera physics (docs/physics.md).
+#include "etalon/core/json_interop.h"
 #include "etalon/renderer/atmosphere.h"
 #include "etalon/renderer/camera_physics.h"
 #include "etalon/renderer/lighting.h"
@@ -13,7 +14,7 @@
 namespace etalon {
 namespace {
 
-SceneDescription Describe(const nlohmann::json& j) { return ParseSceneDescription(JsonReader(j, "test.json", "")); }
+SceneDescription Describe(const nlohmann::json& j) { return ParseSceneDescription(ReadJson(j, "test.json", "")); }
 
 nlohmann::json Camera(const Vec3& pos, const Vec3& at, int w = 64, int h = 48, double hfov = 40) {
   return {{"position", {pos.x, pos.y, pos.z}}, {"look_at", {at.x, at.y, at.z}}, {"width", w}, {"height", h},

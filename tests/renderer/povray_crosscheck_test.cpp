@@ -1,7 +1,7 @@
 // Agreement with an independent CSG tracer: each scene is rendered by etalon and by POV-Ray 3.7 (exported
 // exactly by datasets_synth/include/etalon/datasets_synth/povray_export.h) and the id and shadow images are compared away from boundaries.
-#include "etalon/renderer/image_io.h"
-#include "etalon/renderer/json_reader.h"
+#include "etalon/core/image_io.h"
+#include "etalon/core/json_interop.h"
 #include "etalon/renderer/render.h"
 #include "etalon/renderer/scene_io.h"
 #include "etalon/datasets_synth/povray_export.h"
@@ -139,7 +139,7 @@ const char* kMutualShadows = R"({
 // --- Harness -------------------------------------------------------------------------------------------
 
 Scene BuildFromJson(const nlohmann::json& j, const std::string& name) {
-  return BuildScene(ParseSceneDescription(JsonReader(j, name + ".json", "")));
+  return BuildScene(ParseSceneDescription(ReadJson(j, name + ".json", "")));
 }
 
 // Moves the camera and every object by `offset` (the far-from-origin variant of a scene).

@@ -1,6 +1,6 @@
 #include "etalon/renderer/primitive.h"
 
-#include "etalon/renderer/error.h"
+#include "etalon/core/error.h"
 #include "etalon/renderer/shapes.h"
 
 #include <gtest/gtest.h>

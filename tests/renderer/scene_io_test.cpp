@@ -1,11 +1,14 @@
 // Model and scene parsing (renderer/src/scene_io.cpp, json_reader.cpp): the meaning of every construct of
 // docs/file-formats.md, checked on its effect (a transformed point, an inherited material, a camera basis,
 // a sun direction), and the InputError fields of bad input.
+#include "etalon/core/json_interop.h"
 #include "etalon/renderer/scene_io.h"
 
-#include "etalon/renderer/datetime.h"
+#include "etalon/core/datetime.h"
 #include "etalon/renderer/sun_position.h"
 #include "etalon/renderer/texture.h"
+
+#include "support/input_error.h"
 
 #include <gtest/gtest.h>
 
@@ -26,27 +29,19 @@ namespace fs = std::filesystem;
 
 Model ModelFromText(const std::string& text) {
   const nlohmann::json j = ParseJsonText(text, "m.json");
-  return ParseModel(JsonReader(j, "m.json", ""));
+  return ParseModel(ReadJson(j, "m.json", ""));
 }
 
 SceneDescription SceneFromText(const std::string& text) {
   const nlohmann::json j = ParseJsonText(text, "s.json");
-  return ParseSceneDescription(JsonReader(j, "s.json", ""));
+  return ParseSceneDescription(ReadJson(j, "s.json", ""));
 }
 
 const char* kCamera =
     R"("camera": {"position": [0, -5, 2], "look_at": [0, 0, 0], "width": 64, "height": 48, "hfov_deg": 40})";
 
 // The error a parse throws (fails the test when none is thrown).
-InputError ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no InputError thrown";
-  return InputError("", "", "");
-}
+using test::ErrorOf;
 
 void ExpectNear(const Vec3& a, const Vec3& b, double tol) {
   EXPECT_NEAR(a.x, b.x, tol);
@@ -414,59 +409,6 @@ TEST(SceneIo, BundledModelsAndSceneParse) {
   EXPECT_EQ(d.objects.size(), 6u);
 }
 
-// --- JSON reader ------------------------------------------------------------------------------------------
-
-TEST(JsonReader, PathsOfErrors) {
-  const nlohmann::json j = ParseJsonText(R"({"a": {"b": [1, "x", [1, 2]]}})", "f.json");
-  const JsonReader r(j, "f.json", "");
-  EXPECT_EQ(r["a"]["b"].At(0).Number(), 1);
-  InputError e = ErrorOf([&] { r["a"]["b"].At(1).Number(); });
-  EXPECT_EQ(e.file(), "f.json");
-  EXPECT_EQ(e.jsonPath(), "a.b[1]");
-  EXPECT_EQ(e.problem(), "must be a number, got string \"x\"");
-  e = ErrorOf([&] { r["a"]["c"]; });
-  EXPECT_EQ(e.jsonPath(), "a.c");
-  EXPECT_EQ(e.problem(), "required key is missing");
-  e = ErrorOf([&] { r["a"]["b"].At(2).Vec3Value(); });
-  EXPECT_EQ(e.jsonPath(), "a.b[2]");
-  EXPECT_EQ(e.problem(), "must be an array of 3 numbers [x, y, z], got an array of 2");
-  e = ErrorOf([&] { r["a"].CheckKeys({"c"}); });
-  EXPECT_EQ(e.jsonPath(), "a.b");
-  EXPECT_EQ(std::string(e.what()), "f.json: a.b: unknown key (expected one of: c)");
-}
-
-TEST(JsonReader, NumberBeyondDoubleRange) {
-  const InputError e = ErrorOf([] { ParseJsonText("{\"a\": [1,\n -1e999]}", "f.json"); });
-  EXPECT_EQ(e.jsonPath(), "a[1]");
-  EXPECT_EQ(e.problem(), "must be a finite number, got -1e999, beyond the range of a double (line 2, column 2)");
-  // Underflow is not an error: it is 0.
-  EXPECT_EQ(ParseJsonText("[1e-999]", "f.json")[0].get<double>(), 0.0);
-}
-
-TEST(JsonReader, SyntaxErrorLineAndColumnCountCharacters) {
-  // "é" is two bytes but one column.
-  const InputError e = ErrorOf([] { ParseJsonText("{\"é\": 1,\n \"b\" 2}", "f.json"); });
-  EXPECT_EQ(e.jsonPath(), "");
-  EXPECT_EQ(e.problem().rfind("invalid JSON at line 2, column 6: syntax error", 0), 0u) << e.problem();
-}
-
-TEST(JsonReader, DuplicateKey) {
-  const InputError e = ErrorOf([] { ParseJsonText(R"({"a": {"b": 1, "b": 2}})", "f.json"); });
-  EXPECT_EQ(e.jsonPath(), "a.b");
-  EXPECT_EQ(e.problem(), "duplicate key (each key may appear once in an object)");
-}
-
-TEST(JsonReader, IntegersAndTheirLimits) {
-  const nlohmann::json j = ParseJsonText(R"([3, 3.0, 3.5, 1e12, 18446744073709551615, -5])", "f.json");
-  const JsonReader r(j, "f.json", "v");
-  EXPECT_EQ(r.At(0).Int(), 3);
-  EXPECT_EQ(r.At(1).Int(), 3);
-  EXPECT_EQ(ErrorOf([&] { r.At(2).Int(); }).problem(), "must be an integer, got 3.5");
-  EXPECT_EQ(ErrorOf([&] { r.At(3).Int(); }).problem(), "must be an integer, got 1000000000000.0");
-  EXPECT_EQ(ErrorOf([&] { r.At(4).Int(); }).problem(), "integer out of range, got 18446744073709551615");
-  EXPECT_EQ(ErrorOf([&] { r.At(5).IntIn(1, 10); }).problem(), "must be an integer in [1, 10], got -5");
-}
-
 // --- textures (docs/file-formats.md "Textures") ------------------------------------------------------------
 
 TEST(SceneIo, GroundCheckerTextureAndInheritedMaterialTexture) {
@@ -510,7 +452,7 @@ TEST(SceneIo, TextureErrorsNameTheFileAndJsonPath) {
   for (const Case& c : cases) {
     const InputError e = ErrorOf([&] {
       const nlohmann::json j = ParseJsonText(std::string("{") + kCamera + R"(, "ground": {"texture": )" + c.ground + "}}", file);
-      ParseSceneDescription(JsonReader(j, file, ""));
+      ParseSceneDescription(ReadJson(j, file, ""));
     });
     EXPECT_EQ(e.file(), file) << c.ground;
     EXPECT_EQ(e.jsonPath(), c.path) << c.ground;

@@ -1,6 +1,6 @@
 #include "etalon/renderer/sun_position.h"
 
-#include "etalon/renderer/error.h"
+#include "etalon/core/error.h"
 
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>

@@ -1,9 +1,11 @@
 // Textures (renderer/src/texture.cpp, docs/textures.md): the checker, image and noise fields, the (u, w)
 // mappings and their gradients, bump mapping against the finite-difference normal of the displaced surface,
 // the placement carrying a model's texture, and textured grounds in renders.
+#include "etalon/core/json_interop.h"
+#include "etalon/core/colour.h"
 #include "etalon/renderer/texture.h"
 
-#include "etalon/renderer/image_io.h"
+#include "etalon/core/image_io.h"
 #include "etalon/renderer/render.h"
 #include "etalon/renderer/scene_io.h"
 
@@ -23,7 +25,7 @@ namespace fs = std::filesystem;
 
 SceneDescription SceneFromText(const std::string& text, const std::string& file = "s.json") {
   const nlohmann::json j = ParseJsonText(text, file);
-  return ParseSceneDescription(JsonReader(j, file, ""));
+  return ParseSceneDescription(ReadJson(j, file, ""));
 }
 
 // A camera 10 m above the origin looking straight down (image up = +Y), 64×64, 90° field.

@@ -1,3 +1,4 @@
+#include "etalon/core/json_interop.h"
 #include "etalon/bench/baselines.h"
 
 #include "etalon/pyramid/image_pyramid.h"
@@ -5,7 +6,7 @@
 #include "etalon/recognition/correlation.h"
 #include "etalon/recognition/photometry.h"
 #include "etalon/recognition/psf.h"
-#include "etalon/renderer/error.h"
+#include "etalon/core/error.h"
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
@@ -211,7 +212,7 @@ FixedBank::FixedBank(const std::vector<LoadedModel>& models, double step_deg) {
       {"sky", {{"diffuse_ratio", 0.25}}},
       {"atmosphere", {{"tau0", 0.3}}},
       {"ground", {{"height", 0.0}, {"albedo", 0.35}}}};
-  const Conditions bank = ParseConditions(JsonReader(j, "fixed bank (etalon bench)", ""));
+  const Conditions bank = ParseConditions(ReadJson(j, "fixed bank (etalon bench)", ""));
   const Camera camera(bank.scene.camera);
   const Vec3 origin(0.0);
   heading_rad_ = ImageAngleOfAzimuth(camera, origin, 0.0, 0.25 * diag_m);

@@ -1,8 +1,9 @@
+#include "etalon/core/json_interop.h"
 #include "etalon/bench/bench_sets.h"
 
 #include "etalon/bench/run_case.h"
 #include "etalon/datasets_synth/synth.h"
-#include "etalon/renderer/error.h"
+#include "etalon/core/error.h"
 #include "etalon/renderer/scene_io.h"
 
 #include <fmt/format.h>
@@ -25,8 +26,8 @@ BenchCase ToBenchCase(const SynthCase& c, const std::string& set, int bank) {
   c.photo.convertTo(b.photo, CV_32FC3);
   b.bitDepth = 8;
   const std::string where = set + "/" + c.id;
-  b.conditions = ParseConditions(JsonReader(c.conditions, where + ".conditions.json", ""));
-  b.truth = ParseTruth(JsonReader(c.truth, where + ".truth.json", ""));
+  b.conditions = ParseConditions(ReadJson(c.conditions, where + ".conditions.json", ""));
+  b.truth = ParseTruth(ReadJson(c.truth, where + ".truth.json", ""));
   return b;
 }
 

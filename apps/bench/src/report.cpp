@@ -2,8 +2,9 @@
 
 #include "etalon/bench/run_case.h"
 
-#include "etalon/renderer/error.h"
-#include "etalon/renderer/image_io.h"
+#include "etalon/core/atomic_file.h"
+#include "etalon/core/error.h"
+#include "etalon/core/image_io.h"
 
 #include <fmt/format.h>
 #include <opencv2/imgproc.hpp>
@@ -26,27 +27,6 @@ const char* MethodName(BenchMethod m) {
 }
 
 double Step(const BenchConfig& c, double conditionsStep) { return c.azimuthStep_deg > 0 ? c.azimuthStep_deg : conditionsStep; }
-
-// Writes `bytes` to a temporary beside `path`, then renames it over `path` (no partial file on failure).
-void WriteFileAtomic(const std::string& path, const std::string& bytes) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw InputError(path, "", "cannot write the file");
-    f.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    f.close();
-    if (!f) {
-      std::filesystem::remove(tmp);
-      throw InputError(path, "", "cannot write the file (disk full?)");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp);
-    throw InputError(path, "", "cannot rename the temporary file: " + ec.message());
-  }
-}
 
 std::string RatioText(double r) { return r < 0 ? "—" : fmt::format("{:.2f}", r); }
 
@@ -359,27 +339,12 @@ cv::Mat ParetoPlot(const std::vector<BenchRecord>& records, const BenchRunInfo& 
   return img;
 }
 
-void PrepareOutputDir(const std::string& dir) {
-  namespace fs = std::filesystem;
-  if (dir.empty()) throw InputError("", "--out", "the output directory name is empty");
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw InputError(dir, "", "cannot create the output directory: " + ec.message());
-  if (!fs::is_directory(dir, ec)) throw InputError(dir, "", "the output path exists and is not a directory");
-  const std::string probe = (fs::path(dir) / ".etalon_bench_probe.tmp").string();
-  {
-    std::ofstream f(probe);
-    if (!f) throw InputError(dir, "", "the output directory is not writable");
-  }
-  fs::remove(probe, ec);
-}
-
 void WriteBenchOutputs(const std::string& dir, const std::vector<BenchRecord>& records, const BenchRunInfo& info) {
   namespace fs = std::filesystem;
   const fs::path d(dir);
-  WriteFileAtomic((d / "results.csv").string(), ResultsCsv(records, info));
-  WriteFileAtomic((d / "results.json").string(), ResultsJson(records, info).dump(2) + "\n");
-  WriteFileAtomic((d / "results.md").string(), ResultsMarkdown(records, info));
+  WriteFileAtomically((d / "results.csv").string(), ResultsCsv(records, info));
+  WriteFileAtomically((d / "results.json").string(), ResultsJson(records, info).dump(2) + "\n");
+  WriteFileAtomically((d / "results.md").string(), ResultsMarkdown(records, info));
   cv::Mat rgb;
   cv::cvtColor(ParetoPlot(records, info), rgb, cv::COLOR_BGR2RGB);  // drawn in OpenCV's B, G, R
   WriteImage((d / "pareto.png").string(), rgb);

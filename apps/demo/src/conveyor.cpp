@@ -1,3 +1,5 @@
+#include "etalon/core/atomic_file.h"
+#include "etalon/core/colour.h"
 #include "etalon/demo/conveyor.h"
 
 #include <fmt/format.h>
@@ -10,8 +12,8 @@
 
 #include "demo_common.h"
 #include "etalon/datasets_synth/synth.h"
-#include "etalon/renderer/error.h"
-#include "etalon/renderer/image_io.h"
+#include "etalon/core/error.h"
+#include "etalon/core/image_io.h"
 #include "etalon/renderer/render.h"
 
 namespace etalon::demo {
@@ -124,9 +126,9 @@ ConveyorSummary RunConveyor(const ConveyorOptions& o, std::ostream& log) {
       throw InputError(f, "csg", "a conveyor part must be a finite solid");
     models.push_back({f, std::move(m)});
   }
-  PrepareOutputDir(o.outDir);
+  PrepareOutputDirectory(o.outDir);
   const std::filesystem::path out(o.outDir);
-  if (o.pictures) PrepareOutputDir((out / "photos").string());
+  if (o.pictures) PrepareOutputDirectory((out / "photos").string());
 
   const nlohmann::json condJson = CellConditions(o);
   const Conditions cond = ConditionsFromJson(condJson, "conveyor.conditions.json");
@@ -144,8 +146,8 @@ ConveyorSummary RunConveyor(const ConveyorOptions& o, std::ostream& log) {
     ConveyorPart p;
     p.index = k;
     // 1. The part arrives: its type, where it lies when the camera fires, and how it is turned.
-    SynthRng place(StreamSeed(o.seed, kConveyorKind, static_cast<std::uint64_t>(k), kPlacement));
-    SynthRng noise(StreamSeed(o.seed, kConveyorKind, static_cast<std::uint64_t>(k), kNoise));
+    Rng place(StreamSeed(o.seed, kConveyorKind, static_cast<std::uint64_t>(k), kPlacement));
+    Rng noise(StreamSeed(o.seed, kConveyorKind, static_cast<std::uint64_t>(k), kNoise));
     const int mi = place.UniformInt(0, static_cast<int>(models.size()) - 1);
     const Model& truth = *models[static_cast<size_t>(mi)].model;
     p.trueType = truth.name;
@@ -238,7 +240,7 @@ ConveyorSummary RunConveyor(const ConveyorOptions& o, std::ostream& log) {
   s.latencyMedian_ms = Median(lat);
   s.partsPerSecond = sum_ms > 0 ? s.parts / (sum_ms * 1e-3) : 0.0;
 
-  WriteTextAtomic((out / "grasps.jsonl").string(), grasps);
+  WriteFileAtomically((out / "grasps.jsonl").string(), grasps);
   WriteJsonAtomic(
       (out / "summary.json").string(),
       {{"parts", s.parts},

@@ -8,14 +8,14 @@
 #include <opencv2/imgproc.hpp>
 
 #include "etalon/pyramid/reference.h"
-#include "etalon/renderer/error.h"
-#include "etalon/renderer/image_io.h"
-#include "etalon/renderer/json_reader.h"
+#include "etalon/core/error.h"
+#include "etalon/core/image_io.h"
+#include "etalon/core/json_interop.h"
 #include "etalon/renderer/render.h"
 
 namespace etalon::demo {
 
-cv::Mat SimulatePhoto(const SceneDescription& scene, const PhotoChain& chain, SynthRng& noise) {
+cv::Mat SimulatePhoto(const SceneDescription& scene, const PhotoChain& chain, Rng& noise) {
   const int W = scene.camera.width, H = scene.camera.height;
   const int pad = GaussianKernelRadius(chain.psfSigma_px);
   // The padded camera keeps the focal length and the principal ray: only the receptor grid grows.
@@ -40,39 +40,7 @@ cv::Mat RecognizerInput(const cv::Mat& photo8) {
 Conditions ConditionsFromJson(const nlohmann::json& j, const std::string& file) {
   // Dumped and parsed back: exactly what the written conditions file says.
   const nlohmann::json reread = ParseJsonText(j.dump(), file);
-  return ParseConditions(JsonReader(reread, file, ""));
-}
-
-void PrepareOutputDir(const std::string& dir) {
-  if (dir.empty()) throw InputError("", "--out", "the output directory name is empty");
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec || !std::filesystem::is_directory(dir))
-    throw InputError("", "--out",
-                     fmt::format("cannot create the output directory {}: {}", dir,
-                                 ec ? ec.message() : "a file of that name exists"));
-  const std::filesystem::path probe = std::filesystem::path(dir) / ".etalon_write_test";
-  {
-    std::ofstream f(probe);
-    if (!f) throw InputError("", "--out", fmt::format("the output directory {} is not writable", dir));
-  }
-  std::filesystem::remove(probe, ec);
-}
-
-void WriteTextAtomic(const std::string& path, const std::string& text) {
-  const std::filesystem::path target(path);
-  const std::filesystem::path tmp = target.parent_path() / fmt::format(".{}.tmp", target.filename().string());
-  {
-    std::ofstream f(tmp, std::ios::binary);
-    f << text;
-    if (!f) throw InputError(path, "", "cannot write the file");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, target, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw InputError(path, "", "cannot write: " + ec.message());
-  }
+  return ParseConditions(ReadJson(reread, file, ""));
 }
 
 cv::Mat DisplayBgr(const cv::Mat& photo8Rgb) {

@@ -25,7 +25,7 @@ struct PhotoChain {
 // Renders `scene` (with its objects) through the chain: the image is rendered with a border of the PSF
 // kernel's radius so the blur sees real scene at the edges, blurred in linear radiance, then exposed,
 // sRGB-encoded, noised and quantised (datasets_synth/photo_chain.h). Returns CV_8UC3 (R, G, B).
-cv::Mat SimulatePhoto(const SceneDescription& scene, const PhotoChain& chain, SynthRng& noise);
+cv::Mat SimulatePhoto(const SceneDescription& scene, const PhotoChain& chain, Rng& noise);
 
 // An 8-bit photo as `Recognize` takes it (what ReadImage returns for a PNG): CV_32FC3 in 0..255.
 cv::Mat RecognizerInput(const cv::Mat& photo8);
@@ -33,11 +33,7 @@ cv::Mat RecognizerInput(const cv::Mat& photo8);
 // Conditions from their JSON form (the same parser as a conditions file), named `file` in messages.
 Conditions ConditionsFromJson(const nlohmann::json& j, const std::string& file);
 
-// Creates `dir` (and parents) and checks that a file can be written there; InputError("--out") otherwise.
-void PrepareOutputDir(const std::string& dir);
 
-// Writes text to a temporary beside `path`, then renames it (no partial file on failure).
-void WriteTextAtomic(const std::string& path, const std::string& text);
 
 // The photo as an OpenCV BGR display image.
 cv::Mat DisplayBgr(const cv::Mat& photo8Rgb);

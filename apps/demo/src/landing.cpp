@@ -1,3 +1,5 @@
+#include "etalon/core/atomic_file.h"
+#include "etalon/core/colour.h"
 #include "etalon/demo/landing.h"
 
 #include <fmt/format.h>
@@ -10,8 +12,8 @@
 
 #include "demo_common.h"
 #include "etalon/datasets_synth/synth.h"
-#include "etalon/renderer/error.h"
-#include "etalon/renderer/image_io.h"
+#include "etalon/core/error.h"
+#include "etalon/core/image_io.h"
 #include "etalon/renderer/render.h"
 
 #ifndef ETALON_DEMO_MODELS_DIR
@@ -164,9 +166,9 @@ LandingSummary RunLanding(const LandingOptions& o, std::ostream& log) {
   std::vector<LoadedModel> models{{landmarkFile, std::make_shared<Model>(LoadModel(landmarkFile))}};
   if (!models[0].model->bounds.IsBounded())
     throw InputError(landmarkFile, "csg", "the landmark must be a finite solid");
-  PrepareOutputDir(o.outDir);
+  PrepareOutputDirectory(o.outDir);
   const std::filesystem::path out(o.outDir);
-  if (o.pictures) PrepareOutputDir((out / "photos").string());
+  if (o.pictures) PrepareOutputDirectory((out / "photos").string());
 
   const int W = o.width_px, H = o.width_px * 3 / 4;
   const Vec3 landmark(o.landmarkX_m, o.landmarkY_m, 0.0);
@@ -185,8 +187,8 @@ LandingSummary RunLanding(const LandingOptions& o, std::ostream& log) {
   for (int k = 0; k < o.frames; ++k) {
     LandingFrame f;
     f.index = k;
-    SynthRng truthRng(StreamSeed(o.seed, kLandingKind, static_cast<std::uint64_t>(k), kTruth));
-    SynthRng noise(StreamSeed(o.seed, kLandingKind, static_cast<std::uint64_t>(k), kNoise));
+    Rng truthRng(StreamSeed(o.seed, kLandingKind, static_cast<std::uint64_t>(k), kTruth));
+    Rng noise(StreamSeed(o.seed, kLandingKind, static_cast<std::uint64_t>(k), kNoise));
     // 1. Where the aircraft really is, and where its navigation thinks it is (same known altitude).
     f.distance_m = o.frames == 1 ? o.fromDistance_m
                                  : o.fromDistance_m + (o.toDistance_m - o.fromDistance_m) * k / (o.frames - 1.0);
@@ -305,7 +307,7 @@ LandingSummary RunLanding(const LandingOptions& o, std::ostream& log) {
   s.medianPriorError_m = Median(priorM);
   const int found = static_cast<int>(errPct.size());
   s.accepted = found == s.frames && s.medianFixErrorPct <= o.acceptancePct;
-  WriteTextAtomic((out / "fixes.jsonl").string(), fixes);
+  WriteFileAtomically((out / "fixes.jsonl").string(), fixes);
   WriteJsonAtomic((out / "summary.json").string(), {{"frames", s.frames},
                                                     {"found", found},
                                                     {"median_fix_error_m", s.medianFixError_m},

@@ -4,36 +4,14 @@
 // and the result is quantised to 8 bits.
 #pragma once
 
+#include "etalon/core/rng.h"
 #include "etalon/renderer/camera_physics.h"
 
 #include <opencv2/core.hpp>
 
 #include <cstdint>
-#include <random>
 
 namespace etalon {
-
-// Portable random numbers: std::mt19937_64 is specified bit-exactly by the standard, but the standard
-// distributions are not, so uniform and normal variates are computed here (53-bit uniforms, Box-Muller).
-class SynthRng {
- public:
-  explicit SynthRng(std::uint64_t seed) : engine_(seed) {}
-  double Uniform();                      // [0, 1)
-  double Uniform(double lo, double hi);  // [lo, hi)
-  int UniformInt(int lo, int hi);        // [lo, hi], unbiased
-  double Normal();                       // standard normal
-  std::uint64_t Next() { return engine_(); }
-
- private:
-  std::mt19937_64 engine_;
-  bool hasSpare_ = false;
-  double spare_ = 0;
-};
-
-// SplitMix64 finaliser: a bijective 64-bit mix; the per-case seeds are built from it.
-std::uint64_t SplitMix64(std::uint64_t x);
-// A stream seed for (seed, kind, k, stream): distinct inputs give unrelated streams.
-std::uint64_t StreamSeed(std::uint64_t seed, std::uint64_t kind, std::uint64_t k, std::uint64_t stream);
 
 // Radius of the sampled Gaussian kernel, max(1, ceil(3.5 sigma)) (the same rule as recognition's
 // MakeGaussianKernel, so a reference blurred with the true sigma uses the same kernel).
@@ -56,7 +34,7 @@ struct SensorParams {
 // radiance: CV_32FC3 linear. Returns CV_8UC3: round(clamp(255·response(min(1, exposure·L)) + noise, 0, 255)).
 // The noise is i.i.d. normal per pixel and channel, drawn in row-major (y, x, channel) order from `rng`.
 // clean (optional): CV_32FC3, the 255·sRGB(...) values before noise and quantisation.
-cv::Mat ExposeEncodeQuantise(const cv::Mat& radiance, const SensorParams& sensor, SynthRng& rng,
+cv::Mat ExposeEncodeQuantise(const cv::Mat& radiance, const SensorParams& sensor, Rng& rng,
                              cv::Mat* clean = nullptr);
 
 }  // namespace etalon

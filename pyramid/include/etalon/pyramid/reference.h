@@ -51,7 +51,4 @@ Reference RenderReference(const ReferenceRequest& req);
 // Blurs by a Gaussian of `sigma` pixels (separable; identity for sigma < 0.05).
 cv::Mat GaussianBlurSigma(const cv::Mat& image, double sigma);
 
-// Linear luminance (Rec. 709 weights) of an R, G, B float image.
-cv::Mat Luminance(const cv::Mat& rgb);
-
 }  // namespace etalon

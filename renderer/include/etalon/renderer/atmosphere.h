@@ -3,7 +3,7 @@
 // correction, and the sky's brightness distribution (uniform, or the CIE standard general skies).
 #pragma once
 
-#include "etalon/renderer/math.h"
+#include "etalon/core/math.h"
 
 namespace etalon {
 

@@ -1,7 +1,7 @@
 // Axis-aligned bounding box, the cheapest shell of §5.3 (faces found analytically per primitive).
 #pragma once
 
-#include "etalon/renderer/math.h"
+#include "etalon/core/math.h"
 
 #include <algorithm>
 

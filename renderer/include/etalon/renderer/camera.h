@@ -11,7 +11,7 @@
 #pragma once
 
 #include "etalon/renderer/bounds.h"
-#include "etalon/renderer/math.h"
+#include "etalon/core/math.h"
 
 #include <cmath>
 #include <cstdint>

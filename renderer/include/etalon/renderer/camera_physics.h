@@ -3,7 +3,7 @@
 // blur of a chain of Gaussian PSFs (1.8.3).
 #pragma once
 
-#include "etalon/renderer/math.h"
+#include "etalon/core/math.h"
 
 #include <opencv2/core.hpp>
 

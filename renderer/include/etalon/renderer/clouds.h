@@ -4,7 +4,7 @@
 #pragma once
 
 #include "etalon/renderer/lighting.h"
-#include "etalon/renderer/math.h"
+#include "etalon/core/math.h"
 
 #include <optional>
 #include <vector>

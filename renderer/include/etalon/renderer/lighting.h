@@ -3,7 +3,7 @@
 
 #include "etalon/renderer/atmosphere.h"
 #include "etalon/renderer/material.h"
-#include "etalon/renderer/math.h"
+#include "etalon/core/math.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,7 +1,7 @@
 // Optical properties of a surface (§1.4): the brightness coefficients of (1.4.9).
 #pragma once
 
-#include "etalon/renderer/math.h"
+#include "etalon/core/math.h"
 
 #include <cstdint>
 

@@ -3,7 +3,7 @@
 #pragma once
 
 #include "etalon/renderer/lighting.h"
-#include "etalon/renderer/math.h"
+#include "etalon/core/math.h"
 
 #include <cmath>
 #include <optional>

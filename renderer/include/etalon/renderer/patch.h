@@ -9,7 +9,7 @@
 
 #include "etalon/renderer/bounds.h"
 #include "etalon/renderer/bvh.h"
-#include "etalon/renderer/math.h"
+#include "etalon/core/math.h"
 #include "etalon/renderer/span.h"
 
 #include <array>

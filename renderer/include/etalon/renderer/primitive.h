@@ -12,7 +12,7 @@
 #pragma once
 
 #include "etalon/renderer/bounds.h"
-#include "etalon/renderer/math.h"
+#include "etalon/core/math.h"
 #include "etalon/renderer/patch.h"
 #include "etalon/renderer/span.h"
 

@@ -3,7 +3,7 @@
 
 #include "etalon/renderer/atmosphere.h"
 #include "etalon/renderer/camera_physics.h"
-#include "etalon/renderer/json_reader.h"
+#include "etalon/core/json_reader.h"
 #include "etalon/renderer/scene.h"
 
 #include <memory>

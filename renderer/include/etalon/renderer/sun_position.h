@@ -7,7 +7,7 @@
 // reference that solar-energy tools are validated against. docs/sun.md gives the measured accuracy.
 #pragma once
 
-#include "etalon/renderer/datetime.h"
+#include "etalon/core/datetime.h"
 
 #include <glm/vec3.hpp>
 

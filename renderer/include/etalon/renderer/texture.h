@@ -11,7 +11,7 @@
 #pragma once
 
 #include "etalon/renderer/material.h"
-#include "etalon/renderer/math.h"
+#include "etalon/core/math.h"
 #include "etalon/renderer/primitive.h"
 
 #include <opencv2/core.hpp>

@@ -43,8 +43,6 @@ std::string ResultsMarkdown(const std::vector<BenchRecord>& records, const Bench
 // Latency (x, log) against the error, the Pareto front joined, the default ringed; CV_8UC3 (BGR).
 cv::Mat ParetoPlot(const std::vector<BenchRecord>& records, const BenchRunInfo& info);
 
-// Throws InputError(dir, "", problem) when DIR cannot be created or written.
-void PrepareOutputDir(const std::string& dir);
 void WriteBenchOutputs(const std::string& dir, const std::vector<BenchRecord>& records, const BenchRunInfo& info);
 
 }  // namespace etalon

@@ -3,7 +3,7 @@
 #pragma once
 
 #include "etalon/recognition/evaluation.h"
-#include "etalon/renderer/json_reader.h"
+#include "etalon/core/json_reader.h"
 
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>

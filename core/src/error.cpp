@@ -1,4 +1,4 @@
-#include "etalon/renderer/error.h"
+#include "etalon/core/error.h"
 
 #include <cstdio>
 #include <cstdlib>

@@ -18,10 +18,6 @@ void WriteImage(const std::string& path, const cv::Mat& image);
 // `bits` (8 or 16). Returns CV_8UC3 or CV_16UC3 in R, G, B order.
 cv::Mat EncodeDisplay(const cv::Mat& radianceRgb, double exposure, int bits);
 
-// sRGB transfer function (IEC 61966-2-1) and its inverse.
-double SrgbEncode(double linear);
-double SrgbDecode(double encoded);
-
 // Reads an image of any format OpenImageIO knows as float, channels in R, G, B(, A) order, values in
 // the file's own units (8-bit: 0–255, 16-bit: 0–65535, float: as stored). `bitDepth` receives 8, 16 or
 // 32. Throws InputError(path, "", problem) for unreadable, corrupt or empty images.

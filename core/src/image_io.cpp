@@ -1,6 +1,8 @@
-#include "etalon/renderer/image_io.h"
+#include "etalon/core/image_io.h"
 
-#include "etalon/renderer/error.h"
+#include "etalon/core/atomic_file.h"
+#include "etalon/core/colour.h"
+#include "etalon/core/error.h"
 #include "image_codecs.h"
 #include "oiio_module.h"
 
@@ -28,18 +30,6 @@ std::string ExtensionOf(const std::string& path) {
   std::string e = std::filesystem::path(path).extension().string();
   std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return e;
-}
-
-double SrgbEncode(double x) {
-  if (!(x > 0.0)) return 0.0;
-  if (x >= 1.0) return 1.0;
-  return x <= 0.0031308 ? 12.92 * x : 1.055 * std::pow(x, 1.0 / 2.4) - 0.055;
-}
-
-double SrgbDecode(double v) {
-  if (!(v > 0.0)) return 0.0;
-  if (v >= 1.0) return 1.0;
-  return v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4);
 }
 
 cv::Mat EncodeDisplay(const cv::Mat& rad, double exposure, int bits) {
@@ -80,19 +70,6 @@ std::string OneLine(std::string msg, const std::string& tmp, const std::string& 
   std::replace(msg.begin(), msg.end(), '\r', ' ');
   while (!msg.empty() && msg.back() == ' ') msg.pop_back();
   return msg.empty() ? "unknown error" : msg;
-}
-
-void CheckWritable(const std::string& path) {
-  const std::filesystem::path target(path);
-  std::filesystem::path dir = target.parent_path();
-  if (dir.empty()) dir = ".";
-  std::error_code ec;
-  const auto dirStatus = std::filesystem::status(dir, ec);
-  if (!std::filesystem::exists(dirStatus))
-    throw InputError(path, "", fmt::format("cannot write: the directory {} does not exist", dir.string()));
-  if (!std::filesystem::is_directory(dirStatus))
-    throw InputError(path, "", fmt::format("cannot write: {} is not a directory", dir.string()));
-  if (std::filesystem::is_directory(target, ec)) throw InputError(path, "", "cannot write: this is a directory");
 }
 
 }  // namespace
@@ -158,35 +135,18 @@ void WriteImage(const std::string& path, const cv::Mat& image) {
   CheckWritable(path);
   const bool light = codec::CanWrite(ext, image);
   const EtalonOiioApi* oiio = light ? nullptr : &Oiio(path);
-  const std::filesystem::path target(path);
-  std::filesystem::path dir = target.parent_path();
-  if (dir.empty()) dir = ".";
-  std::error_code ec;
-  static std::atomic<int> counter{0};
-  const std::filesystem::path tmp =
-      dir / fmt::format(".{}.tmp{}-{}{}", target.stem().string(), ::getpid(), counter++, ext);
-  // Create the temporary first: the system's reason (permission denied, read-only file system, ...) is
-  // clearer than the image library's, and it never names the temporary.
-  {
-    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
-    if (fd < 0)
-      throw InputError(path, "", fmt::format("cannot write: cannot create a file in {}: {}", dir.string(), std::strerror(errno)));
-    ::close(fd);
-  }
-  auto fail = [&](const std::string& why) {
-    std::filesystem::remove(tmp, ec);
-    throw InputError(path, "", fmt::format("cannot write: {}", OneLine(why, tmp.string(), path)));
-  };
   const cv::Mat c = image.isContinuous() ? image : image.clone();
-  if (light) {
-    const std::string err = ext == ".png" ? codec::WritePng(tmp.string(), c) : codec::WriteJpeg(tmp.string(), c);
-    if (!err.empty()) fail(err);
-  } else {
-    char err[512] = "";
-    if (oiio->write(tmp.c_str(), c.cols, c.rows, c.channels(), depth, c.data, err, sizeof err) != kEtalonOiioOk) fail(err);
-  }
-  std::filesystem::rename(tmp, target, ec);
-  if (ec) fail(ec.message());
+  WriteAtomically(path, [&](const std::string& tmp) {
+    std::string err;
+    if (light) {
+      err = ext == ".png" ? codec::WritePng(tmp, c) : codec::WriteJpeg(tmp, c);
+    } else {
+      char buf[512] = "";
+      if (oiio->write(tmp.c_str(), c.cols, c.rows, c.channels(), depth, c.data, buf, sizeof buf) != kEtalonOiioOk)
+        err = buf[0] ? buf : "unknown error";
+    }
+    if (!err.empty()) throw InputError(tmp, "", fmt::format("cannot write: {}", OneLine(err, tmp, path)));
+  });
 }
 
 namespace {

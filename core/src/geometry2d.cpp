@@ -1,9 +1,9 @@
-#include "geometry2d.h"
+#include "etalon/core/geometry2d.h"
 
 #include <algorithm>
 #include <cmath>
 
-namespace etalon::detail {
+namespace etalon {
 
 std::vector<Vec2> ConvexHull(std::vector<Vec2> p) {
   std::sort(p.begin(), p.end(), [](const Vec2& a, const Vec2& b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
@@ -24,6 +24,20 @@ std::vector<Vec2> ConvexHull(std::vector<Vec2> p) {
   }
   h.resize(k - 1);
   return h;
+}
+
+// True when p is inside or on the counter-clockwise convex polygon `hull` (grown by `pad`).
+bool InsideConvex(const std::vector<Vec2>& hull, const Vec2& p, double pad) {
+  const size_t n = hull.size();
+  if (n < 3) return false;
+  for (size_t i = 0; i < n; ++i) {
+    const Vec2& a = hull[i];
+    const Vec2& b = hull[(i + 1) % n];
+    const Vec2 e = b - a;
+    const double len = glm::length(e);
+    if ((e.x * (p.y - a.y) - e.y * (p.x - a.x)) < -pad * len) return false;
+  }
+  return true;
 }
 
 double PolygonArea(const std::vector<Vec2>& poly) {
@@ -64,4 +78,4 @@ std::vector<Vec2> ClipToRect(const std::vector<Vec2>& poly, double x0, double y0
   return cur;
 }
 
-}  // namespace etalon::detail
+}  // namespace etalon

@@ -1,6 +1,6 @@
-#include "etalon/renderer/datetime.h"
+#include "etalon/core/datetime.h"
 
-#include "etalon/renderer/error.h"
+#include "etalon/core/error.h"
 
 #include <gtest/gtest.h>
 

@@ -1,11 +1,11 @@
-// Image I/O (renderer/src/image_io.cpp, image_codecs.cpp, oiio_module.cpp): PNG and JPEG through the light
+// Image I/O (core/src/image_io.cpp, image_codecs.cpp, oiio_module.cpp): PNG and JPEG through the light
 // libpng / libjpeg path — exact round trips of 8/16-bit grey and RGB, JPEG read, corrupt and truncated
 // files as one InputError — and the layouts and formats it hands to the lazily loaded OpenImageIO module
 // (RGBA, float data, TIFF), which must keep OpenImageIO out of a process that only touches PNG and JPEG.
 // ctest runs every case in its own process, so "loaded" below is the state this case left.
-#include "etalon/renderer/image_io.h"
+#include "etalon/core/image_io.h"
 
-#include "etalon/renderer/error.h"
+#include "etalon/core/error.h"
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 #include "image_codecs.h"
 
-#include "etalon/renderer/error.h"
+#include "etalon/core/error.h"
 
 #include <fmt/format.h>
 

@@ -1,4 +1,6 @@
-#include "etalon/renderer/json_reader.h"
+#include "etalon/core/json_reader.h"
+
+#include "etalon/core/json_interop.h"
 
 #include <fmt/format.h>
 
@@ -10,40 +12,76 @@
 #include <vector>
 
 namespace etalon {
+namespace {
 
-std::string JsonReader::TypeName() const { return j_->type_name(); }
+const nlohmann::json& Value(const void* v) { return *static_cast<const nlohmann::json*>(v); }
+
+}  // namespace
+
+struct JsonReaderAccess {
+  static JsonReader Make(const nlohmann::json& v, std::string file, std::string path) {
+    return JsonReader(&v, std::move(file), std::move(path));
+  }
+  static const nlohmann::json& Of(const JsonReader& r) { return Value(r.v_); }
+};
+
+JsonReader ReadJson(const nlohmann::json& value, std::string file, std::string path) {
+  return JsonReaderAccess::Make(value, std::move(file), std::move(path));
+}
+
+const nlohmann::json& JsonValueOf(const JsonReader& reader) { return JsonReaderAccess::Of(reader); }
+
+bool JsonReader::Has(const std::string& key) const { return Value(v_).is_object() && Value(v_).contains(key); }
+bool JsonReader::IsNull() const { return Value(v_).is_null(); }
+bool JsonReader::IsObject() const { return Value(v_).is_object(); }
+bool JsonReader::IsArray() const { return Value(v_).is_array(); }
+bool JsonReader::IsString() const { return Value(v_).is_string(); }
+bool JsonReader::IsNumber() const { return Value(v_).is_number(); }
+bool JsonReader::IsBool() const { return Value(v_).is_boolean(); }
+std::string JsonReader::Dump() const { return Value(v_).dump(); }
+
+std::vector<std::string> JsonReader::Keys() const {
+  ExpectObject();
+  std::vector<std::string> keys;
+  for (auto it = Value(v_).begin(); it != Value(v_).end(); ++it) keys.push_back(it.key());
+  return keys;
+}
 
 std::string JsonReader::ChildPath(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
 
 JsonReader JsonReader::operator[](const std::string& key) const {
+  const nlohmann::json& J = Value(v_);
   ExpectObject();
-  auto it = j_->find(key);
-  if (it == j_->end()) throw InputError(file_, ChildPath(key), "required key is missing");
-  return Child(*it, ChildPath(key));
+  auto it = J.find(key);
+  if (it == J.end()) throw InputError(file_, ChildPath(key), "required key is missing");
+  return Child(&*it, ChildPath(key));
 }
 
 JsonReader JsonReader::At(size_t i) const {
+  const nlohmann::json& J = Value(v_);
   ExpectArray();
-  if (i >= j_->size()) Fail(fmt::format("needs at least {} elements, has {}", i + 1, j_->size()));
-  return Child((*j_)[i], fmt::format("{}[{}]", path_, i));
+  if (i >= J.size()) Fail(fmt::format("needs at least {} elements, has {}", i + 1, J.size()));
+  return Child(&J[i], fmt::format("{}[{}]", path_, i));
 }
 
 size_t JsonReader::Size() const {
+  const nlohmann::json& J = Value(v_);
   ExpectArray();
-  return j_->size();
+  return J.size();
 }
 
 void JsonReader::ExpectObject() const {
-  if (!j_->is_object()) Fail(fmt::format("must be an object, got {}", Describe()));
+  if (!IsObject()) Fail(fmt::format("must be an object, got {}", Describe()));
 }
 
 void JsonReader::ExpectArray() const {
-  if (!j_->is_array()) Fail(fmt::format("must be an array, got {}", Describe()));
+  if (!IsArray()) Fail(fmt::format("must be an array, got {}", Describe()));
 }
 
 void JsonReader::CheckKeys(std::initializer_list<const char*> allowed) const {
+  const nlohmann::json& J = Value(v_);
   ExpectObject();
-  for (auto it = j_->begin(); it != j_->end(); ++it) {
+  for (auto it = J.begin(); it != J.end(); ++it) {
     const std::string& k = it.key();
     if (!k.empty() && k[0] == '_') continue;
     bool ok = false;
@@ -57,19 +95,21 @@ void JsonReader::CheckKeys(std::initializer_list<const char*> allowed) const {
 }
 
 std::string JsonReader::Describe() const {
-  if (j_->is_number() || j_->is_boolean() || j_->is_null()) return j_->dump();
-  if (j_->is_string()) {
-    std::string s = j_->dump();  // quoted and escaped: never spans lines
+  const nlohmann::json& J = Value(v_);
+  if (J.is_number() || J.is_boolean() || J.is_null()) return J.dump();
+  if (J.is_string()) {
+    std::string s = J.dump();  // quoted and escaped: never spans lines
     if (s.size() > 40) s = s.substr(0, 36) + "...\"";
     return "string " + s;
   }
-  if (j_->is_array()) return fmt::format("an array of {}", j_->size());
-  return j_->type_name();
+  if (J.is_array()) return fmt::format("an array of {}", J.size());
+  return J.type_name();
 }
 
 double JsonReader::Number() const {
-  if (!j_->is_number()) Fail(fmt::format("must be a number, got {}", Describe()));
-  const double v = j_->get<double>();
+  const nlohmann::json& J = Value(v_);
+  if (!J.is_number()) Fail(fmt::format("must be a number, got {}", Describe()));
+  const double v = J.get<double>();
   if (!std::isfinite(v)) Fail("must be a finite number");
   return v;
 }
@@ -93,18 +133,19 @@ double JsonReader::NonNegative() const {
 }
 
 int JsonReader::Int() const {
-  if (!j_->is_number_integer()) {
-    if (j_->is_number()) {
-      const double v = j_->get<double>();
+  const nlohmann::json& J = Value(v_);
+  if (!J.is_number_integer()) {
+    if (J.is_number()) {
+      const double v = J.get<double>();
       if (std::isfinite(v) && v == std::floor(v) && std::fabs(v) < 2e9) return static_cast<int>(v);
     }
     Fail(fmt::format("must be an integer, got {}", Describe()));
   }
-  if (j_->is_number_unsigned()) {
-    if (j_->get<unsigned long long>() > 2000000000ULL) Fail(fmt::format("integer out of range, got {}", j_->dump()));
-    return static_cast<int>(j_->get<unsigned long long>());
+  if (J.is_number_unsigned()) {
+    if (J.get<unsigned long long>() > 2000000000ULL) Fail(fmt::format("integer out of range, got {}", J.dump()));
+    return static_cast<int>(J.get<unsigned long long>());
   }
-  const auto v = j_->get<long long>();
+  const auto v = J.get<long long>();
   if (v < -2000000000LL || v > 2000000000LL) Fail(fmt::format("integer out of range, got {}", v));
   return static_cast<int>(v);
 }
@@ -116,23 +157,27 @@ int JsonReader::IntIn(int lo, int hi) const {
 }
 
 bool JsonReader::Bool() const {
-  if (!j_->is_boolean()) Fail(fmt::format("must be true or false, got {}", Describe()));
-  return j_->get<bool>();
+  const nlohmann::json& J = Value(v_);
+  if (!J.is_boolean()) Fail(fmt::format("must be true or false, got {}", Describe()));
+  return J.get<bool>();
 }
 
 std::string JsonReader::String() const {
-  if (!j_->is_string()) Fail(fmt::format("must be a string, got {}", Describe()));
-  return j_->get<std::string>();
+  const nlohmann::json& J = Value(v_);
+  if (!J.is_string()) Fail(fmt::format("must be a string, got {}", Describe()));
+  return J.get<std::string>();
 }
 
 Vec3 JsonReader::Vec3Value() const {
-  if (!j_->is_array() || j_->size() != 3) Fail(fmt::format("must be an array of 3 numbers [x, y, z], got {}", Describe()));
+  const nlohmann::json& J = Value(v_);
+  if (!J.is_array() || J.size() != 3) Fail(fmt::format("must be an array of 3 numbers [x, y, z], got {}", Describe()));
   return {At(0).Number(), At(1).Number(), At(2).Number()};
 }
 
 Rgb JsonReader::RgbValue() const {
-  if (j_->is_number()) return Rgb(Number());
-  if (!j_->is_array() || j_->size() != 3)
+  const nlohmann::json& J = Value(v_);
+  if (J.is_number()) return Rgb(Number());
+  if (!J.is_array() || J.size() != 3)
     Fail(fmt::format("must be a number or an array of 3 numbers [r, g, b], got {}", Describe()));
   return {At(0).Number(), At(1).Number(), At(2).Number()};
 }
@@ -289,7 +334,10 @@ nlohmann::json ParseJsonText(const std::string& text, const std::string& file) {
   throw InputError(file, b.errorPath, fmt::format("{} (line {}, column {})", b.errorProblem, line, col));
 }
 
-nlohmann::json LoadJsonFile(const std::string& file) {
+namespace {
+
+// The text of a JSON file, with the file named in every error.
+std::string ReadJsonText(const std::string& file) {
   constexpr std::uintmax_t kMaxBytes = 256u << 20;
   if (file.empty()) throw InputError("", "", "cannot open a JSON file with an empty name");
   std::error_code ec;
@@ -305,7 +353,32 @@ nlohmann::json LoadJsonFile(const std::string& file) {
   }
   if (in.bad()) throw InputError(file, "", "cannot read file");
   if (text.find_first_not_of(" \t\r\n") == std::string::npos) throw InputError(file, "", "file is empty");
-  return ParseJsonText(text, file);
+  return text;
 }
+
+}  // namespace
+
+nlohmann::json LoadJsonFile(const std::string& file) {
+  return ParseJsonText(ReadJsonText(file), file);
+}
+
+struct JsonDocument::Impl {
+  nlohmann::json root;
+};
+
+JsonDocument::JsonDocument(std::unique_ptr<Impl> impl, std::string file) : impl_(std::move(impl)), file_(std::move(file)) {}
+JsonDocument::JsonDocument(JsonDocument&&) noexcept = default;
+JsonDocument& JsonDocument::operator=(JsonDocument&&) noexcept = default;
+JsonDocument::~JsonDocument() = default;
+
+JsonDocument JsonDocument::Load(const std::string& file) {
+  return JsonDocument(std::make_unique<Impl>(Impl{LoadJsonFile(file)}), file);
+}
+
+JsonDocument JsonDocument::Parse(const std::string& text, const std::string& file) {
+  return JsonDocument(std::make_unique<Impl>(Impl{ParseJsonText(text, file)}), file);
+}
+
+JsonReader JsonDocument::Root() const { return JsonReader(&impl_->root, file_, ""); }
 
 }  // namespace etalon

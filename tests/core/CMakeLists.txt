@@ -1,0 +1,10 @@
+etalon_add_test(NAME core_tests
+  SOURCES
+    atomic_file_test.cpp
+    colour_test.cpp
+    datetime_test.cpp
+    geometry2d_test.cpp
+    image_io_test.cpp
+    json_reader_test.cpp
+    rng_test.cpp
+  DEPS etalon::core)
