@@ -18,6 +18,7 @@ PACKAGES=(
   libcli11-dev           # command line
   libtbb-dev             # work-stealing parallel loops
   libfmt-dev             # formatting of messages and reports
+  clang-format           # the format check of CI (scripts/check_format.sh)
   povray                 # independent CSG tracer for the cross-check tests
 )
 

@@ -7,18 +7,10 @@
 // in-process with etalon (all cores, best of N, then one thread) and with `povray` (same size, no AA, all
 // cores), and prints the times, their ratio and etalon's rays per second per core. `--kernels` times the
 // ray–primitive kernels in float and in double on the same rays (the precision decision).
-#include "etalon/core/atomic_file.h"
-#include "etalon/core/rng.h"
-#include "etalon/core/image_io.h"
-#include "etalon/core/json_interop.h"
-#include "etalon/renderer/render.h"
-#include "etalon/renderer/scene_io.h"
-#include "etalon/datasets_synth/povray_export.h"
+#include <fmt/format.h>
+#include <time.h>
 
 #include <CLI/CLI.hpp>
-#include <fmt/format.h>
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -26,11 +18,18 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
 #include <vector>
 
-#include <time.h>
+#include "etalon/core/atomic_file.h"
+#include "etalon/core/image_io.h"
+#include "etalon/core/json_interop.h"
+#include "etalon/core/rng.h"
+#include "etalon/datasets_synth/povray_export.h"
+#include "etalon/renderer/render.h"
+#include "etalon/renderer/scene_io.h"
 
 namespace etalon::bench {
 namespace {
@@ -51,9 +50,10 @@ json Cone(json base, double r0, json top, double r1) {
 json Sphere(json c, double r) { return {{"sphere", {{"center", c}, {"radius", r}}}}; }
 // A gable prism along x over [x0, x1], half-width w, eaves at z0, ridge h above them (5 planes).
 json Prism(double x0, double x1, double w, double z0, double h) {
-  return {{"polyhedron",
-           {{"planes", json::array({json::array({1, 0, 0, -x0}), json::array({-1, 0, 0, x1}), json::array({0, 0, 1, -z0}),
-                                    json::array({0, h, -w, h * w + w * z0}), json::array({0, -h, -w, h * w + w * z0})})}}}};
+  return {
+      {"polyhedron",
+       {{"planes", json::array({json::array({1, 0, 0, -x0}), json::array({-1, 0, 0, x1}), json::array({0, 0, 1, -z0}),
+                                json::array({0, h, -w, h * w + w * z0}), json::array({0, -h, -w, h * w + w * z0})})}}}};
 }
 json Union(std::vector<json> c) { return {{"union", std::move(c)}}; }
 json Difference(std::vector<json> c) { return {{"difference", std::move(c)}}; }
@@ -75,23 +75,24 @@ json Tank(Rng& rng) {
                 WithMaterial(Difference({Cyl(A(0, 0, zb), A(0, 0, zb + 0.25), r + 0.08),
                                          Cyl(A(0, 0, zb - 0.1), A(0, 0, zb + 0.35), r - 0.02)}),
                              RandomMaterial(rng, 0.6)),
-                Box(r - 0.05, -0.15, 0, r + 0.15, 0.15, h),
-                Cyl(A(0, -r - 0.6, 0.3), A(0, r + 0.6, 0.3), 0.12), Sphere(A(0, r + 0.6, 0.3), 0.22)});
+                Box(r - 0.05, -0.15, 0, r + 0.15, 0.15, h), Cyl(A(0, -r - 0.6, 0.3), A(0, r + 0.6, 0.3), 0.12),
+                Sphere(A(0, r + 0.6, 0.3), 0.22)});
 }
 
 // Hall: 7 planar + 2 quadric (a box with three windows and a door cut out, a gable roof, chimney, vent, lamp).
 json Hall(Rng& rng) {
-  const double L = rng.Uniform(3.0, 4.5), W = rng.Uniform(2.0, 3.0), H = rng.Uniform(1.8, 3.0), roof = rng.Uniform(0.6, 1.2);
+  const double L = rng.Uniform(3.0, 4.5), W = rng.Uniform(2.0, 3.0), H = rng.Uniform(1.8, 3.0),
+               roof = rng.Uniform(0.6, 1.2);
   std::vector<json> body = {Box(-L / 2, -W / 2, 0, L / 2, W / 2, H)};
   for (int i = 0; i < 3; ++i) {
     const double x = -L / 2 + L * (i + 1) / 4.0;
     body.push_back(Box(x - 0.3, -W / 2 - 0.1, 0.45 * H, x + 0.3, -W / 2 + 0.15, 0.75 * H));
   }
   body.push_back(Box(-0.35, W / 2 - 0.15, 0, 0.35, W / 2 + 0.1, 0.6 * H));
-  return Union({Difference(body), WithMaterial(Prism(-L / 2 - 0.1, L / 2 + 0.1, W / 2 + 0.15, H, roof), RandomMaterial(rng, 0.3)),
+  return Union({Difference(body),
+                WithMaterial(Prism(-L / 2 - 0.1, L / 2 + 0.1, W / 2 + 0.15, H, roof), RandomMaterial(rng, 0.3)),
                 Box(L / 4 - 0.2, 0.1, H, L / 4 + 0.2, 0.5, H + roof + 0.6),
-                Cyl(A(-L / 4, 0, H), A(-L / 4, 0, H + roof + 0.4), 0.15),
-                Sphere(A(0, -W / 2 - 0.25, 0.85 * H), 0.18)});
+                Cyl(A(-L / 4, 0, H), A(-L / 4, 0, H + roof + 0.4), 0.15), Sphere(A(0, -W / 2 - 0.25, 0.85 * H), 0.18)});
 }
 
 // Machine: 4 planar + 4 quadric (a base, a horizontal drum, a dome, a funnel, a drilled bracket, a hopper,
@@ -130,7 +131,8 @@ json MakeBenchScene(std::uint64_t seed, int size, int objects) {
   constexpr double kCell = 6.5;
   std::vector<int> cells(kGrid * kGrid);
   for (int i = 0; i < kGrid * kGrid; ++i) cells[static_cast<size_t>(i)] = i;
-  for (int i = kGrid * kGrid - 1; i > 0; --i) std::swap(cells[static_cast<size_t>(i)], cells[static_cast<size_t>(rng.UniformInt(0, i))]);
+  for (int i = kGrid * kGrid - 1; i > 0; --i)
+    std::swap(cells[static_cast<size_t>(i)], cells[static_cast<size_t>(rng.UniformInt(0, i))]);
   json objs = json::array();
   const char* kinds[] = {"tank", "hall", "machine", "rack"};
   for (int k = 0; k < std::min(objects, kGrid * kGrid); ++k) {
@@ -139,13 +141,19 @@ json MakeBenchScene(std::uint64_t seed, int size, int objects) {
     json csg = kind == 0 ? Tank(rng) : kind == 1 ? Hall(rng) : kind == 2 ? Machine(rng) : Rack(rng);
     json model = {{"name", fmt::format("{}_{}", kinds[kind], k)}, {"material", RandomMaterial(rng, 0.4)}, {"csg", csg}};
     objs.push_back({{"model", model},
-                    {"position", A((cell % kGrid) * kCell + rng.Uniform(-0.6, 0.6), (cell / kGrid) * kCell + rng.Uniform(-0.6, 0.6), 0)},
+                    {"position", A((cell % kGrid) * kCell + rng.Uniform(-0.6, 0.6),
+                                   (cell / kGrid) * kCell + rng.Uniform(-0.6, 0.6), 0)},
                     {"azimuth_deg", rng.Uniform(0, 360)}});
   }
   const double c = 0.5 * (kGrid - 1) * kCell;
   return {{"_comment", fmt::format("etalon_render_bench plant, seed {}", seed)},
-          {"camera", {{"position", A(c - 34, c - 44, 30)}, {"look_at", A(c, c + 2, 0)}, {"up", A(0, 0, 1)},
-                      {"width", size}, {"height", size}, {"hfov_deg", 44}}},
+          {"camera",
+           {{"position", A(c - 34, c - 44, 30)},
+            {"look_at", A(c, c + 2, 0)},
+            {"up", A(0, 0, 1)},
+            {"width", size},
+            {"height", size},
+            {"hfov_deg", 44}}},
           {"sun", {{"azimuth_deg", 135}, {"elevation_deg", 35}}},
           {"sky", {{"diffuse_ratio", 0.2}}},
           {"ground", {{"height", 0}, {"albedo", 0.35}}},
@@ -223,7 +231,9 @@ struct KVec {
   T x, y, z;
 };
 template <class T>
-inline T Dot(const KVec<T>& a, const KVec<T>& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+inline T Dot(const KVec<T>& a, const KVec<T>& b) {
+  return a.x * b.x + a.y * b.y + a.z * b.z;
+}
 
 template <class T>
 struct KPrim {
@@ -236,7 +246,9 @@ struct KPrim {
 };
 
 template <class T>
-KVec<T> Conv(const Vec3& v) { return {static_cast<T>(v.x), static_cast<T>(v.y), static_cast<T>(v.z)}; }
+KVec<T> Conv(const Vec3& v) {
+  return {static_cast<T>(v.x), static_cast<T>(v.y), static_cast<T>(v.z)};
+}
 
 // The quadric in world axes about its origin (a Quadric with its own frame is expanded: Fᵀ A F, Fᵀ b).
 template <class Q>
@@ -282,8 +294,10 @@ inline bool KernelIntersect(const KPrim<T>& p, const KVec<T>& o, const KVec<T>& 
       continue;
     }
     const T t = -num / denom;
-    if (denom > T(0)) lo = t > lo ? t : lo;
-    else hi = t < hi ? t : hi;
+    if (denom > T(0))
+      lo = t > lo ? t : lo;
+    else
+      hi = t < hi ? t : hi;
     if (!(lo < hi)) return false;
   }
   if (!p.quadric) {
@@ -291,7 +305,8 @@ inline bool KernelIntersect(const KPrim<T>& p, const KVec<T>& o, const KVec<T>& 
     return true;
   }
   const KVec<T> x0{o.x - p.o.x, o.y - p.o.y, o.z - p.o.z};
-  const KVec<T> Ad{Dot(KVec<T>{p.A[0][0], p.A[0][1], p.A[0][2]}, dir), Dot(KVec<T>{p.A[1][0], p.A[1][1], p.A[1][2]}, dir),
+  const KVec<T> Ad{Dot(KVec<T>{p.A[0][0], p.A[0][1], p.A[0][2]}, dir),
+                   Dot(KVec<T>{p.A[1][0], p.A[1][1], p.A[1][2]}, dir),
                    Dot(KVec<T>{p.A[2][0], p.A[2][1], p.A[2][2]}, dir)};
   const KVec<T> Ax{Dot(KVec<T>{p.A[0][0], p.A[0][1], p.A[0][2]}, x0) + p.b.x,
                    Dot(KVec<T>{p.A[1][0], p.A[1][1], p.A[1][2]}, x0) + p.b.y,
@@ -310,8 +325,14 @@ inline bool KernelIntersect(const KPrim<T>& p, const KVec<T>& o, const KVec<T>& 
     return true;
   }
   // Inside outside the roots: the first inside part of [lo, hi].
-  if (lo < r0) { tHit = lo; return true; }
-  if (r1 < hi) { tHit = std::max(lo, r1); return true; }
+  if (lo < r0) {
+    tHit = lo;
+    return true;
+  }
+  if (r1 < hi) {
+    tHit = std::max(lo, r1);
+    return true;
+  }
   return false;
 }
 
@@ -446,23 +467,23 @@ int Run(const Args& args) {
   const Scene scene = BuildScene(ParseSceneDescription(ReadJson(sceneJson, scenePath, "")));
   const double buildMs = Ms(tb, Clock::now());
   const SceneCounts n = Count(scene);
-  std::cout << fmt::format("  scene: {} objects, {} primitives ({} quadric, {} planar), {} surfaces ({} quadric, {} "
-                           "planes); built in {:.1f} ms\n",
-                           n.objects, n.primitives, n.quadricPrims, n.planarPrims, n.planes + n.quadrics, n.quadrics,
-                           n.planes, buildMs);
+  std::cout << fmt::format(
+      "  scene: {} objects, {} primitives ({} quadric, {} planar), {} surfaces ({} quadric, {} "
+      "planes); built in {:.1f} ms\n",
+      n.objects, n.primitives, n.quadricPrims, n.planarPrims, n.planes + n.quadrics, n.quadrics, n.planes, buildMs);
 
   json results = {{"size", args.size},
-                   {"seed", args.seed},
-                   {"cores", cores},
-                   {"cpu", CpuModel()},
-                   {"scene",
-                    {{"objects", n.objects},
-                     {"primitives", n.primitives},
-                     {"quadric_primitives", n.quadricPrims},
-                     {"planar_primitives", n.planarPrims},
-                     {"surfaces", n.planes + n.quadrics},
-                     {"quadric_surfaces", n.quadrics},
-                     {"planes", n.planes}}}};
+                  {"seed", args.seed},
+                  {"cores", cores},
+                  {"cpu", CpuModel()},
+                  {"scene",
+                   {{"objects", n.objects},
+                    {"primitives", n.primitives},
+                    {"quadric_primitives", n.quadricPrims},
+                    {"planar_primitives", n.planarPrims},
+                    {"surfaces", n.planes + n.quadrics},
+                    {"quadric_surfaces", n.quadrics},
+                    {"planes", n.planes}}}};
 
   // etalon, all cores then one.
   RenderOptions warm;
@@ -473,17 +494,20 @@ int Run(const Args& args) {
   const double raysPerSecPerCore = rays / (all.bestMs * 1e-3) / cores;
   const double raysPerSecOneThread = rays / (one.bestMs * 1e-3);
   const double raysPerCpuSec = rays / (all.bestCpuMs * 1e-3);
-  std::cout << fmt::format("  etalon  {} threads: best {:.1f} ms wall (median {:.1f}) of {}, {:.1f} CPU-ms; {} primary + "
-                           "{} shadow rays ({} skipped by shadow shells) → {:.3g} rays/s/core (wall), {:.3g} rays per "
-                           "CPU-second\n",
-                           cores, all.bestMs, all.medianMs, args.runs, all.bestCpuMs, all.stats.primaryRays,
-                           all.stats.shadowRays, all.stats.shadowRaysSkipped, raysPerSecPerCore, raysPerCpuSec);
-  std::cout << fmt::format("  etalon  primary rays: {:.3f} part searches per ray (screen-tile candidates whose box the ray "
-                           "enters before the best hit)\n",
-                           static_cast<double>(all.stats.objectTests) / static_cast<double>(all.stats.primaryRays));
-  std::cout << fmt::format("  etalon  1 thread:  best {:.1f} ms wall, {:.1f} CPU-ms → {:.3g} rays/s; parallel speed-up "
-                           "{:.2f}×\n",
-                           one.bestMs, one.bestCpuMs, raysPerSecOneThread, one.bestMs / all.bestMs);
+  std::cout << fmt::format(
+      "  etalon  {} threads: best {:.1f} ms wall (median {:.1f}) of {}, {:.1f} CPU-ms; {} primary + "
+      "{} shadow rays ({} skipped by shadow shells) → {:.3g} rays/s/core (wall), {:.3g} rays per "
+      "CPU-second\n",
+      cores, all.bestMs, all.medianMs, args.runs, all.bestCpuMs, all.stats.primaryRays, all.stats.shadowRays,
+      all.stats.shadowRaysSkipped, raysPerSecPerCore, raysPerCpuSec);
+  std::cout << fmt::format(
+      "  etalon  primary rays: {:.3f} part searches per ray (screen-tile candidates whose box the ray "
+      "enters before the best hit)\n",
+      static_cast<double>(all.stats.objectTests) / static_cast<double>(all.stats.primaryRays));
+  std::cout << fmt::format(
+      "  etalon  1 thread:  best {:.1f} ms wall, {:.1f} CPU-ms → {:.3g} rays/s; parallel speed-up "
+      "{:.2f}×\n",
+      one.bestMs, one.bestCpuMs, raysPerSecOneThread, one.bestMs / all.bestMs);
   WriteImage(outDir + "/etalon.png", EncodeDisplay(all.output.radiance, AutoExposure(scene.lighting), 8));
   results["etalon"] = {{"threads", cores},
                        {"best_ms", all.bestMs},
@@ -535,14 +559,18 @@ int Run(const Args& args) {
         wall = std::min(wall, res.wallSeconds * 1e3);
         parse = res.parseSeconds * 1e3;
       }
-      std::cout << fmt::format("  povray  {:<6} +WT{}: trace {:.1f} ms wall, {:.1f} CPU-ms (best of {}); parse {:.1f} ms; "
-                               "process {:.1f} ms wall → etalon {:.2f}× faster (trace wall), {:.2f}× (CPU), {:.2f}× "
-                               "(process wall)\n",
-                               v.name, cores, trace, cpu, args.povRuns, parse, wall, trace / all.bestMs,
-                               cpu / all.bestCpuMs, wall / all.bestMs);
-      pov[v.name] = {{"trace_ms", trace},          {"trace_cpu_ms", cpu},
-                     {"parse_ms", parse},          {"wall_ms", wall},
-                     {"ratio_trace", trace / all.bestMs}, {"ratio_cpu", cpu / all.bestCpuMs},
+      std::cout << fmt::format(
+          "  povray  {:<6} +WT{}: trace {:.1f} ms wall, {:.1f} CPU-ms (best of {}); parse {:.1f} ms; "
+          "process {:.1f} ms wall → etalon {:.2f}× faster (trace wall), {:.2f}× (CPU), {:.2f}× "
+          "(process wall)\n",
+          v.name, cores, trace, cpu, args.povRuns, parse, wall, trace / all.bestMs, cpu / all.bestCpuMs,
+          wall / all.bestMs);
+      pov[v.name] = {{"trace_ms", trace},
+                     {"trace_cpu_ms", cpu},
+                     {"parse_ms", parse},
+                     {"wall_ms", wall},
+                     {"ratio_trace", trace / all.bestMs},
+                     {"ratio_cpu", cpu / all.bestCpuMs},
                      {"ratio_wall", wall / all.bestMs}};
       if (bestTrace == 0 || trace < bestTrace) bestTrace = trace;
       if (bestCpu == 0 || cpu < bestCpu) bestCpu = cpu;

@@ -1,13 +1,6 @@
 // `etalon bench [--quick | --full] --out DIR`: run time against error over seeded synthetic sets, with the
 // baselines of docs/benchmarks.md in the same run (../shared/contract.md).
-#include "commands.h"
-
-#include "etalon/core/atomic_file.h"
-#include "etalon/bench/report.h"
-#include "etalon/core/error.h"
-
 #include <fmt/format.h>
-#include <opencv2/core.hpp>
 #include <tbb/global_control.h>
 #include <unistd.h>
 
@@ -15,7 +8,13 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <opencv2/core.hpp>
 #include <thread>
+
+#include "commands.h"
+#include "etalon/bench/report.h"
+#include "etalon/core/atomic_file.h"
+#include "etalon/core/error.h"
 
 namespace etalon::app {
 namespace {
@@ -99,8 +98,8 @@ int RunBench(const BenchArgs& a) {
     const double eta = elapsed / done * static_cast<double>(totalRuns - done);
     if (!tty) {  // a log: one line per photo, once every configuration has recognised it
       if (!a.quiet && done % configs.size() == 0)
-        std::cerr << fmt::format("bench: photo {}/{} done ({} elapsed, ETA {})\n", photo + 1, photos,
-                                 Duration(elapsed), Duration(eta));
+        std::cerr << fmt::format("bench: photo {}/{} done ({} elapsed, ETA {})\n", photo + 1, photos, Duration(elapsed),
+                                 Duration(eta));
       return;
     }
     constexpr int kBar = 30;
@@ -116,10 +115,11 @@ int RunBench(const BenchArgs& a) {
   if (!a.quiet && !tty)
     for (size_t i = 0; i < records.size(); ++i) {
       const BenchRecord& r = records[i];
-      std::cerr << fmt::format("bench: [{}/{}] {}: median {:.0f} ms CPU, {:.0f} ms wall, type accuracy {:.2f}, error "
-                               "{:.2f}\n",
-                               i + 1, configs.size(), r.config.name, r.cpuMedian_ms, r.metrics.latencyMedian_ms,
-                               r.metrics.typeAccuracy, r.error);
+      std::cerr << fmt::format(
+          "bench: [{}/{}] {}: median {:.0f} ms CPU, {:.0f} ms wall, type accuracy {:.2f}, error "
+          "{:.2f}\n",
+          i + 1, configs.size(), r.config.name, r.cpuMedian_ms, r.metrics.latencyMedian_ms, r.metrics.typeAccuracy,
+          r.error);
     }
   CompareRecords(records);
 
@@ -130,13 +130,15 @@ int RunBench(const BenchArgs& a) {
                              a.seed != 1 ? fmt::format(" --seed {}", a.seed) : "",
                              a.threads != 1 ? fmt::format(" --threads {}", a.threads) : "",
                              a.repeats > 0 ? fmt::format(" --repeats {}", a.repeats) : "");
-  info.machine = MachineDescription() + fmt::format(", {} worker thread(s), least CPU time of {} run(s) per recognition, "
-                                                    "configurations interleaved photo by photo",
-                                                    a.threads > 0 ? std::to_string(a.threads) : "all", repeats);
+  info.machine = MachineDescription() + fmt::format(
+                                            ", {} worker thread(s), least CPU time of {} run(s) per recognition, "
+                                            "configurations interleaved photo by photo",
+                                            a.threads > 0 ? std::to_string(a.threads) : "all", repeats);
   info.conditionsAzimuthStep_deg = sets.cases.empty() ? 5.0 : sets.cases[0].conditions.search.azimuthStep_deg;
   for (const BenchCase& c : sets.cases) {
     const bool lm = c.set == "landmark";
-    (c.truth.objectFree ? (lm ? info.landmarkEmpty : info.conveyorEmpty) : (lm ? info.landmarkPhotos : info.conveyorPhotos))++;
+    (c.truth.objectFree ? (lm ? info.landmarkEmpty : info.conveyorEmpty)
+                        : (lm ? info.landmarkPhotos : info.conveyorPhotos))++;
   }
   info.width = so.width;
   info.height = so.height;
@@ -145,11 +147,11 @@ int RunBench(const BenchArgs& a) {
   info.totalMs = std::chrono::duration<double, std::milli>(Clock::now() - tStart).count();
   WriteBenchOutputs(a.out, records, info);
   const ParetoStatus ps = DefaultParetoStatus(records), pj = DefaultJointParetoStatus(records);
-  std::cout << fmt::format("bench: {} configurations × {} photos in {}; default {} the wrong-answer Pareto front (time "
-                           "gap {:+.0f} %), {} the joint front of every error measure (time gap {:+.0f} %); results in {}\n",
-                           records.size(), sets.cases.size(), Duration(info.totalMs / 1000),
-                           ps.onFront ? "on" : "not on", 100 * ps.timeGap, pj.onFront ? "on" : "not on",
-                           100 * pj.timeGap, a.out);
+  std::cout << fmt::format(
+      "bench: {} configurations × {} photos in {}; default {} the wrong-answer Pareto front (time "
+      "gap {:+.0f} %), {} the joint front of every error measure (time gap {:+.0f} %); results in {}\n",
+      records.size(), sets.cases.size(), Duration(info.totalMs / 1000), ps.onFront ? "on" : "not on", 100 * ps.timeGap,
+      pj.onFront ? "on" : "not on", 100 * pj.timeGap, a.out);
   return 0;
 }
 
@@ -157,8 +159,10 @@ int RunBench(const BenchArgs& a) {
 
 void AddBenchCommand(CLI::App& root, Action& action) {
   auto args = std::make_shared<BenchArgs>();
-  CLI::App* c = root.add_subcommand("bench", "Run time against error: sweep the recogniser's knobs and the baselines over seeded synthetic sets");
-  CLI::Option* quick = c->add_flag("--quick", args->quick, "A small set and a few configurations (the default; < 2 min)");
+  CLI::App* c = root.add_subcommand(
+      "bench", "Run time against error: sweep the recogniser's knobs and the baselines over seeded synthetic sets");
+  CLI::Option* quick =
+      c->add_flag("--quick", args->quick, "A small set and a few configurations (the default; < 2 min)");
   c->add_flag("--full", args->full, "The full sweep")->excludes(quick);
   c->add_option("--out", args->out, "Output directory (results.csv, results.json, results.md, pareto.png)")->required();
   c->add_option("--cases", args->cases, "Part photos of the conveyor set (the other subsets scale with it)")
@@ -171,9 +175,7 @@ void AddBenchCommand(CLI::App& root, Action& action) {
                 "Times each recognition is repeated; the least CPU time is kept (default: 2 in full mode, 1 in quick)")
       ->check(CLI::Range(1, 100));
   c->add_flag("-q,--quiet", args->quiet, "No progress on stderr");
-  c->callback([args, &action] {
-    action = [args] { return RunBench(*args); };
-  });
+  c->callback([args, &action] { action = [args] { return RunBench(*args); }; });
 }
 
 }  // namespace etalon::app

@@ -5,9 +5,9 @@
 #include <sstream>
 
 #include "commands.h"
+#include "etalon/core/error.h"
 #include "etalon/demo/conveyor.h"
 #include "etalon/demo/landing.h"
-#include "etalon/core/error.h"
 
 namespace etalon::app {
 namespace {

@@ -1,15 +1,5 @@
 // `etalon evaluate --set DIR`: runs `recognize` over a generated set (etalon synth) and scores it.
-#include "commands.h"
-#include "photo_input.h"
-
-#include "etalon/core/atomic_file.h"
-#include "etalon/bench/run_case.h"
-#include "etalon/recognition/evaluation.h"
-#include "etalon/core/image_io.h"
-#include "etalon/core/json_interop.h"
-
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 
 #include <chrono>
 #include <ctime>
@@ -17,6 +7,15 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "etalon/bench/run_case.h"
+#include "etalon/core/atomic_file.h"
+#include "etalon/core/image_io.h"
+#include "etalon/core/json_interop.h"
+#include "etalon/recognition/evaluation.h"
+#include "photo_input.h"
 
 namespace etalon::app {
 namespace {
@@ -38,7 +37,7 @@ Truth ReadTruth(const std::string& file) {
 }
 
 nlohmann::json TimingJson(const RecognitionTiming& t) {
-  return {{"total", t.total_ms}, {"psf", t.psf_ms}, {"render", t.render_ms}, {"correlate", t.correlate_ms},
+  return {{"total", t.total_ms}, {"psf", t.psf_ms},       {"render", t.render_ms},  {"correlate", t.correlate_ms},
           {"sweep", t.sweep_ms}, {"refine", t.refine_ms}, {"azimuth", t.azimuth_ms}};
 }
 
@@ -99,11 +98,20 @@ int RunEvaluate(const EvaluateArgs& a) {
     const Outcome o = Score(r, truth, ms);
     outcomes.push_back(o);
     timings.push_back(r.timing);
-    nlohmann::json line = {{"id", c["id"].String()}, {"object_free", truth.objectFree}, {"true_type", truth.type},
-                           {"detected", o.detected}, {"type", o.type}, {"score", o.score},
-                           {"true_azimuth_deg", truth.azimuth_deg}, {"azimuth_deg", o.azimuth_deg},
-                           {"azimuth_error_deg", o.azimuthError_deg}, {"position_error_px", o.positionError_px},
-                           {"type_correct", o.typeCorrect}, {"latency_ms", ms}, {"cpu_ms", cpu}, {"timing_ms", TimingJson(r.timing)}};
+    nlohmann::json line = {{"id", c["id"].String()},
+                           {"object_free", truth.objectFree},
+                           {"true_type", truth.type},
+                           {"detected", o.detected},
+                           {"type", o.type},
+                           {"score", o.score},
+                           {"true_azimuth_deg", truth.azimuth_deg},
+                           {"azimuth_deg", o.azimuth_deg},
+                           {"azimuth_error_deg", o.azimuthError_deg},
+                           {"position_error_px", o.positionError_px},
+                           {"type_correct", o.typeCorrect},
+                           {"latency_ms", ms},
+                           {"cpu_ms", cpu},
+                           {"timing_ms", TimingJson(r.timing)}};
     if (a.compareFlat) {
       // The same photo by the flat full-resolution search (§6.2.3's baseline): do both give the same answer?
       const auto f0 = std::chrono::steady_clock::now();
@@ -115,8 +123,11 @@ int RunEvaluate(const EvaluateArgs& a) {
       const bool same = SameAnswer(r, rf, models);
       agree += same;
       ++compared;
-      line["flat"] = {{"detected", of.detected}, {"type", of.type}, {"azimuth_deg", of.azimuth_deg},
-                      {"position_px", {rf.best.position_px.x, rf.best.position_px.y}}, {"latency_ms", fms},
+      line["flat"] = {{"detected", of.detected},
+                      {"type", of.type},
+                      {"azimuth_deg", of.azimuth_deg},
+                      {"position_px", {rf.best.position_px.x, rf.best.position_px.y}},
+                      {"latency_ms", fms},
                       {"same_answer", same}};
     }
     lines.push_back(line);
@@ -146,11 +157,13 @@ int RunEvaluate(const EvaluateArgs& a) {
     f["same_answer"] = agree;
     f["compared"] = compared;
     f["agreement"] = compared ? double(agree) / compared : 0.0;
-    const double pm = Quantile([&] {
-      std::vector<double> v;
-      for (const Outcome& o : outcomes) v.push_back(o.latency_ms);
-      return v;
-    }(), 0.5);
+    const double pm = Quantile(
+        [&] {
+          std::vector<double> v;
+          for (const Outcome& o : outcomes) v.push_back(o.latency_ms);
+          return v;
+        }(),
+        0.5);
     f["speedup_median"] = pm > 0 ? Quantile(flatMs, 0.5) / pm : 0.0;
     j["flat"] = f;
   }
@@ -168,7 +181,8 @@ int RunEvaluate(const EvaluateArgs& a) {
 
 void AddEvaluateCommand(CLI::App& root, Action& action) {
   auto args = std::make_shared<EvaluateArgs>();
-  CLI::App* c = root.add_subcommand("evaluate", "Run recognize over a generated set (etalon synth) and score it against the truth");
+  CLI::App* c = root.add_subcommand("evaluate",
+                                    "Run recognize over a generated set (etalon synth) and score it against the truth");
   c->add_option("--set", args->set, "Directory written by etalon synth (with index.json)")->required();
   c->add_option("--models", args->models, "Candidate models (default: the set's bank)")->expected(1, -1);
   c->add_option("--limit", args->limit, "Use only the first N cases")->check(CLI::Range(0, 1000000));
@@ -176,9 +190,11 @@ void AddEvaluateCommand(CLI::App& root, Action& action) {
   c->add_option("--outcomes", args->outcomes, "Write one JSON line per case here");
   c->add_option("--threshold", args->threshold, "Detection threshold")->check(CLI::Range(-1.0, 1.0));
   c->add_flag("--flat", args->flat, "No pyramid (the flat full-resolution baseline)");
-  c->add_option("--final-samples", args->finalSamples, "n×n sensor-area samples of the full-resolution references (default 1)")
+  c->add_option("--final-samples", args->finalSamples,
+                "n×n sensor-area samples of the full-resolution references (default 1)")
       ->check(CLI::Range(1, 8));
-  c->add_option("--max-scale-change", args->scaleChange, "Hypothesis cells split until the part's scale varies less than this (default 0.25)")
+  c->add_option("--max-scale-change", args->scaleChange,
+                "Hypothesis cells split until the part's scale varies less than this (default 0.25)")
       ->check(CLI::Range(0.01, 10.0));
   c->add_option("--localise-step", args->localiseStep,
                 "Azimuth step of the first (localising) coarse pass, degrees (default 90; 0: the azimuth step)")
@@ -188,7 +204,8 @@ void AddEvaluateCommand(CLI::App& root, Action& action) {
       ->check(CLI::Range(0.0, 360.0));
   c->add_flag("--compare-flat", args->compareFlat,
               "Also run the flat full-resolution search on every photo: print both runs' agreement and the speed-up");
-  c->add_flag("--no-reuse", args->noReuse, "Full-resolution confirmation by a plain render instead of the sample-reusing synthesis");
+  c->add_flag("--no-reuse", args->noReuse,
+              "Full-resolution confirmation by a plain render instead of the sample-reusing synthesis");
   c->add_flag("--no-psf", args->noPsf, "References without PSF adaptation");
   c->add_flag("-q,--quiet", args->quiet, "No progress line");
   c->callback([args, &action] { action = [args] { return RunEvaluate(*args); }; });

@@ -2,10 +2,6 @@
 //
 // Exit codes (../shared/contract.md): 0 success, 2 bad input (one line on stderr naming the file, the JSON
 // path or flag, and the problem), 1 internal failure.
-#include "commands.h"
-
-#include "etalon/core/error.h"
-
 #include <fmt/format.h>
 
 #include <cstdio>
@@ -14,6 +10,9 @@
 #include <new>
 #include <string>
 #include <string_view>
+
+#include "commands.h"
+#include "etalon/core/error.h"
 
 namespace {
 
@@ -25,11 +24,16 @@ std::string OneLine(std::string_view text) {
   out.reserve(text.size());
   for (const char ch : text) {
     const auto c = static_cast<unsigned char>(ch);
-    if (c == '\n') out += "\\n";
-    else if (c == '\r') out += "\\r";
-    else if (c == '\t') out += ' ';
-    else if (c < 0x20 || c == 0x7f) out += fmt::format("\\x{:02x}", c);
-    else out += ch;
+    if (c == '\n')
+      out += "\\n";
+    else if (c == '\r')
+      out += "\\r";
+    else if (c == '\t')
+      out += ' ';
+    else if (c < 0x20 || c == 0x7f)
+      out += fmt::format("\\x{:02x}", c);
+    else
+      out += ch;
   }
   return out;
 }
@@ -48,9 +52,10 @@ std::string ChosenSubcommand(const CLI::App& app) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"etalon — recognises which known object is in a photo, at which azimuth and where, by rendering\n"
-               "reference images of every candidate under the photo's own capture conditions (CSG ray tracing)\n"
-               "and correlating them with the photo."};
+  CLI::App app{
+      "etalon — recognises which known object is in a photo, at which azimuth and where, by rendering\n"
+      "reference images of every candidate under the photo's own capture conditions (CSG ray tracing)\n"
+      "and correlating them with the photo."};
   app.set_version_flag("--version", std::string("etalon ") + ETALON_VERSION);
   app.require_subcommand(1);
   etalon::app::Action action;
@@ -70,7 +75,8 @@ int main(int argc, char** argv) {
     bool known = false;
     for (const CLI::App* sub : app.get_subcommands({})) known = known || sub->check_name(argv[1]);
     if (!known)
-      return Report(fmt::format("unknown command \"{}\" (expected one of: {}; see etalon --help)", argv[1], commands), 2);
+      return Report(fmt::format("unknown command \"{}\" (expected one of: {}; see etalon --help)", argv[1], commands),
+                    2);
   }
 
   try {

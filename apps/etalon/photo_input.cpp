@@ -1,11 +1,11 @@
 #include "photo_input.h"
 
-#include "etalon/core/image_io.h"
-
 #include <fcntl.h>
 #include <unistd.h>
 
 #include <cstdio>
+
+#include "etalon/core/image_io.h"
 
 namespace etalon::app {
 namespace {

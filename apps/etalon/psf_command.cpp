@@ -1,17 +1,16 @@
 // `etalon psf --photo P [--roi x,y,w,h]`: the photo's blur and noise (§6.2.4).
-#include "commands.h"
-#include "photo_input.h"
-
-#include "etalon/recognition/photometry.h"
-#include "etalon/recognition/psf.h"
-#include "etalon/core/error.h"
-#include "etalon/core/image_io.h"
-
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "etalon/core/error.h"
+#include "etalon/core/image_io.h"
+#include "etalon/recognition/photometry.h"
+#include "etalon/recognition/psf.h"
+#include "photo_input.h"
 
 namespace etalon::app {
 namespace {
@@ -28,7 +27,8 @@ int RunPsf(const PsfArgs& a) {
   if (!a.roi.empty()) {
     const cv::Rect r(a.roi[0], a.roi[1], a.roi[2], a.roi[3]);
     if (r.width < 8 || r.height < 8 || (r & cv::Rect(0, 0, photo.cols, photo.rows)) != r)
-      throw InputError("", "--roi", fmt::format("must be at least 8x8 and inside the {}x{} photo", photo.cols, photo.rows));
+      throw InputError("", "--roi",
+                       fmt::format("must be at least 8x8 and inside the {}x{} photo", photo.cols, photo.rows));
     roi = r;
   }
   const PsfEstimate e = EstimatePsf(GreyInPhotoUnits(photo), roi);
@@ -55,7 +55,8 @@ int RunPsf(const PsfArgs& a) {
 
 void AddPsfCommand(CLI::App& root, Action& action) {
   auto args = std::make_shared<PsfArgs>();
-  CLI::App* c = root.add_subcommand("psf", "Estimate a photo's blur (PSF, from a straight edge) and noise (from a flat region)");
+  CLI::App* c =
+      root.add_subcommand("psf", "Estimate a photo's blur (PSF, from a straight edge) and noise (from a flat region)");
   c->add_option("--photo", args->photo, "The photo")->required();
   c->add_option("--roi", args->roi, "Measure the edge inside x,y,w,h only")->delimiter(',')->expected(4);
   c->callback([args, &action] { action = [args] { return RunPsf(*args); }; });

@@ -1,20 +1,19 @@
 // `etalon recognize --photo P --conditions C.json --models M1.json …`: type and pose of the object (§6.2).
-#include "commands.h"
-#include "photo_input.h"
-
-#include "etalon/core/atomic_file.h"
-#include "etalon/pyramid/reference.h"
-#include "etalon/recognition/recognizer.h"
-#include "etalon/core/image_io.h"
-
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "commands.h"
+#include "etalon/core/atomic_file.h"
+#include "etalon/core/image_io.h"
+#include "etalon/pyramid/reference.h"
+#include "etalon/recognition/recognizer.h"
+#include "photo_input.h"
 
 namespace etalon::app {
 namespace {
@@ -66,14 +65,18 @@ void WriteOverlay(const std::string& path, const cv::Mat& photo, int bits, const
       ref.objectMask.copyTo(full(ref.rect));
       std::vector<std::vector<cv::Point>> contours;
       cv::findContours(full, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
-      cv::drawContours(disp, contours, -1, r.detected ? cv::Scalar(0, 255, 0) : cv::Scalar(0, 165, 255), 1, cv::LINE_AA);
+      cv::drawContours(disp, contours, -1, r.detected ? cv::Scalar(0, 255, 0) : cv::Scalar(0, 165, 255), 1,
+                       cv::LINE_AA);
     }
-    cv::drawMarker(disp, cv::Point(static_cast<int>(std::lround(b.position_px.x)), static_cast<int>(std::lround(b.position_px.y))),
-                   cv::Scalar(0, 0, 255), cv::MARKER_CROSS, 12, 1);
-    caption = fmt::format("{}{}  az {:.1f} deg  score {:.3f}", r.detected ? "" : "(rejected) ", b.type, b.azimuth_deg, b.score);
+    cv::drawMarker(
+        disp, cv::Point(static_cast<int>(std::lround(b.position_px.x)), static_cast<int>(std::lround(b.position_px.y))),
+        cv::Scalar(0, 0, 255), cv::MARKER_CROSS, 12, 1);
+    caption = fmt::format("{}{}  az {:.1f} deg  score {:.3f}", r.detected ? "" : "(rejected) ", b.type, b.azimuth_deg,
+                          b.score);
   }
   cv::putText(disp, caption, cv::Point(8, 20), cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(0, 0, 0), 3, cv::LINE_AA);
-  cv::putText(disp, caption, cv::Point(8, 20), cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+  cv::putText(disp, caption, cv::Point(8, 20), cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(255, 255, 255), 1,
+              cv::LINE_AA);
   cv::Mat rgb;
   cv::cvtColor(disp, rgb, cv::COLOR_BGR2RGB);
   WriteImage(path, rgb);
@@ -81,15 +84,17 @@ void WriteOverlay(const std::string& path, const cv::Mat& photo, int bits, const
 
 int RunRecognize(const RecognizeArgs& a) {
   if (a.models.empty()) throw InputError("", "--models", "give at least one candidate model file");
-  if (!a.overlay.empty() && ExtensionOf(a.overlay) != ".png") throw InputError(a.overlay, "", "--overlay must be a .png file");
+  if (!a.overlay.empty() && ExtensionOf(a.overlay) != ".png")
+    throw InputError(a.overlay, "", "--overlay must be a .png file");
   const Conditions cond = LoadConditions(a.conditions);
   std::vector<LoadedModel> models;
   for (const std::string& f : a.models) models.push_back({f, std::make_shared<Model>(LoadModel(f))});
   int bits = 8;
   const cv::Mat photo = ReadPhoto(a.photo, &bits);
   if (photo.cols != cond.scene.camera.width || photo.rows != cond.scene.camera.height)
-    throw InputError(a.photo, "", fmt::format("the photo is {}x{} but {} says camera {}x{}", photo.cols, photo.rows,
-                                              a.conditions, cond.scene.camera.width, cond.scene.camera.height));
+    throw InputError(a.photo, "",
+                     fmt::format("the photo is {}x{} but {} says camera {}x{}", photo.cols, photo.rows, a.conditions,
+                                 cond.scene.camera.width, cond.scene.camera.height));
   if (!a.dump.empty()) {
     std::error_code ec;
     std::filesystem::create_directories(a.dump, ec);
@@ -118,12 +123,13 @@ int RunRecognize(const RecognizeArgs& a) {
   for (const Candidate& c : r.candidates) j["candidates"].push_back(CandidateJson(c));
   j["psf"] = {{"model", "gaussian"}, {"sigma_px", r.psfSigma_px}, {"estimated", r.psfEstimated}};
   j["noise_sigma"] = r.noiseSigma;
-  j["pyramid"] = {{"coarsest_level", r.coarsestLevel}, {"hypothesis_cells", r.hypothesisCells}, {"second_pass", r.secondPass}};
-  j["timing_ms"] = {{"total", r.timing.total_ms}, {"psf", r.timing.psf_ms}, {"render", r.timing.render_ms},
-                    {"correlate", r.timing.correlate_ms}, {"sweep", r.timing.sweep_ms},
-                    {"refine", r.timing.refine_ms}, {"azimuth", r.timing.azimuth_ms}};
-  j["work"] = {{"references", r.timing.references}, {"rays", r.timing.rays},
-               {"rays_saved_by_reuse", r.timing.raysSavedByReuse}};
+  j["pyramid"] = {
+      {"coarsest_level", r.coarsestLevel}, {"hypothesis_cells", r.hypothesisCells}, {"second_pass", r.secondPass}};
+  j["timing_ms"] = {{"total", r.timing.total_ms},         {"psf", r.timing.psf_ms},     {"render", r.timing.render_ms},
+                    {"correlate", r.timing.correlate_ms}, {"sweep", r.timing.sweep_ms}, {"refine", r.timing.refine_ms},
+                    {"azimuth", r.timing.azimuth_ms}};
+  j["work"] = {
+      {"references", r.timing.references}, {"rays", r.timing.rays}, {"rays_saved_by_reuse", r.timing.raysSavedByReuse}};
   const std::string text = j.dump(2) + "\n";
   if (!a.out.empty()) WriteFileAtomically(a.out, text);
   if (!a.overlay.empty()) WriteOverlay(a.overlay, photo, bits, cond, models, r);
@@ -135,15 +141,21 @@ int RunRecognize(const RecognizeArgs& a) {
 
 void AddRecognizeCommand(CLI::App& root, Action& action) {
   auto args = std::make_shared<RecognizeArgs>();
-  CLI::App* c = root.add_subcommand("recognize", "Find which candidate object is in a photo, at which azimuth and where");
-  c->add_option("--photo", args->photo, "The photo (PNG/TIFF/JPEG 8 or 16 bit, or float EXR; grey or colour)")->required();
-  c->add_option("--conditions", args->conditions, "Capture conditions: a scene file without objects (+ search, psf, camera_response)")->required();
+  CLI::App* c =
+      root.add_subcommand("recognize", "Find which candidate object is in a photo, at which azimuth and where");
+  c->add_option("--photo", args->photo, "The photo (PNG/TIFF/JPEG 8 or 16 bit, or float EXR; grey or colour)")
+      ->required();
+  c->add_option("--conditions", args->conditions,
+                "Capture conditions: a scene file without objects (+ search, psf, camera_response)")
+      ->required();
   c->add_option("--models", args->models, "Candidate model files (JSON)")->required()->expected(1, -1);
   c->add_option("-o,--output", args->out, "Also write the result JSON here");
   c->add_option("--overlay", args->overlay, "Write a PNG of the photo with the found outline, type, azimuth and score");
   c->add_option("--dump-correlation", args->dump, "Write every coarse correlation map (EXR) into this directory");
-  c->add_option("--threshold", args->threshold, "Detection threshold on the final correlation (default 0.55)")->check(CLI::Range(-1.0, 1.0));
-  c->add_option("--coarsest-level", args->level, "Coarsest pyramid level (default: automatic)")->check(CLI::Range(0, 5));
+  c->add_option("--threshold", args->threshold, "Detection threshold on the final correlation (default 0.55)")
+      ->check(CLI::Range(-1.0, 1.0));
+  c->add_option("--coarsest-level", args->level, "Coarsest pyramid level (default: automatic)")
+      ->check(CLI::Range(0, 5));
   c->add_flag("--flat", args->flat, "No pyramid: search at full resolution (slow; the baseline)");
   c->add_flag("--no-psf", args->noPsf, "Do not blur references by the photo's PSF (a baseline)");
   c->add_flag("-q,--quiet", args->quiet, "Do not print the result");

@@ -1,12 +1,7 @@
 // `etalon render SCENE.json -o OUT …`: renders a scene file (../shared/contract.md).
-#include "commands.h"
-
-#include "etalon/core/atomic_file.h"
-#include "etalon/core/image_io.h"
-#include "etalon/renderer/render.h"
-#include "etalon/renderer/scene_io.h"
-
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <cerrno>
 #include <chrono>
@@ -18,8 +13,11 @@
 #include <utility>
 #include <vector>
 
-#include <fcntl.h>
-#include <unistd.h>
+#include "commands.h"
+#include "etalon/core/atomic_file.h"
+#include "etalon/core/image_io.h"
+#include "etalon/renderer/render.h"
+#include "etalon/renderer/scene_io.h"
 
 namespace etalon::app {
 namespace {
@@ -45,8 +43,9 @@ void CheckOutputPath(const std::string& path, const std::string& flag, std::init
     ++i;
   }
   if (!ok)
-    throw InputError(path, "", fmt::format("{} must be a {} file, got {}", flag, list,
-                                           ext.empty() ? "no extension" : "\"" + ext + "\""));
+    throw InputError(
+        path, "",
+        fmt::format("{} must be a {} file, got {}", flag, list, ext.empty() ? "no extension" : "\"" + ext + "\""));
   CheckWritable(path);
   std::error_code ec;
   std::filesystem::remove(CreateTemporaryBeside(path), ec);  // a file can be created there
@@ -112,7 +111,8 @@ void CheckDistinctOutputs(const std::vector<std::pair<std::string, std::string>>
       const auto a = std::filesystem::weakly_canonical(std::filesystem::absolute(outputs[i].second, ec), ec);
       const auto b = std::filesystem::weakly_canonical(std::filesystem::absolute(outputs[k].second, ec), ec);
       if (a == b)
-        throw InputError(outputs[i].second, "", fmt::format("{} names the same file as {}", outputs[i].first, outputs[k].first));
+        throw InputError(outputs[i].second, "",
+                         fmt::format("{} names the same file as {}", outputs[i].first, outputs[k].first));
     }
 }
 
@@ -125,9 +125,10 @@ int RunRender(const RenderArgs& a) {
       {"--id", &a.id}, {"--shadow", &a.shadow}, {"--depth", &a.depth}, {"--normal", &a.normal}};
   for (const auto& [flag, path] : extra) {
     if (path->empty()) continue;
-    CheckOutputPath(*path, flag, std::string(flag) == "--id" || std::string(flag) == "--shadow"
-                                     ? std::initializer_list<const char*>{".png"}
-                                     : std::initializer_list<const char*>{".exr"});
+    CheckOutputPath(*path, flag,
+                    std::string(flag) == "--id" || std::string(flag) == "--shadow"
+                        ? std::initializer_list<const char*>{".png"}
+                        : std::initializer_list<const char*>{".exr"});
     outputs.emplace_back(flag, *path);
   }
   CheckDistinctOutputs(outputs);
@@ -144,13 +145,15 @@ int RunRender(const RenderArgs& a) {
     const double w = a.width > 0 ? a.width : std::round(original.width() * double(a.height) / original.height());
     const double h = a.height > 0 ? a.height : std::round(original.height() * double(a.width) / original.width());
     if (!(w >= 1 && h >= 1 && w <= 32768 && h <= 32768))
-      throw InputError("", a.width > 0 ? "--width" : "--height",
-                       fmt::format("keeping the camera's {}x{} aspect ratio gives a {}x{} image (each side must be 1 to "
-                                   "32768); give both --width and --height",
-                                   original.width(), original.height(), w, h));
+      throw InputError(
+          "", a.width > 0 ? "--width" : "--height",
+          fmt::format("keeping the camera's {}x{} aspect ratio gives a {}x{} image (each side must be 1 to "
+                      "32768); give both --width and --height",
+                      original.width(), original.height(), w, h));
     d.camera.width = static_cast<int>(w);
     d.camera.height = static_cast<int>(h);
-    d.camera.hfov_deg = a.width > 0 || a.height == 0 ? hfov : Degrees(2.0 * std::atan(vfovTan * d.camera.width / d.camera.height));
+    d.camera.hfov_deg =
+        a.width > 0 || a.height == 0 ? hfov : Degrees(2.0 * std::atan(vfovTan * d.camera.width / d.camera.height));
   }
   const Scene scene = BuildScene(d);
   RenderWindow w = RenderWindow::Full(scene.camera);
@@ -161,8 +164,9 @@ int RunRender(const RenderArgs& a) {
     if (w.width <= 0 || w.height <= 0)
       throw InputError("", "--roi", fmt::format("the width and height must be > 0, got {}", given));
     if (w.x0 < 0 || w.y0 < 0 || w.width > scene.camera.width() - w.x0 || w.height > scene.camera.height() - w.y0)
-      throw InputError("", "--roi", fmt::format("{} does not lie inside the {}x{} image", given, scene.camera.width(),
-                                                scene.camera.height()));
+      throw InputError(
+          "", "--roi",
+          fmt::format("{} does not lie inside the {}x{} image", given, scene.camera.width(), scene.camera.height()));
   }
   w.step = a.step;
   const auto t1 = std::chrono::steady_clock::now();
@@ -178,11 +182,12 @@ int RunRender(const RenderArgs& a) {
   } else {
     // With camera optics the output is image irradiance (or exposure): the automatic scale follows (1.7.4).
     const double exposure = scene.settings.exposure > 0 ? scene.settings.exposure
-                            : scene.optics             ? AutoExposure(scene.lighting) / OpticsGain(*scene.optics)
-                                                       : AutoExposure(scene.lighting);
+                            : scene.optics              ? AutoExposure(scene.lighting) / OpticsGain(*scene.optics)
+                                                        : AutoExposure(scene.lighting);
     const int bits = a.bits > 0 ? a.bits : 8;
-    staged.Write(a.out, scene.settings.response ? EncodeWithResponse(r.radiance, exposure, bits, *scene.settings.response)
-                                                : EncodeDisplay(r.radiance, exposure, bits));
+    staged.Write(a.out, scene.settings.response
+                            ? EncodeWithResponse(r.radiance, exposure, bits, *scene.settings.response)
+                            : EncodeDisplay(r.radiance, exposure, bits));
   }
   if (!a.id.empty()) staged.Write(a.id, r.id);
   if (!a.shadow.empty()) staged.Write(a.shadow, r.shadow);
@@ -192,10 +197,11 @@ int RunRender(const RenderArgs& a) {
   const auto t3 = std::chrono::steady_clock::now();
   if (!a.quiet) {
     auto ms = [](auto x, auto y) { return std::chrono::duration<double, std::milli>(y - x).count(); };
-    std::cout << fmt::format("wrote {} ({}x{}): load {:.1f} ms, render {:.1f} ms, write {:.1f} ms; {} primary + {} shadow rays "
-                             "({} shadow rays skipped by shadow shells)\n",
-                             a.out, r.radiance.cols, r.radiance.rows, ms(t0, t1), ms(t1, t2), ms(t2, t3),
-                             r.stats.primaryRays, r.stats.shadowRays, r.stats.shadowRaysSkipped);
+    std::cout << fmt::format(
+        "wrote {} ({}x{}): load {:.1f} ms, render {:.1f} ms, write {:.1f} ms; {} primary + {} shadow rays "
+        "({} shadow rays skipped by shadow shells)\n",
+        a.out, r.radiance.cols, r.radiance.rows, ms(t0, t1), ms(t1, t2), ms(t2, t3), r.stats.primaryRays,
+        r.stats.shadowRays, r.stats.shadowRaysSkipped);
   }
   return 0;
 }
@@ -204,19 +210,27 @@ int RunRender(const RenderArgs& a) {
 
 void AddRenderCommand(CLI::App& root, Action& action) {
   auto args = std::make_shared<RenderArgs>();
-  CLI::App* c = root.add_subcommand("render", "Render a scene file to an image (and optional id/shadow/depth/normal images)");
+  CLI::App* c =
+      root.add_subcommand("render", "Render a scene file to an image (and optional id/shadow/depth/normal images)");
   c->add_option("scene", args->scene, "Scene file (JSON, see docs/file-formats.md)")->required();
-  c->add_option("-o,--output", args->out, "Output image: .exr (linear float radiance), .png or .tif (sRGB, 8 or 16 bit)")->required();
-  c->add_option("--width", args->width, "Override the image width (the field of view is kept)")->check(CLI::Range(1, 32768));
+  c->add_option("-o,--output", args->out,
+                "Output image: .exr (linear float radiance), .png or .tif (sRGB, 8 or 16 bit)")
+      ->required();
+  c->add_option("--width", args->width, "Override the image width (the field of view is kept)")
+      ->check(CLI::Range(1, 32768));
   c->add_option("--height", args->height, "Override the image height")->check(CLI::Range(1, 32768));
   c->add_option("--id", args->id, "Object-id image, 16-bit PNG: 0 nothing, 1 ground, 2+i objects[i]");
-  c->add_option("--shadow", args->shadow, "Shadow mask, 8-bit PNG: 255 where the visible point gets no direct sunlight");
+  c->add_option("--shadow", args->shadow,
+                "Shadow mask, 8-bit PNG: 255 where the visible point gets no direct sunlight");
   c->add_option("--depth", args->depth, "Distance along the ray, float EXR (inf where nothing is hit)");
   c->add_option("--normal", args->normal, "Unit normal facing the viewer, float EXR (x, y, z)");
-  c->add_option("--bit-depth", args->bits, "Bits per channel of a .png/.tif output: 8 (default) or 16")->check(CLI::IsMember({8, 16}));
+  c->add_option("--bit-depth", args->bits, "Bits per channel of a .png/.tif output: 8 (default) or 16")
+      ->check(CLI::IsMember({8, 16}));
   c->add_option("--roi", args->roi, "Render only the window x,y,w,h of the camera image")->delimiter(',')->expected(4);
-  c->add_option("--step", args->step, "Sample every k-th receptor (a pyramid level: k = 2^level)")->check(CLI::Range(1, 64));
-  c->add_option("--threads", args->threads, "Worker threads (0: all cores); the image is identical for any count")->check(CLI::Range(0, 1024));
+  c->add_option("--step", args->step, "Sample every k-th receptor (a pyramid level: k = 2^level)")
+      ->check(CLI::Range(1, 64));
+  c->add_option("--threads", args->threads, "Worker threads (0: all cores); the image is identical for any count")
+      ->check(CLI::Range(0, 1024));
   c->add_flag("-q,--quiet", args->quiet, "Print nothing on success");
   c->callback([args, &action] { action = [args] { return RunRender(*args); }; });
 }

@@ -1,11 +1,5 @@
 // `etalon sun --latitude DEG --longitude DEG --time ISO8601 [...]`: the topocentric sun position (NREL SPA) as
 // JSON, the same numbers a scene's {"latitude_deg", "longitude_deg", "time"} sun resolves to (docs/sun.md).
-#include "commands.h"
-
-#include "etalon/core/datetime.h"
-#include "etalon/core/error.h"
-#include "etalon/renderer/sun_position.h"
-
 #include <charconv>
 #include <cmath>
 #include <iomanip>
@@ -14,6 +8,11 @@
 #include <optional>
 #include <sstream>
 #include <string>
+
+#include "commands.h"
+#include "etalon/core/datetime.h"
+#include "etalon/core/error.h"
+#include "etalon/renderer/sun_position.h"
 
 namespace etalon::app {
 namespace {

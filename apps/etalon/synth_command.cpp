@@ -1,10 +1,5 @@
 // `etalon synth --out DIR [--count N] [--object-free M] [--seed S] [--width W --height H] [--models M.json ...]`:
 // writes a seeded set of synthetic conveyor photos with their conditions and ground truth (docs/datasets.md).
-#include "commands.h"
-
-#include "etalon/datasets_synth/synth.h"
-#include "etalon/core/error.h"
-
 #include <fmt/format.h>
 
 #include <charconv>
@@ -16,6 +11,10 @@
 #include <memory>
 #include <string>
 #include <vector>
+
+#include "commands.h"
+#include "etalon/core/error.h"
+#include "etalon/datasets_synth/synth.h"
 
 namespace etalon::app {
 namespace {

@@ -1,8 +1,8 @@
 #include "etalon/core/atomic_file.h"
 
-#include "etalon/core/error.h"
-
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <cerrno>
@@ -11,8 +11,7 @@
 #include <fstream>
 #include <system_error>
 
-#include <fcntl.h>
-#include <unistd.h>
+#include "etalon/core/error.h"
 
 namespace etalon {
 namespace {
@@ -47,11 +46,12 @@ std::string CreateTemporaryBeside(const std::string& path) {
   static std::atomic<int> counter{0};
   const std::filesystem::path target(path);
   const std::filesystem::path dir = DirectoryOf(target);
-  const std::filesystem::path tmp = dir / fmt::format(".{}.tmp{}-{}{}", target.stem().string(), ::getpid(), counter++,
-                                                      target.extension().string());
+  const std::filesystem::path tmp =
+      dir / fmt::format(".{}.tmp{}-{}{}", target.stem().string(), ::getpid(), counter++, target.extension().string());
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
   if (fd < 0)
-    throw InputError(path, "", fmt::format("cannot write: cannot create a file in {}: {}", dir.string(), std::strerror(errno)));
+    throw InputError(path, "",
+                     fmt::format("cannot write: cannot create a file in {}: {}", dir.string(), std::strerror(errno)));
   ::close(fd);
   return tmp.string();
 }
@@ -97,7 +97,8 @@ void PrepareOutputDirectory(const std::string& dir, const std::string& flag) {
                                  ec ? ec.message() : "a file of that name exists"));
   const std::string probe = (std::filesystem::path(dir) / ".etalon_write_test").string();
   const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC, 0600);
-  if (fd < 0) throw InputError("", flag, fmt::format("the output directory {} is not writable: {}", dir, std::strerror(errno)));
+  if (fd < 0)
+    throw InputError("", flag, fmt::format("the output directory {} is not writable: {}", dir, std::strerror(errno)));
   ::close(fd);
   std::filesystem::remove(probe, ec);
 }

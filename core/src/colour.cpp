@@ -1,8 +1,8 @@
 #include "etalon/core/colour.h"
 
-#include "etalon/core/error.h"
-
 #include <cmath>
+
+#include "etalon/core/error.h"
 
 namespace etalon {
 

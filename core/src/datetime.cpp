@@ -1,12 +1,12 @@
 #include "etalon/core/datetime.h"
 
-#include "etalon/core/error.h"
-
 #include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <string>
+
+#include "etalon/core/error.h"
 
 namespace etalon {
 namespace {

@@ -1,17 +1,16 @@
 #include "image_codecs.h"
 
-#include "etalon/core/error.h"
-
 #include <fmt/format.h>
-
 #include <png.h>
+
+#include "etalon/core/error.h"
 // jpeglib.h needs FILE and size_t declared before it.
-#include <cstdio>
 #include <jpeglib.h>
 
 #include <array>
 #include <cerrno>
 #include <csetjmp>
+#include <cstdio>
 #include <cstring>
 #include <vector>
 
@@ -63,7 +62,7 @@ void CheckOpened(const File& f, const std::string& path) {
 struct PngJob {
   std::jmp_buf jump;
   char message[200] = "";
-  cv::Mat raw;                     // CV_8UC(n) / CV_16UC(n), as decoded
+  cv::Mat raw;  // CV_8UC(n) / CV_16UC(n), as decoded
   std::vector<png_bytep> rows;
 };
 
@@ -109,7 +108,8 @@ Outcome DecodePng(FILE* f, PngJob& job) {
   png_read_update_info(png, info);
   const int channels = png_get_channels(png, info);
   const int outDepth = png_get_bit_depth(png, info);
-  job.raw.create(static_cast<int>(height), static_cast<int>(width), CV_MAKETYPE(outDepth == 16 ? CV_16U : CV_8U, channels));
+  job.raw.create(static_cast<int>(height), static_cast<int>(width),
+                 CV_MAKETYPE(outDepth == 16 ? CV_16U : CV_8U, channels));
   job.rows.resize(height);
   for (png_uint_32 i = 0; i < height; ++i) job.rows[i] = job.raw.ptr(static_cast<int>(i));
   png_read_image(png, job.rows.data());
@@ -218,7 +218,7 @@ Outcome EncodeJpeg(FILE* f, const cv::Mat& image, JpegJob& job) {
   cinfo.image_height = static_cast<JDIMENSION>(image.rows);
   cinfo.input_components = image.channels();
   cinfo.in_color_space = image.channels() == 1 ? JCS_GRAYSCALE : JCS_RGB;
-  jpeg_set_defaults(&cinfo);       // 4:2:0 chroma subsampling, as OpenImageIO writes by default
+  jpeg_set_defaults(&cinfo);           // 4:2:0 chroma subsampling, as OpenImageIO writes by default
   jpeg_set_quality(&cinfo, 98, TRUE);  // OpenImageIO's default quality
   jpeg_start_compress(&cinfo, TRUE);
   while (cinfo.next_scanline < cinfo.image_height) {

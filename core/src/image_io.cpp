@@ -1,12 +1,9 @@
 #include "etalon/core/image_io.h"
 
-#include "etalon/core/atomic_file.h"
-#include "etalon/core/colour.h"
-#include "etalon/core/error.h"
-#include "image_codecs.h"
-#include "oiio_module.h"
-
+#include <dlfcn.h>
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
@@ -16,13 +13,15 @@
 #include <cstring>
 #include <filesystem>
 #include <memory>
+#include <system_error>
 #include <utility>
 #include <vector>
-#include <system_error>
 
-#include <dlfcn.h>
-#include <fcntl.h>
-#include <unistd.h>
+#include "etalon/core/atomic_file.h"
+#include "etalon/core/colour.h"
+#include "etalon/core/error.h"
+#include "image_codecs.h"
+#include "oiio_module.h"
 
 namespace etalon {
 
@@ -53,8 +52,10 @@ cv::Mat EncodeDisplay(const cv::Mat& rad, double exposure, int bits) {
       const double lo = lut[static_cast<size_t>(k)], hi = lut[static_cast<size_t>(k) + 1];
       const double e = lo + (f - k) * (hi - lo);
       const double q = std::round(e * maxv);
-      if (bits == 8) out.ptr<std::uint8_t>(i)[j] = static_cast<std::uint8_t>(q);
-      else out.ptr<std::uint16_t>(i)[j] = static_cast<std::uint16_t>(q);
+      if (bits == 8)
+        out.ptr<std::uint8_t>(i)[j] = static_cast<std::uint8_t>(q);
+      else
+        out.ptr<std::uint16_t>(i)[j] = static_cast<std::uint16_t>(q);
     }
   }
   return out;
@@ -94,7 +95,8 @@ std::vector<std::string> ModuleCandidates() {
 // OpenImageIO, loaded on first use. Throws InputError(path, "", ...) naming what failed when the module
 // cannot be loaded (the file needed a format only OpenImageIO reads or writes).
 const EtalonOiioApi& Oiio(const std::string& path) {
-  static const std::pair<const EtalonOiioApi*, std::string> loaded = []() -> std::pair<const EtalonOiioApi*, std::string> {
+  static const std::pair<const EtalonOiioApi*, std::string> loaded =
+      []() -> std::pair<const EtalonOiioApi*, std::string> {
     std::string why = "not found";
     for (const std::string& file : ModuleCandidates()) {
       std::error_code ec;
@@ -114,8 +116,10 @@ const EtalonOiioApi& Oiio(const std::string& path) {
     return {nullptr, why};
   }();
   if (!loaded.first)
-    throw InputError(path, "", fmt::format("this format needs the OpenImageIO module libetalon_oiio.so, which cannot be loaded: {}",
-                                           OneLine(loaded.second, "", "")));
+    throw InputError(
+        path, "",
+        fmt::format("this format needs the OpenImageIO module libetalon_oiio.so, which cannot be loaded: {}",
+                    OneLine(loaded.second, "", "")));
   return *loaded.first;
 }
 
@@ -124,10 +128,17 @@ const EtalonOiioApi& Oiio(const std::string& path) {
 void WriteImage(const std::string& path, const cv::Mat& image) {
   int depth = 0;
   switch (image.depth()) {
-    case CV_8U: depth = 8; break;
-    case CV_16U: depth = 16; break;
-    case CV_32F: depth = 32; break;
-    default: ETALON_CHECK(false, "WriteImage: unsupported depth");
+    case CV_8U:
+      depth = 8;
+      break;
+    case CV_16U:
+      depth = 16;
+      break;
+    case CV_32F:
+      depth = 32;
+      break;
+    default:
+      ETALON_CHECK(false, "WriteImage: unsupported depth");
   }
   const std::string ext = ExtensionOf(path);
   if (ext != ".png" && ext != ".exr" && ext != ".tif" && ext != ".tiff" && ext != ".jpg" && ext != ".jpeg")
@@ -170,7 +181,8 @@ cv::Mat ReadThroughOiio(const std::string& path, int* bits) {
   cv::Mat m(img.height, img.width, CV_MAKETYPE(CV_32F, nch));
   for (int i = 0; i < img.height; ++i) {
     float* dst = m.ptr<float>(i);
-    const float* src = img.pixels + static_cast<size_t>(i) * static_cast<size_t>(img.width) * static_cast<size_t>(img.channels);
+    const float* src =
+        img.pixels + static_cast<size_t>(i) * static_cast<size_t>(img.width) * static_cast<size_t>(img.channels);
     for (int j = 0; j < img.width; ++j)
       for (int ch = 0; ch < nch; ++ch) {
         float v = src[static_cast<size_t>(j) * static_cast<size_t>(img.channels) + static_cast<size_t>(ch)] *

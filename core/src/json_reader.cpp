@@ -1,7 +1,5 @@
 #include "etalon/core/json_reader.h"
 
-#include "etalon/core/json_interop.h"
-
 #include <fmt/format.h>
 
 #include <cerrno>
@@ -10,6 +8,8 @@
 #include <filesystem>
 #include <fstream>
 #include <vector>
+
+#include "etalon/core/json_interop.h"
 
 namespace etalon {
 namespace {
@@ -358,15 +358,14 @@ std::string ReadJsonText(const std::string& file) {
 
 }  // namespace
 
-nlohmann::json LoadJsonFile(const std::string& file) {
-  return ParseJsonText(ReadJsonText(file), file);
-}
+nlohmann::json LoadJsonFile(const std::string& file) { return ParseJsonText(ReadJsonText(file), file); }
 
 struct JsonDocument::Impl {
   nlohmann::json root;
 };
 
-JsonDocument::JsonDocument(std::unique_ptr<Impl> impl, std::string file) : impl_(std::move(impl)), file_(std::move(file)) {}
+JsonDocument::JsonDocument(std::unique_ptr<Impl> impl, std::string file)
+    : impl_(std::move(impl)), file_(std::move(file)) {}
 JsonDocument::JsonDocument(JsonDocument&&) noexcept = default;
 JsonDocument& JsonDocument::operator=(JsonDocument&&) noexcept = default;
 JsonDocument::~JsonDocument() = default;

@@ -24,7 +24,8 @@ int Read(const char* path, EtalonOiioImage* out, char* error, size_t errorSize) 
   out->height = spec.height;
   out->channels = spec.nchannels;
   out->bits = spec.format == OIIO::TypeDesc::UINT8 ? 8 : spec.format == OIIO::TypeDesc::UINT16 ? 16 : 32;
-  const size_t n = static_cast<size_t>(spec.width) * static_cast<size_t>(spec.height) * static_cast<size_t>(spec.nchannels);
+  const size_t n =
+      static_cast<size_t>(spec.width) * static_cast<size_t>(spec.height) * static_cast<size_t>(spec.nchannels);
   out->pixels = static_cast<float*>(std::malloc(n * sizeof(float)));
   if (!out->pixels) return Fail(kEtalonOiioFailed, "out of memory", error, errorSize);
   if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, out->pixels)) {
@@ -40,14 +41,17 @@ void Free(float* pixels) { std::free(pixels); }
 
 int Write(const char* path, int width, int height, int channels, int depth, const void* data, char* error,
           size_t errorSize) {
-  const OIIO::TypeDesc type = depth == 8 ? OIIO::TypeDesc::UINT8 : depth == 16 ? OIIO::TypeDesc::UINT16 : OIIO::TypeDesc::FLOAT;
+  const OIIO::TypeDesc type = depth == 8    ? OIIO::TypeDesc::UINT8
+                              : depth == 16 ? OIIO::TypeDesc::UINT16
+                                            : OIIO::TypeDesc::FLOAT;
   auto out = OIIO::ImageOutput::create(path);
   if (!out) return Fail(kEtalonOiioCannotOpen, "no image writer for this format", error, errorSize);
   OIIO::ImageSpec spec(width, height, channels, type);
   const std::string p(path);
   if (p.size() >= 4 && p.compare(p.size() - 4, 4, ".exr") == 0) spec.attribute("compression", "zip");
   if (!out->open(path, spec)) return Fail(kEtalonOiioFailed, out->geterror(), error, errorSize);
-  if (!(out->write_image(type, data) && out->close())) return Fail(kEtalonOiioFailed, out->geterror(), error, errorSize);
+  if (!(out->write_image(type, data) && out->close()))
+    return Fail(kEtalonOiioFailed, out->geterror(), error, errorSize);
   return kEtalonOiioOk;
 }
 

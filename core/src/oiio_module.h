@@ -20,9 +20,9 @@ enum EtalonOiioStatus {
 
 struct EtalonOiioImage {
   int width, height, channels;
-  int bits;        // 8, 16 (integer files) or 32 (everything else)
-  float* pixels;   // width × height × channels, OpenImageIO's float conversion (integers scaled to [0, 1]);
-                   // allocated by the module, released with etalon_oiio_free
+  int bits;       // 8, 16 (integer files) or 32 (everything else)
+  float* pixels;  // width × height × channels, OpenImageIO's float conversion (integers scaled to [0, 1]);
+                  // allocated by the module, released with etalon_oiio_free
 };
 
 struct EtalonOiioApi {

@@ -1,9 +1,9 @@
 #include "etalon/core/rng.h"
 
-#include "etalon/core/error.h"
-
 #include <cmath>
 #include <limits>
+
+#include "etalon/core/error.h"
 
 namespace etalon {
 

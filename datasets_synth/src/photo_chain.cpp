@@ -1,13 +1,12 @@
 #include "etalon/datasets_synth/photo_chain.h"
 
-#include "etalon/core/error.h"
-#include "etalon/core/image_io.h"
-
-#include <opencv2/imgproc.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <opencv2/imgproc.hpp>
+
+#include "etalon/core/error.h"
+#include "etalon/core/image_io.h"
 
 namespace etalon {
 

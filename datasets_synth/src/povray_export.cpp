@@ -1,10 +1,7 @@
-#include "etalon/core/colour.h"
 #include "etalon/datasets_synth/povray_export.h"
 
-#include "etalon/renderer/render.h"
-#include "etalon/renderer/texture.h"
-
 #include <fmt/format.h>
+#include <sys/wait.h>
 
 #include <algorithm>
 #include <chrono>
@@ -15,7 +12,9 @@
 #include <regex>
 #include <sstream>
 
-#include <sys/wait.h>
+#include "etalon/core/colour.h"
+#include "etalon/renderer/render.h"
+#include "etalon/renderer/texture.h"
 
 namespace etalon::pov {
 namespace {
@@ -68,11 +67,18 @@ std::optional<std::string> NativeBox(const Primitive& p) {
   for (const Plane& pl : p.planes) {
     int axis = -1;
     for (int a = 0; a < 3; ++a)
-      if (Near(std::fabs(pl.n[a]), 1.0, 1e-12) && Near(pl.n[(a + 1) % 3], 0, 1e-12) && Near(pl.n[(a + 2) % 3], 0, 1e-12))
+      if (Near(std::fabs(pl.n[a]), 1.0, 1e-12) && Near(pl.n[(a + 1) % 3], 0, 1e-12) &&
+          Near(pl.n[(a + 2) % 3], 0, 1e-12))
         axis = a;
     if (axis < 0) return std::nullopt;
-    if (pl.n[axis] > 0) { lo[axis] = -pl.d; seen |= 1 << (2 * axis); }  // p_a + d ≥ 0
-    else { hi[axis] = pl.d; seen |= 2 << (2 * axis); }                  // −p_a + d ≥ 0
+    if (pl.n[axis] > 0) {
+      lo[axis] = -pl.d;
+      seen |= 1 << (2 * axis);
+    }  // p_a + d ≥ 0
+    else {
+      hi[axis] = pl.d;
+      seen |= 2 << (2 * axis);
+    }  // −p_a + d ≥ 0
   }
   if (seen != 63) return std::nullopt;
   return fmt::format("box {{ {}, {} }}", V(lo), V(hi));
@@ -139,7 +145,10 @@ std::optional<std::string> NativeConeOrCylinder(const Primitive& p) {
     // The apex is at q: pick the nappe that lies between the caps.
     r0 = k * s1;
     r1 = k * s2;
-    if (r0 < 0 && r1 <= 0) { r0 = -r0; r1 = -r1; }
+    if (r0 < 0 && r1 <= 0) {
+      r0 = -r0;
+      r1 = -r1;
+    }
   }
   const double scale = std::fmax(std::fabs(r0), std::fabs(r1));
   if (r0 < -1e-9 * scale || r1 < -1e-9 * scale || !(scale > 0)) return std::nullopt;  // crosses the apex
@@ -179,7 +188,8 @@ struct Writer {
 
   std::string Texture(const Material& m) const {
     // kRadiosity: no ambient term; the sky reaches the surface through radiosity gathering.
-    std::string f = fmt::format("finish {{ ambient {} diffuse 1", opt.mode == PovMode::kRadiosity ? "0" : Num(SkyShare()));
+    std::string f =
+        fmt::format("finish {{ ambient {} diffuse 1", opt.mode == PovMode::kRadiosity ? "0" : Num(SkyShare()));
     if (m.HasSpecular()) f += fmt::format(" phong {} phong_size {}", Num(m.specular), Num(m.shininess));
     if (!m.IsOptical()) return fmt::format("texture {{ pigment {{ {} }} {} }} }}", Rgbs(m.albedo), f);
     // The ray tree (renderer/src/ray_tree.h): L = (1 − ρ − τ) L_local + (ρ + τ R) L(r) + τ (1 − R) L(t).
@@ -189,8 +199,10 @@ struct Writer {
     const double tau = m.transparency;
     const double keep = tau < 1.0 ? std::max(0.0, 1.0 - m.mirror - tau) / (1.0 - tau) : 0.0;
     const Rgb a = m.albedo * keep;
-    if (tau > 0.0) f += fmt::format(" reflection {{ {}, {} fresnel on }} conserve_energy", Num(m.mirror), Num(m.mirror + tau));
-    else f += fmt::format(" reflection {{ {} }}", Num(m.mirror));
+    if (tau > 0.0)
+      f += fmt::format(" reflection {{ {}, {} fresnel on }} conserve_energy", Num(m.mirror), Num(m.mirror + tau));
+    else
+      f += fmt::format(" reflection {{ {} }}", Num(m.mirror));
     std::string interior;
     if (tau > 0.0) {
       interior = fmt::format(" interior {{ ior {}", Num(m.ior));
@@ -200,8 +212,8 @@ struct Writer {
       if (alpha > 0.0) interior += fmt::format(" fade_distance {} fade_power 1001 fade_color rgb 0", Num(1.0 / alpha));
       interior += " }";
     }
-    return fmt::format("texture {{ pigment {{ rgbt <{}, {}, {}, {}> }} {} }} }}{}", Num(a.r), Num(a.g), Num(a.b), Num(tau),
-                       f, interior);
+    return fmt::format("texture {{ pigment {{ rgbt <{}, {}, {}, {}> }} {} }} }}{}", Num(a.r), Num(a.g), Num(a.b),
+                       Num(tau), f, interior);
   }
 
   // A planar checker texture of the ground (texture.h) as POV's checker pigment; "" for any other texture.
@@ -221,8 +233,8 @@ struct Writer {
     const glm::dvec2 ti = -(Ai * glm::dvec2(f.row0.z, f.row1.z));
     // POV's matrix maps p (row vector) to p·M + t: the rows of M's linear part are the images of x, y, z.
     const double h = scene.ground->height;
-    const std::string m = fmt::format("matrix <{}, {}, 0, {}, {}, 0, 0, 0, 1, {}, {}, {}>", Num(Ai[0][0]), Num(Ai[0][1]),
-                                      Num(Ai[1][0]), Num(Ai[1][1]), Num(ti.x), Num(ti.y), Num(h - 0.5));
+    const std::string m = fmt::format("matrix <{}, {}, 0, {}, {}, 0, 0, 0, 1, {}, {}, {}>", Num(Ai[0][0]),
+                                      Num(Ai[0][1]), Num(Ai[1][0]), Num(Ai[1][1]), Num(ti.x), Num(ti.y), Num(h - 0.5));
     return fmt::format("texture {{ pigment {{ checker {}, {} {} }} finish {{ ambient {} diffuse 1 }} }}", Rgbs(f.a1),
                        Rgbs(f.a2), m, Num(SkyShare()));
   }
@@ -230,7 +242,8 @@ struct Writer {
   std::string FlatTexture(int id) const {
     if (opt.mode == PovMode::kId) {
       const cv::Vec3d c = PovIdColour(id);
-      return fmt::format("texture {{ pigment {{ {} }} finish {{ ambient 1 diffuse 0 }} }}", Rgbs(Vec3(c[0], c[1], c[2])));
+      return fmt::format("texture {{ pigment {{ {} }} finish {{ ambient 1 diffuse 0 }} }}",
+                         Rgbs(Vec3(c[0], c[1], c[2])));
     }
     return "texture { pigment { rgb 1 } finish { ambient 0 diffuse 1 } }";
   }
@@ -284,9 +297,12 @@ struct Writer {
       const double e = AutoExposure(L);
       out << fmt::format("sky_sphere {{ pigment {{ {} }} }}\n", Rgbs(L.sky.radiance * e));
     } else {
-      out << fmt::format("global_settings {{ assumed_gamma 1.0 max_trace_level {} adc_bailout {} ambient_light rgb {} }}\n",
-                         traceLevel, Num(scene.settings.minWeight),
-                         opt.mode == PovMode::kId ? 1 : opt.mode == PovMode::kShadow ? 0 : 1);
+      out << fmt::format(
+          "global_settings {{ assumed_gamma 1.0 max_trace_level {} adc_bailout {} ambient_light rgb {} }}\n",
+          traceLevel, Num(scene.settings.minWeight),
+          opt.mode == PovMode::kId       ? 1
+          : opt.mode == PovMode::kShadow ? 0
+                                         : 1);
       out << fmt::format("background {{ {} }}\n",
                          opt.mode == PovMode::kShaded ? Rgbs(L.sky.radiance * AutoExposure(L)) : std::string("rgb 0"));
     }
@@ -312,7 +328,8 @@ struct Writer {
       // A parallel light casts shadows only from objects between the surface and the plane through its
       // location: put that plane far beyond everything.
       const Vec3 loc = centre + L.sun->dirToSun * (10.0 * (scene.extent() + glm::length(b.Diagonal())) + 1.0);
-      const std::string colour = opt.mode == PovMode::kShadow ? "rgb 1e4" : Rgbs(L.sun->irradiance * (AutoExposure(L) / kPi));
+      const std::string colour =
+          opt.mode == PovMode::kShadow ? "rgb 1e4" : Rgbs(L.sun->irradiance * (AutoExposure(L) / kPi));
       out << fmt::format("light_source {{ {}, {} parallel point_at {}{} }}\n", V(loc), colour, V(centre),
                          scene.settings.shadows ? "" : " shadowless");
     }
@@ -337,8 +354,10 @@ struct Writer {
 std::string ShellQuote(const std::string& s) {
   std::string r = "'";
   for (char c : s) {
-    if (c == '\'') r += "'\\''";
-    else r += c;
+    if (c == '\'')
+      r += "'\\''";
+    else
+      r += c;
   }
   return r + "'";
 }
@@ -416,7 +435,8 @@ cv::Mat DecodePovIds(const cv::Mat& rgb) {
     for (int j = 0; j < rgb.cols; ++j) {
       const cv::Vec3f c = rgb.at<cv::Vec3f>(i, j);
       int id = 0;
-      for (int ch = 0; ch < 3; ++ch) id |= static_cast<int>(std::lround(static_cast<double>(c[ch]) / 65535.0 * 7.0)) << (3 * ch);
+      for (int ch = 0; ch < 3; ++ch)
+        id |= static_cast<int>(std::lround(static_cast<double>(c[ch]) / 65535.0 * 7.0)) << (3 * ch);
       ids.at<std::uint16_t>(i, j) = static_cast<std::uint16_t>(id);
     }
   return ids;
@@ -457,7 +477,8 @@ PovRunResult RunPovray(const std::string& povFile, const std::string& outFile, c
   r.parseSeconds = StatSeconds(log, "Parse Time");
   r.traceSeconds = StatSeconds(log, "Trace Time");
   std::smatch m;
-  if (std::regex_search(log, m, std::regex(R"(Trace Time:[^\n]*\n\s*using \d+ thread\(s\) with ([0-9.]+) CPU-seconds)")))
+  if (std::regex_search(log, m,
+                        std::regex(R"(Trace Time:[^\n]*\n\s*using \d+ thread\(s\) with ([0-9.]+) CPU-seconds)")))
     r.traceCpuSeconds = std::stod(m[1].str());
   return r;
 }

@@ -1,14 +1,14 @@
 #include "sun_sampling.h"
 
-#include "etalon/core/datetime.h"
-#include "etalon/core/error.h"
-#include "etalon/renderer/sun_position.h"
-
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
 #include <vector>
+
+#include "etalon/core/datetime.h"
+#include "etalon/core/error.h"
+#include "etalon/renderer/sun_position.h"
 
 namespace etalon {
 

@@ -2,9 +2,9 @@
 // through a wanted elevation, and the local time (with its UTC offset) when it does.
 #pragma once
 
-#include "etalon/datasets_synth/photo_chain.h"
-
 #include <string>
+
+#include "etalon/datasets_synth/photo_chain.h"
 
 namespace etalon {
 

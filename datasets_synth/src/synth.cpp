@@ -1,20 +1,9 @@
 // The case generator: draws a conveyor-cell configuration, writes it as a conditions file, renders it from
 // that very file and simulates the photo (docs/datasets.md describes the distributions).
-#include "etalon/core/atomic_file.h"
-#include "etalon/core/colour.h"
 #include "etalon/datasets_synth/synth.h"
 
-#include "etalon/datasets_synth/photo_chain.h"
-#include "etalon/datasets_synth/povray_export.h"
-#include "etalon/core/error.h"
-#include "etalon/core/image_io.h"
-#include "etalon/core/json_interop.h"
-#include "etalon/renderer/render.h"
-#include "etalon/renderer/scene_io.h"
-#include "etalon/core/geometry2d.h"
-#include "sun_sampling.h"
-
 #include <fmt/format.h>
+#include <stdlib.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
@@ -25,7 +14,17 @@
 #include <fstream>
 #include <sstream>
 
-#include <stdlib.h>
+#include "etalon/core/atomic_file.h"
+#include "etalon/core/colour.h"
+#include "etalon/core/error.h"
+#include "etalon/core/geometry2d.h"
+#include "etalon/core/image_io.h"
+#include "etalon/core/json_interop.h"
+#include "etalon/datasets_synth/photo_chain.h"
+#include "etalon/datasets_synth/povray_export.h"
+#include "etalon/renderer/render.h"
+#include "etalon/renderer/scene_io.h"
+#include "sun_sampling.h"
 
 #ifndef ETALON_DEFAULT_MODELS_DIR
 #define ETALON_DEFAULT_MODELS_DIR "models/parts"
@@ -155,8 +154,7 @@ double ShadowInsideFraction(const Camera& cam, const std::array<Vec3, 8>& box, c
   const std::vector<Vec2> poly = ConvexHull(image);
   const double total = PolygonArea(poly);
   if (!(total > 0)) return 1.0;
-  const double inside =
-      PolygonArea(ClipToRect(poly, -0.5, -0.5, cam.width() - 0.5, cam.height() - 0.5));
+  const double inside = PolygonArea(ClipToRect(poly, -0.5, -0.5, cam.width() - 0.5, cam.height() - 0.5));
   return inside / total;
 }
 
@@ -258,7 +256,6 @@ RenderOutput RenderStrips(const Scene& scene, int threads) {
   return all;
 }
 
-
 }  // namespace
 
 namespace {
@@ -268,7 +265,8 @@ namespace {
 // restrictions allow it), removed afterwards.
 cv::Mat RenderWithPovray(const Scene& scene, int supersample, const std::string& id) {
   char tmpl[] = "/tmp/etalon-synth-pov-XXXXXX";
-  if (!::mkdtemp(tmpl)) throw InputError("", "povray", fmt::format("cannot create a temporary directory for case {}", id));
+  if (!::mkdtemp(tmpl))
+    throw InputError("", "povray", fmt::format("cannot create a temporary directory for case {}", id));
   const std::filesystem::path dir(tmpl);
   struct Cleanup {
     std::filesystem::path d;

@@ -1,15 +1,14 @@
 // Writing cases and sets: every file appears atomically (temporary beside it, then rename).
-#include "etalon/datasets_synth/synth.h"
-
-#include "etalon/core/atomic_file.h"
-#include "etalon/core/error.h"
-#include "etalon/core/image_io.h"
-
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include <filesystem>
+
+#include "etalon/core/atomic_file.h"
+#include "etalon/core/error.h"
+#include "etalon/core/image_io.h"
+#include "etalon/datasets_synth/synth.h"
 
 namespace etalon {
 

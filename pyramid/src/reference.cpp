@@ -1,10 +1,10 @@
-#include "etalon/core/colour.h"
 #include "etalon/pyramid/reference.h"
-
-#include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <opencv2/imgproc.hpp>
+
+#include "etalon/core/colour.h"
 
 namespace etalon {
 
@@ -96,7 +96,8 @@ Reference RenderReference(const ReferenceRequest& req) {
   ref.stats = vs.stats;
   ref.stats.shadowRays = sh.stats.shadowRays;
   ref.stats.shadowRaysSkipped = sh.stats.shadowRaysSkipped;
-  ref.image = GaussianBlurSigma(LuminanceImage(sh.radiance), LevelSigma(req.psfSigma_px, req.level, req.samplesPerSide));
+  ref.image =
+      GaussianBlurSigma(LuminanceImage(sh.radiance), LevelSigma(req.psfSigma_px, req.level, req.samplesPerSide));
   ref.mask = cv::Mat(vs.height, vs.width, CV_8U);
   ref.objectMask = cv::Mat(vs.height, vs.width, CV_8U);
   const int aov = vs.AovSample();

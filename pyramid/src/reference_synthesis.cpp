@@ -1,10 +1,11 @@
-#include "etalon/core/colour.h"
 #include "etalon/pyramid/reference_synthesis.h"
 
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
+
+#include "etalon/core/colour.h"
 
 namespace etalon {
 
@@ -81,7 +82,9 @@ Reference ReferenceSynthesizer::Level(int level) {
   // Reuse and the four-corner rule, from the previous (coarser) level's grid.
   const bool havePrev = m.opt.reuse && m.level > level && m.gw > 0;
   const int ps = havePrev ? (1 << m.level) : 1;  // the coarse node spacing in half-pixel units
-  auto prevAt = [&](int a, int b) { return static_cast<size_t>(b) * static_cast<size_t>(m.gw) + static_cast<size_t>(a); };
+  auto prevAt = [&](int a, int b) {
+    return static_cast<size_t>(b) * static_cast<size_t>(m.gw) + static_cast<size_t>(a);
+  };
   // A coarse cell (ca, cb) is uniform when its four corners see the same surface with the same sun
   // visibility and nearly the same luminance.
   auto uniform = [&](int ca, int cb) {
@@ -177,7 +180,8 @@ Reference ReferenceSynthesizer::Level(int level) {
       float v = 0;
       for (int di = 0; di < 3; ++di)
         for (int dj = 0; dj < 3; ++dj)
-          v += w[di] * w[dj] * lum[static_cast<size_t>(2 * i + di) * static_cast<size_t>(gw) + static_cast<size_t>(2 * j + dj)];
+          v += w[di] * w[dj] *
+               lum[static_cast<size_t>(2 * i + di) * static_cast<size_t>(gw) + static_cast<size_t>(2 * j + dj)];
       img.at<float>(i, j) = v;
       const size_t c = static_cast<size_t>(2 * i + 1) * static_cast<size_t>(gw) + static_cast<size_t>(2 * j + 1);
       ref.mask.at<std::uint8_t>(i, j) = (id[c] >= 2 || (id[c] == 1 && shadow[c])) ? 255 : 0;

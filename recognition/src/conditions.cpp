@@ -9,7 +9,8 @@ namespace etalon {
 Conditions ParseConditions(const JsonReader& j) {
   Conditions c;
   j.ExpectObject();
-  if (j.Has("objects")) j["objects"].Fail("a conditions file describes the capture, not the objects: remove \"objects\"");
+  if (j.Has("objects"))
+    j["objects"].Fail("a conditions file describes the capture, not the objects: remove \"objects\"");
   c.scene = ParseSceneDescription(j, {"search", "psf", "camera_response"}, /*allowObjects=*/false);
   if (j.Has("search")) {
     const JsonReader s = j["search"];
@@ -48,9 +49,12 @@ Conditions ParseConditions(const JsonReader& j) {
     const JsonReader r = j["camera_response"];
     if (r.IsString()) {
       const std::string s = r.String();
-      if (s == "srgb") c.response.kind = CameraResponse::Kind::kSrgb;
-      else if (s == "linear") c.response.kind = CameraResponse::Kind::kLinear;
-      else r.Fail("must be \"srgb\", \"linear\" or {\"gamma\": g}");
+      if (s == "srgb")
+        c.response.kind = CameraResponse::Kind::kSrgb;
+      else if (s == "linear")
+        c.response.kind = CameraResponse::Kind::kLinear;
+      else
+        r.Fail("must be \"srgb\", \"linear\" or {\"gamma\": g}");
     } else {
       r.CheckKeys({"gamma"});
       const double g = r["gamma"].Number();

@@ -1,9 +1,8 @@
 #include "etalon/recognition/correlation.h"
 
-#include <opencv2/imgproc.hpp>
-
 #include <algorithm>
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 
 namespace etalon {
 

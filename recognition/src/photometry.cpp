@@ -1,10 +1,10 @@
-#include "etalon/core/colour.h"
 #include "etalon/recognition/photometry.h"
-
-#include "etalon/core/image_io.h"
 
 #include <cmath>
 #include <vector>
+
+#include "etalon/core/colour.h"
+#include "etalon/core/image_io.h"
 
 namespace etalon {
 
@@ -24,7 +24,8 @@ cv::Mat GreyInPhotoUnits(const cv::Mat& photo) {
 
 cv::Mat LinearLuminance(const cv::Mat& photo, int bitDepth, const CameraResponse& response) {
   CameraResponse::Kind kind = response.kind;
-  if (kind == CameraResponse::Kind::kAuto) kind = bitDepth == 8 ? CameraResponse::Kind::kSrgb : CameraResponse::Kind::kLinear;
+  if (kind == CameraResponse::Kind::kAuto)
+    kind = bitDepth == 8 ? CameraResponse::Kind::kSrgb : CameraResponse::Kind::kLinear;
   const double full = bitDepth == 8 ? 255.0 : (bitDepth == 16 ? 65535.0 : 1.0);
   // Decode per channel first (the response acts on each channel), then weight to luminance.
   std::vector<float> lut;
@@ -33,8 +34,10 @@ cv::Mat LinearLuminance(const cv::Mat& photo, int bitDepth, const CameraResponse
     for (int v = 0; v < 256; ++v) {
       const double e = v / 255.0;
       double l = e;
-      if (kind == CameraResponse::Kind::kSrgb) l = SrgbDecode(e);
-      else if (kind == CameraResponse::Kind::kGamma) l = std::pow(e, response.gamma);
+      if (kind == CameraResponse::Kind::kSrgb)
+        l = SrgbDecode(e);
+      else if (kind == CameraResponse::Kind::kGamma)
+        l = std::pow(e, response.gamma);
       lut[static_cast<size_t>(v)] = static_cast<float>(l);
     }
   }

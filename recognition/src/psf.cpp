@@ -3,13 +3,12 @@
 #include "etalon/recognition/psf.h"
 
 #include <Eigen/Dense>
-#include <opencv2/imgproc.hpp>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <opencv2/imgproc.hpp>
 #include <string>
 
 #include "etalon/core/error.h"
@@ -170,11 +169,14 @@ std::optional<Detection> DetectEdge(const cv::Mat& g, const cv::Rect& region, do
       if (ang < 0) ang += 180.0;
       int dx = 1, dy = 0;
       if (ang >= 22.5 && ang < 67.5) {
-        dx = 1; dy = 1;
+        dx = 1;
+        dy = 1;
       } else if (ang >= 67.5 && ang < 112.5) {
-        dx = 0; dy = 1;
+        dx = 0;
+        dy = 1;
       } else if (ang >= 112.5 && ang < 157.5) {
-        dx = -1; dy = 1;
+        dx = -1;
+        dy = 1;
       }
       if (m < Px(mag, y + dy, x + dx) || m < Px(mag, y - dy, x - dx)) continue;
       pts.push_back({static_cast<double>(x + region.x), static_cast<double>(y + region.y), ax, ay, m});
@@ -214,8 +216,7 @@ std::optional<Detection> DetectEdge(const cv::Mat& g, const cv::Rect& region, do
       const double rho = sign * ((pt.x - cx) * cos_t[its] + (pt.y - cy) * sin_t[its]);
       const int ir = static_cast<int>(std::lround(rho)) + rmax;
       if (ir < 0 || ir >= nrho) continue;
-      acc[its * static_cast<size_t>(nrho) + static_cast<size_t>(ir)] +=
-          pt.mag * (1.0 - std::abs(j) / (kSpread + 1.0));
+      acc[its * static_cast<size_t>(nrho) + static_cast<size_t>(ir)] += pt.mag * (1.0 - std::abs(j) / (kSpread + 1.0));
     }
   }
   // Peak of the 3x3-summed accumulator (theta wraps with rho mirrored; ignored at the seam for simplicity).
@@ -664,8 +665,7 @@ MeasuredFit FitMeasured(const Esf& esf, const Aperture& ap, double noise, const 
   constexpr int kSub = 8;
   std::vector<double> offs;
   for (int i = 0; i < kSub; ++i)
-    for (int j = 0; j < kSub; ++j)
-      offs.push_back(((i + 0.5) / kSub - 0.5) * ap.p + ((j + 0.5) / kSub - 0.5) * ap.q);
+    for (int j = 0; j < kSub; ++j) offs.push_back(((i + 0.5) / kSub - 0.5) * ap.p + ((j + 0.5) / kSub - 0.5) * ap.q);
   const int nv = K + 1;  // unknowns: [a, c_0 .. c_{K-1}]
   Eigen::MatrixXd A = Eigen::MatrixXd::Zero(N, nv);
   Eigen::VectorXd y(N), w(N);
@@ -676,8 +676,7 @@ MeasuredFit FitMeasured(const Esf& esf, const Aperture& ap, double noise, const 
     for (double o : offs) {
       const double x = esf.d[i] - gf.x0 + o;
       for (int k = 0; k <= K; ++k) disc[static_cast<size_t>(k)] = DiscEsf(x, bound[static_cast<size_t>(k)]);
-      for (int k = 0; k < K; ++k)
-        A(r, k + 1) += disc[static_cast<size_t>(k) + 1] - disc[static_cast<size_t>(k)];
+      for (int k = 0; k < K; ++k) A(r, k + 1) += disc[static_cast<size_t>(k) + 1] - disc[static_cast<size_t>(k)];
     }
     A.row(r).tail(K) /= static_cast<double>(offs.size());
     y(r) = esf.v[i];
@@ -1067,8 +1066,10 @@ cv::Mat MakeGaussianKernel(double sigma_px) {
     double lo = 0.5 * sigma_px, hi = 3.0 * sigma_px + 0.5;
     for (int it = 0; it < 60; ++it) {
       const double mid = 0.5 * (lo + hi);
-      if (sampled_variance(mid) < sigma_px * sigma_px) lo = mid;
-      else hi = mid;
+      if (sampled_variance(mid) < sigma_px * sigma_px)
+        lo = mid;
+      else
+        hi = mid;
     }
     s_use = 0.5 * (lo + hi);
   }
@@ -1131,7 +1132,7 @@ std::vector<double> InverseAbel(const std::vector<double>& lsf_half, double dx, 
     const double x = i * dx;
     for (int k = i; k < n; ++k) {
       const double rk = k * dx, rm = (k - 1) * dx, rp = (k + 1) * dx;
-      double v = AbelLinearPiece(x, rk, rp, rp / dx, -1.0 / dx);  // falling side
+      double v = AbelLinearPiece(x, rk, rp, rp / dx, -1.0 / dx);        // falling side
       if (k >= 1) v += AbelLinearPiece(x, rm, rk, -rm / dx, 1.0 / dx);  // rising side
       A(i, k) = v;
     }

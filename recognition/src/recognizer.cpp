@@ -1,14 +1,5 @@
 #include "etalon/recognition/recognizer.h"
 
-#include "etalon/pyramid/image_pyramid.h"
-#include "etalon/pyramid/reference.h"
-#include "etalon/pyramid/reference_synthesis.h"
-#include "etalon/recognition/correlation.h"
-#include "etalon/recognition/photometry.h"
-#include "etalon/recognition/psf.h"
-#include "etalon/core/error.h"
-#include "etalon/core/image_io.h"
-
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
@@ -20,6 +11,15 @@
 #include <cstdio>
 #include <cstdlib>
 #include <mutex>
+
+#include "etalon/core/error.h"
+#include "etalon/core/image_io.h"
+#include "etalon/pyramid/image_pyramid.h"
+#include "etalon/pyramid/reference.h"
+#include "etalon/pyramid/reference_synthesis.h"
+#include "etalon/recognition/correlation.h"
+#include "etalon/recognition/photometry.h"
+#include "etalon/recognition/psf.h"
 
 namespace etalon {
 namespace {
@@ -71,14 +71,18 @@ std::vector<Match> MatchReference(const Reference& ref, const cv::Mat& photoLeve
     while (cut > 0 && cv::countNonZero(body(cutRect(cut))) < bodyNeed) cut = std::max(0, cut - step);
     return cut;
   };
-  const int cutL = largestCut(-u0, keep.width, [&](int c) { return cv::Rect(keep.x + c, keep.y, keep.width - c, keep.height); });
+  const int cutL =
+      largestCut(-u0, keep.width, [&](int c) { return cv::Rect(keep.x + c, keep.y, keep.width - c, keep.height); });
   keep.x += cutL;
   keep.width -= cutL;
-  const int cutT = largestCut(-v0, keep.height, [&](int c) { return cv::Rect(keep.x, keep.y + c, keep.width, keep.height - c); });
+  const int cutT =
+      largestCut(-v0, keep.height, [&](int c) { return cv::Rect(keep.x, keep.y + c, keep.width, keep.height - c); });
   keep.y += cutT;
   keep.height -= cutT;
-  keep.width -= largestCut(u1 + cutL + keep.width - W, keep.width, [&](int c) { return cv::Rect(keep.x, keep.y, keep.width - c, keep.height); });
-  keep.height -= largestCut(v1 + cutT + keep.height - H, keep.height, [&](int c) { return cv::Rect(keep.x, keep.y, keep.width, keep.height - c); });
+  keep.width -= largestCut(u1 + cutL + keep.width - W, keep.width,
+                           [&](int c) { return cv::Rect(keep.x, keep.y, keep.width - c, keep.height); });
+  keep.height -= largestCut(v1 + cutT + keep.height - H, keep.height,
+                            [&](int c) { return cv::Rect(keep.x, keep.y, keep.width, keep.height - c); });
 
   cv::Rect2d reach;  // the origins the whole template reaches (full-res px)
   bool haveReach = false;
@@ -183,8 +187,9 @@ RecognitionResult Recognize(const cv::Mat& photo, int bitDepth, const Conditions
   if (models.empty()) throw InputError("", "--models", "no candidate models given");
   const SceneDescription& sd = cond.scene;
   if (photo.cols != sd.camera.width || photo.rows != sd.camera.height)
-    throw InputError(sd.file, "camera", fmt::format("the photo is {}x{} but the camera is {}x{}", photo.cols, photo.rows,
-                                                    sd.camera.width, sd.camera.height));
+    throw InputError(sd.file, "camera",
+                     fmt::format("the photo is {}x{} but the camera is {}x{}", photo.cols, photo.rows, sd.camera.width,
+                                 sd.camera.height));
   if (!sd.ground) throw InputError(sd.file, "ground", "recognition needs a ground plane: objects stand on it");
   const Camera camera(sd.camera);
   const double groundZ = sd.ground->height;
@@ -211,8 +216,9 @@ RecognitionResult Recognize(const cv::Mat& photo, int bitDepth, const Conditions
   const cv::Rect region = cond.search.region.value_or(cv::Rect(0, 0, camera.width(), camera.height()));
   const Vec2 centre(region.x + 0.5 * (region.width - 1), region.y + 0.5 * (region.height - 1));
   const auto p0 = GroundPointAt(camera, groundZ, centre);
-  if (!p0) throw InputError(sd.file, cond.search.region ? "search.region" : "camera",
-                            "the centre of the search region does not see the ground plane");
+  if (!p0)
+    throw InputError(sd.file, cond.search.region ? "search.region" : "camera",
+                     "the centre of the search region does not see the ground plane");
 
   // 4. Hypothesis cells (perspective): the region is split until, inside each cell, the ground's
   // distance from the camera (the object's scale) varies less than maxScaleChange.
@@ -238,7 +244,10 @@ RecognitionResult Recognize(const cv::Mat& photo, int bitDepth, const Conditions
       }
     if (worst <= opt.maxScaleChange) break;
   }
-  struct Cell { cv::Rect2d rect; Vec3 ground; };
+  struct Cell {
+    cv::Rect2d rect;
+    Vec3 ground;
+  };
   std::vector<Cell> cells;
   for (int cy = 0; cy < cellsPerSide; ++cy)
     for (int cx = 0; cx < cellsPerSide; ++cx) {
@@ -291,11 +300,16 @@ RecognitionResult Recognize(const cv::Mat& photo, int bitDepth, const Conditions
 
   // 6. Coarse sweep over types × azimuths × hypothesis cells (§6.2.2: rotate the model, not the image).
   auto runSweep = [&](const std::vector<Cell>& cs, int pass, double coarseStep_deg) {
-    struct Task { int model; double azimuth; int cell; };
+    struct Task {
+      int model;
+      double azimuth;
+      int cell;
+    };
     std::vector<Task> tasks;
     for (size_t m = 0; m < models.size(); ++m)
       for (double a : AzimuthSweep(CoarseSpec(cond.search, models[m].model->symmetry_deg, coarseStep_deg),
-                                   models[m].model->symmetry_deg).azimuths)
+                                   models[m].model->symmetry_deg)
+                          .azimuths)
         for (size_t c = 0; c < cs.size(); ++c) tasks.push_back({static_cast<int>(m), a, static_cast<int>(c)});
     std::vector<std::vector<Match>> taskMatches(tasks.size());
     tbb::parallel_for(size_t(0), tasks.size(), [&](size_t i) {
@@ -345,7 +359,8 @@ RecognitionResult Recognize(const cv::Mat& photo, int bitDepth, const Conditions
       if (!second.empty() && c.score < pool[0].score - opt.secondPlaceMargin) break;
       bool near = false;
       for (const Cell& s2 : second)
-        near = near || glm::length(Vec2(s2.rect.x + 0.5 * s2.rect.width, s2.rect.y + 0.5 * s2.rect.height) - c.position_px) < objectPx;
+        near = near || glm::length(Vec2(s2.rect.x + 0.5 * s2.rect.width, s2.rect.y + 0.5 * s2.rect.height) -
+                                   c.position_px) < objectPx;
       if (near) continue;
       const auto g = GroundPointAt(camera, groundZ, c.position_px);
       if (!g) continue;
@@ -357,7 +372,9 @@ RecognitionResult Recognize(const cv::Mat& photo, int bitDepth, const Conditions
       const Vec3 dNew = glm::normalize(s2.ground - camera.position());
       double best = 180;
       for (const Cell& c1 : cells)
-        best = std::min(best, Degrees(std::acos(std::clamp(glm::dot(dNew, glm::normalize(c1.ground - camera.position())), -1.0, 1.0))));
+        best = std::min(
+            best,
+            Degrees(std::acos(std::clamp(glm::dot(dNew, glm::normalize(c1.ground - camera.position())), -1.0, 1.0))));
       differs = differs || best > opt.reSweepAngle_deg;
     }
     if ((differs || localiseCoarsely) && !second.empty()) {
@@ -409,11 +426,17 @@ RecognitionResult Recognize(const cv::Mat& photo, int bitDepth, const Conditions
   // match implies (perspective changes the appearance across the image) and re-correlates nearby.
   auto refineAt = [&](Candidate& c, int level, int spp, double radius_px) {
     const auto g = GroundPointAt(camera, groundZ, c.position_px);
-    if (!g) { c.score = -1; return; }
+    if (!g) {
+      c.score = -1;
+      return;
+    }
     const Reference ref = render(c.model, Pose{*g, c.azimuth_deg}, level, spp);
     const cv::Rect2d around(c.position_px.x - radius_px, c.position_px.y - radius_px, 2 * radius_px, 2 * radius_px);
     const std::vector<Match> m = MatchReference(ref, pyr[static_cast<size_t>(level)], level, around, 1, acc);
-    if (m.empty()) { c.score = -1; return; }
+    if (m.empty()) {
+      c.score = -1;
+      return;
+    }
     c.score = m[0].score;
     c.position_px = m[0].origin_px;
     const auto g2 = GroundPointAt(camera, groundZ, c.position_px);
@@ -424,7 +447,10 @@ RecognitionResult Recognize(const cv::Mat& photo, int bitDepth, const Conditions
   // one's node samples and interpolating where four coarse corners agree (reference_synthesis.h).
   auto confirmAt = [&](Candidate& c, double radius_px) {
     const auto g = GroundPointAt(camera, groundZ, c.position_px);
-    if (!g) { c.score = -1; return; }
+    if (!g) {
+      c.score = -1;
+      return;
+    }
     const auto t0 = Clock::now();
     ReferenceRequest rq;
     rq.conditions = &sd;
@@ -441,7 +467,10 @@ RecognitionResult Recognize(const cv::Mat& photo, int bitDepth, const Conditions
     acc.raysSaved += syn.raysSaved();
     const cv::Rect2d around(c.position_px.x - radius_px, c.position_px.y - radius_px, 2 * radius_px, 2 * radius_px);
     const std::vector<Match> m = MatchReference(ref, pyr[0], 0, around, 1, acc);
-    if (m.empty()) { c.score = -1; return; }
+    if (m.empty()) {
+      c.score = -1;
+      return;
+    }
     c.score = m[0].score;
     c.position_px = m[0].origin_px;
     const auto g2 = GroundPointAt(camera, groundZ, c.position_px);
@@ -531,8 +560,10 @@ RecognitionResult Recognize(const cv::Mat& photo, int bitDepth, const Conditions
       for (size_t i : climb) k = std::max(k, i + 1);
       keep.resize(k);
       tbb::parallel_for(size_t(0), keep.size(), [&](size_t i) {
-        if (opt.reuseSamples) confirmAt(keep[i], 3.0);
-        else refineAt(keep[i], 0, opt.finalSamplesPerSide, 3.0);
+        if (opt.reuseSamples)
+          confirmAt(keep[i], 3.0);
+        else
+          refineAt(keep[i], 0, opt.finalSamplesPerSide, 3.0);
       });
       for (Candidate& c : keep) c.levelScores.push_back(c.score);
     } else {
@@ -557,7 +588,8 @@ RecognitionResult Recognize(const cv::Mat& photo, int bitDepth, const Conditions
     const auto g = GroundPointAt(camera, groundZ, c.position_px);
     if (g) c.ground = *g;
   }
-  std::stable_sort(keep.begin(), keep.end(), [](const Candidate& a, const Candidate& b) { return a.jointScore > b.jointScore; });
+  std::stable_sort(keep.begin(), keep.end(),
+                   [](const Candidate& a, const Candidate& b) { return a.jointScore > b.jointScore; });
   res.candidates = keep;
   if (!keep.empty()) {
     res.best = keep[0];

@@ -1,10 +1,10 @@
 #include "etalon/renderer/atmosphere.h"
 
-#include "etalon/core/error.h"
-
 #include <algorithm>
 #include <cmath>
 #include <vector>
+
+#include "etalon/core/error.h"
 
 namespace etalon {
 
@@ -55,22 +55,21 @@ ClearSkyIrradiance BirdHulstrom(double elevation_deg, double tau0, const ClearSk
   // Transmittances (Bird & Hulstrom 1981, SERI/TR-642-761): Rayleigh, ozone, mixed gases, water vapour, aerosol.
   const double TR = std::exp(-0.0903 * std::pow(Mp, 0.84) * (1.0 + Mp - std::pow(Mp, 1.01)));
   const double XO = o.ozone_cm * M;
-  const double TO = 1.0 - 0.1611 * XO * std::pow(1.0 + 139.48 * XO, -0.3035) -
-                    0.002715 * XO / (1.0 + 0.044 * XO + 0.0003 * XO * XO);
+  const double TO =
+      1.0 - 0.1611 * XO * std::pow(1.0 + 139.48 * XO, -0.3035) - 0.002715 * XO / (1.0 + 0.044 * XO + 0.0003 * XO * XO);
   const double TUM = std::exp(-0.0127 * std::pow(Mp, 0.26));
   const double XW = o.water_cm * M;
   const double TW = 1.0 - 2.4959 * XW / (std::pow(1.0 + 79.034 * XW, 0.6828) + 6.385 * XW);
   const double aerosol = std::fmax(tau0 - 0.1, 0.0);
   const double tauA380 = aerosol * 550.0 / 380.0, tauA500 = aerosol * 550.0 / 500.0;
   const double tauA = 0.2758 * tauA380 + 0.35 * tauA500;  // broadband aerosol optical depth
-  const double TA = tauA > 0.0
-                        ? std::exp(-std::pow(tauA, 0.873) * (1.0 + tauA - std::pow(tauA, 0.7088)) * std::pow(M, 0.9108))
-                        : 1.0;
+  const double TA =
+      tauA > 0.0 ? std::exp(-std::pow(tauA, 0.873) * (1.0 + tauA - std::pow(tauA, 0.7088)) * std::pow(M, 0.9108)) : 1.0;
   const double TAA = 1.0 - 0.1 * (1.0 - M + std::pow(M, 1.06)) * (1.0 - TA);  // aerosol absorption
-  const double TAS = TA / TAA;                                                 // aerosol scattering
+  const double TAS = TA / TAA;                                                // aerosol scattering
   const double direct = 0.9662 * TR * TO * TUM * TW * TA;
-  const double scattered = 0.79 * cosZ * TO * TUM * TW * TAA *
-                           (0.5 * (1.0 - TR) + o.forwardScatter * (1.0 - TAS)) / (1.0 - M + std::pow(M, 1.02));
+  const double scattered = 0.79 * cosZ * TO * TUM * TW * TAA * (0.5 * (1.0 - TR) + o.forwardScatter * (1.0 - TAS)) /
+                           (1.0 - M + std::pow(M, 1.02));
   const double skyAlbedo = 0.0685 + (1.0 - o.forwardScatter) * (1.0 - TAS);
   const double global = (direct * cosZ + scattered) / (1.0 - o.groundAlbedo * skyAlbedo);
   out.directNormal = std::fmax(direct, 0.0);

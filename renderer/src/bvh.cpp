@@ -18,8 +18,8 @@ void Bvh::Build(const std::vector<Bounds3>& boxes, int leafSize) {
   BuildRange(boxes, centroids, 0, static_cast<int>(boxes.size()), leafSize, 0, 0);
 }
 
-void Bvh::BuildRange(const std::vector<Bounds3>& boxes, std::vector<Vec3>& centroids, int begin, int end,
-                     int leafSize, int nodeIndex, int depth) {
+void Bvh::BuildRange(const std::vector<Bounds3>& boxes, std::vector<Vec3>& centroids, int begin, int end, int leafSize,
+                     int nodeIndex, int depth) {
   Bounds3 box, cbox;
   for (int i = begin; i < end; ++i) {
     box.Extend(boxes[static_cast<size_t>(items_[static_cast<size_t>(i)])]);

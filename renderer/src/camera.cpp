@@ -1,8 +1,8 @@
 #include "etalon/renderer/camera.h"
 
-#include "etalon/core/error.h"
-
 #include <cmath>
+
+#include "etalon/core/error.h"
 
 namespace etalon {
 
@@ -31,7 +31,8 @@ Camera::Camera(const CameraSpec& spec) : spec_(spec), width_(spec.width), height
     ETALON_CHECK(spec.viewWidth_m > 0, "an orthographic camera needs a positive view width");
     pixel_m_ = spec.viewWidth_m / width_;
   }
-  if (spec.model == CameraModel::kPushbroom) ETALON_CHECK(spec.lineSpacing_m > 0, "a push-broom camera needs a line spacing");
+  if (spec.model == CameraModel::kPushbroom)
+    ETALON_CHECK(spec.lineSpacing_m > 0, "a push-broom camera needs a line spacing");
 }
 
 std::optional<Vec2> Camera::Project(const Vec3& pWorld) const {
@@ -80,8 +81,10 @@ Camera Camera::Resized(int width, int height) const {
   CameraSpec s = spec_;
   s.width = width;
   s.height = height;
-  if (s.hfov_deg && s.model == CameraModel::kPanoramic) s.hfov_deg = Degrees(width / focal_px_);
-  else if (s.hfov_deg) s.hfov_deg = Degrees(2.0 * std::atan(0.5 * width / focal_px_));
+  if (s.hfov_deg && s.model == CameraModel::kPanoramic)
+    s.hfov_deg = Degrees(width / focal_px_);
+  else if (s.hfov_deg)
+    s.hfov_deg = Degrees(2.0 * std::atan(0.5 * width / focal_px_));
   if (s.model == CameraModel::kOrthographic) s.viewWidth_m = pixel_m_ * width;  // the same pixel size
   return Camera(s);
 }

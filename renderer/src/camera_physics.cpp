@@ -1,13 +1,13 @@
-#include "etalon/core/colour.h"
 #include "etalon/renderer/camera_physics.h"
-
-#include "etalon/renderer/camera.h"
-#include "etalon/core/error.h"
-#include "etalon/core/image_io.h"
-#include "etalon/renderer/render.h"
 
 #include <algorithm>
 #include <cmath>
+
+#include "etalon/core/colour.h"
+#include "etalon/core/error.h"
+#include "etalon/core/image_io.h"
+#include "etalon/renderer/camera.h"
+#include "etalon/renderer/render.h"
 
 namespace etalon {
 
@@ -73,8 +73,10 @@ cv::Mat EncodeWithResponse(const cv::Mat& linear, double exposure, int bits, con
     for (int j = 0; j < linear.cols * 3; ++j) {
       const double x = static_cast<double>(src[j]) * exposure;
       const double q = std::round((std::isfinite(x) ? curve.Apply(x) : 0.0) * maxv);
-      if (bits == 8) out.ptr<std::uint8_t>(i)[j] = static_cast<std::uint8_t>(q);
-      else out.ptr<std::uint16_t>(i)[j] = static_cast<std::uint16_t>(q);
+      if (bits == 8)
+        out.ptr<std::uint8_t>(i)[j] = static_cast<std::uint8_t>(q);
+      else
+        out.ptr<std::uint16_t>(i)[j] = static_cast<std::uint16_t>(q);
     }
   }
   return out;

@@ -109,7 +109,8 @@ Rgb CloudLayer::Composite(const Vec3& o, const Vec3& d, double tMax, const Rgb& 
                         cl.albedo * ((1.0 - cl.textureShare) * Ld + (cl.textureShare * T) * white)};
       // Insertion by (entry, order): front to back, deterministic. (At most kMaxCloudEllipsoids in a scene.)
       int i = m++;
-      while (i > 0 && (layers[i - 1].t > layer.t || (layers[i - 1].t == layer.t && layers[i - 1].order > layer.order))) {
+      while (i > 0 &&
+             (layers[i - 1].t > layer.t || (layers[i - 1].t == layer.t && layers[i - 1].order > layer.order))) {
         layers[i] = layers[i - 1];
         --i;
       }

@@ -24,7 +24,7 @@ struct PartEntry {
   double t;
   std::int32_t node;
 };
-}
+}  // namespace
 
 void CsgTree::Finalize(const std::vector<Primitive>& prims) {
   if (root_ >= 0) FinalizeNode(prims, root_);
@@ -59,7 +59,10 @@ void CsgTree::FinalizeNode(const std::vector<Primitive>& prims, std::int32_t ni)
       std::vector<Bounds3> kept;
       std::vector<std::int32_t> keptChildren;
       for (size_t i = 0; i < boxes.size(); ++i)
-        if (!child(i).empty) { kept.push_back(boxes[i]); keptChildren.push_back(n.children[i]); }
+        if (!child(i).empty) {
+          kept.push_back(boxes[i]);
+          keptChildren.push_back(n.children[i]);
+        }
       n.children = keptChildren;
       if (allBounded && n.children.size() >= kUnionBvhMinChildren) {
         n.bvh.Build(kept, 1);  // single-item leaves: a leaf's box is its part's box, tested once
@@ -301,9 +304,12 @@ int CsgTree::NodeClassify(const std::vector<Primitive>& prims, std::int32_t ni, 
   int phi = NodeClassify(prims, n.children[0], p, tol);
   for (size_t i = 1; i < n.children.size(); ++i) {
     const int c = NodeClassify(prims, n.children[i], p, tol);
-    if (n.op == CsgOp::kUnion) phi = PhiUnion(phi, c);
-    else if (n.op == CsgOp::kIntersection) phi = PhiIntersection(phi, c);
-    else phi = PhiDifference(phi, c);
+    if (n.op == CsgOp::kUnion)
+      phi = PhiUnion(phi, c);
+    else if (n.op == CsgOp::kIntersection)
+      phi = PhiIntersection(phi, c);
+    else
+      phi = PhiDifference(phi, c);
   }
   return phi;
 }

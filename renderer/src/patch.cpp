@@ -1,12 +1,12 @@
 #include "etalon/renderer/patch.h"
 
-#include "etalon/core/error.h"
-
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+
+#include "etalon/core/error.h"
 
 namespace etalon {
 
@@ -21,8 +21,10 @@ using Mat4x4 = std::array<std::array<double, 4>, 4>;
 // P(1); a uniform cubic B-spline segment on (P0…P3) has the Bézier points (P0 + 4P1 + P2)/6, (4P1 + 2P2)/6,
 // (2P1 + 4P2)/6, (P1 + 4P2 + P3)/6. EvalForm evaluates the book's form directly, and a test compares.
 constexpr Mat4x4 kHermiteToBezier = {{{1, 0, 0, 0}, {1, 0, 1.0 / 3, 0}, {0, 1, 0, -1.0 / 3}, {0, 1, 0, 0}}};
-constexpr Mat4x4 kBSplineToBezier = {
-    {{1.0 / 6, 4.0 / 6, 1.0 / 6, 0}, {0, 4.0 / 6, 2.0 / 6, 0}, {0, 2.0 / 6, 4.0 / 6, 0}, {0, 1.0 / 6, 4.0 / 6, 1.0 / 6}}};
+constexpr Mat4x4 kBSplineToBezier = {{{1.0 / 6, 4.0 / 6, 1.0 / 6, 0},
+                                      {0, 4.0 / 6, 2.0 / 6, 0},
+                                      {0, 2.0 / 6, 4.0 / 6, 0},
+                                      {0, 1.0 / 6, 4.0 / 6, 1.0 / 6}}};
 
 // The book's basis matrices M_B, M_h, M_S.
 constexpr Mat4x4 kMB = {{{-1, 3, -3, 1}, {3, -6, 3, 0}, {-3, 3, 0, 0}, {1, 0, 0, 0}}};
@@ -57,10 +59,14 @@ void Split(const Vec3 c[4], double u, Vec3 left[4], Vec3 right[4]) {
 // The control points of the cubic's part [a, b].
 void SubCurve(const Vec3 c[4], double a, double b, Vec3 out[4]) {
   Vec3 l[4], r[4];
-  if (b < 1.0) Split(c, b, l, r);
-  else std::copy(c, c + 4, l);
-  if (a > 0.0) Split(l, a / b, r, out);
-  else std::copy(l, l + 4, out);
+  if (b < 1.0)
+    Split(c, b, l, r);
+  else
+    std::copy(c, c + 4, l);
+  if (a > 0.0)
+    Split(l, a / b, r, out);
+  else
+    std::copy(l, l + 4, out);
 }
 
 // 8-point Gauss–Legendre on [0, 1].
@@ -105,13 +111,15 @@ PatchGrid ToBezier(PatchForm form, const PatchGrid& g) {
   for (int i = 0; i < 4; ++i)
     for (int j = 0; j < 4; ++j) {
       Vec3 v(0.0);
-      for (int a = 0; a < 4; ++a) v += k[static_cast<size_t>(i)][static_cast<size_t>(a)] * g[static_cast<size_t>(a)][static_cast<size_t>(j)];
+      for (int a = 0; a < 4; ++a)
+        v += k[static_cast<size_t>(i)][static_cast<size_t>(a)] * g[static_cast<size_t>(a)][static_cast<size_t>(j)];
       tmp[static_cast<size_t>(i)][static_cast<size_t>(j)] = v;
     }
   for (int i = 0; i < 4; ++i)
     for (int j = 0; j < 4; ++j) {
       Vec3 v(0.0);
-      for (int b = 0; b < 4; ++b) v += tmp[static_cast<size_t>(i)][static_cast<size_t>(b)] * k[static_cast<size_t>(j)][static_cast<size_t>(b)];
+      for (int b = 0; b < 4; ++b)
+        v += tmp[static_cast<size_t>(i)][static_cast<size_t>(b)] * k[static_cast<size_t>(j)][static_cast<size_t>(b)];
       out[static_cast<size_t>(i)][static_cast<size_t>(j)] = v;
     }
   return out;
@@ -315,8 +323,8 @@ void PatchSurface::Hits(const Ray& ray, double t0, double t1, std::vector<PatchH
       // A root in this sub-patch found: a second one would need the ray to cross the nearly flat sub-patch
       // twice, which needs it to run nearly along it (|cos| of its angle to the sub-patch's plane below
       // ~4× the relative flatness deviation). Grazing rays try every seed.
-      if (s >= leaf.s0 - domainPad && s <= leaf.s1 + domainPad && t >= leaf.t0 - domainPad && t <= leaf.t1 + domainPad &&
-          std::fabs(glm::dot(leaf.normal, du)) > 4.0 * leaf.flatness + 0.05)
+      if (s >= leaf.s0 - domainPad && s <= leaf.s1 + domainPad && t >= leaf.t0 - domainPad &&
+          t <= leaf.t1 + domainPad && std::fabs(glm::dot(leaf.normal, du)) > 4.0 * leaf.flatness + 0.05)
         break;
     }
     return true;

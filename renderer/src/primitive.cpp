@@ -8,7 +8,9 @@ namespace etalon {
 namespace {
 
 // True for the first non-zero component positive: exactly one of n and −n.
-inline bool PositiveSide(const Vec3& n) { return n.x > 0.0 || (n.x == 0.0 && (n.y > 0.0 || (n.y == 0.0 && n.z > 0.0))); }
+inline bool PositiveSide(const Vec3& n) {
+  return n.x > 0.0 || (n.x == 0.0 && (n.y > 0.0 || (n.y == 0.0 && n.z > 0.0)));
+}
 
 }  // namespace
 
@@ -105,9 +107,17 @@ void Primitive::IntersectScaled(const Ray& ray, double t0, double t1, SpanList& 
     }
     const double t = -num / denom;
     if (denom > 0.0) {
-      if (t > lo) { lo = t; inPrim = index; inSurf = static_cast<std::int16_t>(k); }
+      if (t > lo) {
+        lo = t;
+        inPrim = index;
+        inSurf = static_cast<std::int16_t>(k);
+      }
     } else {
-      if (t < hi) { hi = t; outPrim = index; outSurf = static_cast<std::int16_t>(k); }
+      if (t < hi) {
+        hi = t;
+        outPrim = index;
+        outSurf = static_cast<std::int16_t>(k);
+      }
     }
     if (!(lo < hi)) return;
   }
@@ -166,8 +176,10 @@ void Primitive::IntersectScaled(const Ray& ray, double t0, double t1, SpanList& 
       return;
     }
     const double r = tq - c / (2.0 * b);  // may be ±inf: emit() then keeps the plane ends
-    if (b > 0.0) emit(r, true, 0, false);
-    else emit(0, false, r, true);
+    if (b > 0.0)
+      emit(r, true, 0, false);
+    else
+      emit(0, false, r, true);
     return;
   }
   double r0 = 0, r1 = 0;
@@ -176,7 +188,8 @@ void Primitive::IntersectScaled(const Ray& ray, double t0, double t1, SpanList& 
   r1 += tq;
   // Two roots closer than the resolution of t are a double root: a tangent (a < 0: a miss) or a ray
   // through a cone's apex (a > 0: inside on both sides), not a sliver span or a sliver gap.
-  if (n == 2 && !(r1 - r0 > 4.0 * std::numeric_limits<double>::epsilon() * std::fmax(std::fabs(r0), std::fabs(r1)))) n = 0;
+  if (n == 2 && !(r1 - r0 > 4.0 * std::numeric_limits<double>::epsilon() * std::fmax(std::fabs(r0), std::fabs(r1))))
+    n = 0;
   if (n == 0) {
     // No crossing: q keeps the sign of a along the whole ray.
     if (a > 0.0) emit(0, false, 0, false);
@@ -256,11 +269,17 @@ std::vector<Vec3> PolytopeVertices(const std::vector<Plane>& planes, double tol)
         const Vec3 p = (-planes[i].d * bc - planes[j].d * glm::cross(c, a) - planes[k].d * glm::cross(a, b)) / det;
         bool inside = true;
         for (const Plane& pl : planes)
-          if (pl.Eval(p) < -tol) { inside = false; break; }
+          if (pl.Eval(p) < -tol) {
+            inside = false;
+            break;
+          }
         if (!inside) continue;
         bool dup = false;
         for (const Vec3& v : verts)
-          if (glm::length(v - p) <= tol) { dup = true; break; }
+          if (glm::length(v - p) <= tol) {
+            dup = true;
+            break;
+          }
         if (!dup) verts.push_back(p);
       }
   return verts;
@@ -299,7 +318,8 @@ void Primitive::ComputeBounds(const std::optional<Bounds3>& hint) {
         for (int j = 0; j < 3; ++j) res = std::fmax(res, std::fabs(R[i][j]));
       const Vec3 xc = Minv * quadric.b;  // = −A⁻¹b
       const double s = quadric.c + glm::dot(quadric.b, xc);
-      const double sErr = 8.0 * std::numeric_limits<double>::epsilon() * (std::fabs(quadric.c) + std::fabs(glm::dot(quadric.b, xc)));
+      const double sErr =
+          8.0 * std::numeric_limits<double>::epsilon() * (std::fabs(quadric.c) + std::fabs(glm::dot(quadric.b, xc)));
       if (s > 0 && res < 1e-6 && sErr < 1e-6 * s) {
         const Mat3 G = glm::inverse(quadric.frame);
         const Mat3 S = G * Minv * glm::transpose(G);

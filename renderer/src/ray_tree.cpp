@@ -1,11 +1,11 @@
 #include "ray_tree.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "etalon/renderer/optics.h"
 #include "etalon/renderer/sun_position.h"
 #include "etalon/renderer/texture.h"
-
-#include <algorithm>
-#include <cmath>
 
 namespace etalon::detail {
 namespace {

@@ -16,12 +16,12 @@
 // thin sheets: light crosses them unbent. The ground reflects (ρ_m) but its transparency is ignored.
 #pragma once
 
+#include <optional>
+#include <vector>
+
 #include "etalon/renderer/bvh.h"
 #include "etalon/renderer/render.h"
 #include "etalon/renderer/scene.h"
-
-#include <optional>
-#include <vector>
 
 namespace etalon::detail {
 
@@ -88,8 +88,8 @@ class RayTree {
  private:
   struct Hit {
     double t;
-    int prim;      // −1: the ground
-    Vec3 nOut;     // the solid's outward unit normal
+    int prim;   // −1: the ground
+    Vec3 nOut;  // the solid's outward unit normal
     bool thin;
   };
   std::optional<Hit> Nearest(const Ray& ray, RenderStats& st) const;
@@ -107,8 +107,8 @@ class RayTree {
   int maxDepth_;
   double minWeight_;
   bool sunVisible_ = false;
-  double cosSun_ = 1.0;    // cosine of the sun's angular radius
-  Rgb sunRadiance_{0.0};   // irradiance / solid angle of the disc
+  double cosSun_ = 1.0;   // cosine of the sun's angular radius
+  Rgb sunRadiance_{0.0};  // irradiance / solid angle of the disc
 };
 
 }  // namespace etalon::detail

@@ -1,10 +1,4 @@
-#include "etalon/core/colour.h"
 #include "etalon/renderer/render.h"
-
-#include "etalon/renderer/bvh.h"
-#include "etalon/renderer/texture.h"
-#include "etalon/core/geometry2d.h"
-#include "ray_tree.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -19,6 +13,12 @@
 #include <mutex>
 #include <new>
 #include <utility>
+
+#include "etalon/core/colour.h"
+#include "etalon/core/geometry2d.h"
+#include "etalon/renderer/bvh.h"
+#include "etalon/renderer/texture.h"
+#include "ray_tree.h"
 
 #if defined(__linux__)
 #include <sys/mman.h>
@@ -41,8 +41,10 @@ class FramePool final : public cv::MatAllocator {
     size_t total = CV_ELEM_SIZE(type);
     for (int i = dims - 1; i >= 0; --i) {
       if (step) {
-        if (data0 && step[i] != cv::Mat::AUTO_STEP) total = step[i];
-        else step[i] = total;
+        if (data0 && step[i] != cv::Mat::AUTO_STEP)
+          total = step[i];
+        else
+          step[i] = total;
       }
       total *= static_cast<size_t>(sizes[i]);
     }
@@ -237,8 +239,7 @@ std::vector<PrimaryItem> PrimaryItems(const Scene& scene, bool splitUnions) {
     const SceneObject& o = scene.objects()[k];
     const CsgNode& root = o.csg.nodes()[static_cast<size_t>(o.csg.root())];
     bool split = splitUnions && scene.camera.SingleCentre() && root.op == CsgOp::kUnion && !root.empty &&
-                 o.bounds.IsBounded() &&
-                 !o.bounds.Expanded(scene.OffsetAt(eye) + scene.joinGap()).Contains(eye);
+                 o.bounds.IsBounded() && !o.bounds.Expanded(scene.OffsetAt(eye) + scene.joinGap()).Contains(eye);
     if (split)
       for (std::int32_t c : root.children) split = split && o.csg.nodes()[static_cast<size_t>(c)].bounds.IsBounded();
     if (!split) {
@@ -266,8 +267,8 @@ struct BoxEntry {
 // The first visible point along a primary ray among the candidate objects `cand` (the ground included).
 // Candidates are visited in the order of their box entry and the search stops at the first box that
 // starts beyond the best hit so far. `scratch` holds nCand entries.
-void TraceOne(const TraceContext& ctx, const Ray& ray, const int* cand, int nCand, BoxEntry* scratch,
-              RenderStats& st, SurfaceSample& s) {
+void TraceOne(const TraceContext& ctx, const Ray& ray, const int* cand, int nCand, BoxEntry* scratch, RenderStats& st,
+              SurfaceSample& s) {
   const Scene& scene = ctx.scene;
   s = SurfaceSample{};
   s.depth = std::numeric_limits<float>::infinity();
@@ -401,14 +402,15 @@ void ParallelTiles(int width, int height, int threads, Body&& body) {
   auto run = [&] {
     // Grain 1 with the simple partitioner: tiles are handed out one at a time (dynamic load balancing);
     // every pixel's value is independent of which worker computes it, so output is bit-identical.
-    tbb::parallel_for(tbb::blocked_range<int>(0, nTiles, 1),
-                      [&](const tbb::blocked_range<int>& r) {
-                        for (int t = r.begin(); t < r.end(); ++t) {
-                          const int x0 = (t % tx) * kTile, y0 = (t / tx) * kTile;
-                          body(x0, y0, std::min(x0 + kTile, width), std::min(y0 + kTile, height));
-                        }
-                      },
-                      tbb::simple_partitioner());
+    tbb::parallel_for(
+        tbb::blocked_range<int>(0, nTiles, 1),
+        [&](const tbb::blocked_range<int>& r) {
+          for (int t = r.begin(); t < r.end(); ++t) {
+            const int x0 = (t % tx) * kTile, y0 = (t / tx) * kTile;
+            body(x0, y0, std::min(x0 + kTile, width), std::min(y0 + kTile, height));
+          }
+        },
+        tbb::simple_partitioner());
   };
   if (threads > 0) {
     tbb::task_arena arena(threads);
@@ -491,7 +493,8 @@ class Tracer {
     std::vector<int>& cand = scratchSpace.cand;
     cand.clear();
     if (x0 % kTile == 0 && y0 % kTile == 0 && x1 - x0 <= kTile && y1 - y0 <= kTile) {
-      cand = tileItems_[static_cast<size_t>(y0 / kTile) * static_cast<size_t>(tilesX_) + static_cast<size_t>(x0 / kTile)];
+      cand =
+          tileItems_[static_cast<size_t>(y0 / kTile) * static_cast<size_t>(tilesX_) + static_cast<size_t>(x0 / kTile)];
     } else {
       for (size_t k = 0; k < shells_.size(); ++k) {
         const ScreenShell& s = shells_[k];
@@ -607,8 +610,10 @@ class Shader final : public detail::LocalShading {
         // part misses the part; only the parts it may meet are searched.
         const CsgNode& root = o.csg.nodes()[static_cast<size_t>(o.csg.root())];
         std::vector<std::int32_t> partNodes;
-        if (root.op == CsgOp::kUnion) partNodes = root.children;
-        else partNodes.push_back(o.csg.root());
+        if (root.op == CsgOp::kUnion)
+          partNodes = root.children;
+        else
+          partNodes.push_back(o.csg.root());
         std::vector<ShadowPart> parts;
         bool covered = true;
         for (std::int32_t pn : partNodes) {
@@ -666,8 +671,10 @@ class Shader final : public detail::LocalShading {
   template <class At>
   void ShadeTile(int x0, int y0, int x1, int y1, int perPixel, int aov, At&& at, cv::Mat& radiance, cv::Mat& shadow,
                  RenderStats& st) const {
-    if (tree_ || clouds_) ShadeTileOf<true>(x0, y0, x1, y1, perPixel, aov, at, radiance, shadow, st);
-    else ShadeTileOf<false>(x0, y0, x1, y1, perPixel, aov, at, radiance, shadow, st);
+    if (tree_ || clouds_)
+      ShadeTileOf<true>(x0, y0, x1, y1, perPixel, aov, at, radiance, shadow, st);
+    else
+      ShadeTileOf<false>(x0, y0, x1, y1, perPixel, aov, at, radiance, shadow, st);
   }
 
  private:
@@ -751,9 +758,11 @@ class Shader final : public detail::LocalShading {
                   // above its origin, can shadow the point.
                   casters.clear();
                   for (int k : tileShells) AddCasters(k, origin, pp->q, pp->pad, smp.prim, smp.outward != 0, casters);
-                  if (casters.empty()) ++st.shadowRaysSkipped;
-                  else occluded = OccludedBy(scene, casters.data(), static_cast<int>(casters.size()), origin, u, gap,
-                                             lastPart, st);
+                  if (casters.empty())
+                    ++st.shadowRaysSkipped;
+                  else
+                    occluded = OccludedBy(scene, casters.data(), static_cast<int>(casters.size()), origin, u, gap,
+                                          lastPart, st);
                 } else {
                   occluded = Occluded(scene, index_, origin, u, kInf, gap, lastOccluder, st);
                 }
@@ -764,7 +773,8 @@ class Shader final : public detail::LocalShading {
             if constexpr (kExtras) {  // mirrors, glass, clouds (an instantiation of their own)
               if (tree_ && m.IsOptical()) {
                 // Mirror and transparent surfaces: the ray tree (§3.5) around the local shading.
-                const bool ground = smp.id == 1, thin = !ground && prims[static_cast<size_t>(smp.prim)].kind == PrimitiveKind::kPolygon;
+                const bool ground = smp.id == 1,
+                           thin = !ground && prims[static_cast<size_t>(smp.prim)].kind == PrimitiveKind::kPolygon;
                 const Vec3 nOut = ground ? Vec3(0, 0, 1) : (smp.outward || thin ? n : -n);
                 L = tree_->Shade(*this, smp.p, -v, nOut, thin, ground, m, L, st);
               }
@@ -956,16 +966,20 @@ VisibleSurfaces TraceVisible(const Scene& scene, const RenderWindow& window, con
   std::atomic<std::int64_t> counters[4] = {0, 0, 0, 0};
   ParallelTiles(vs.width, vs.height, options.threads, [&](int x0, int y0, int x1, int y1) {
     RenderStats st;
-    tracer.TraceTile(x0, y0, x1, y1, [&](int i, int j, int s) -> SurfaceSample& {
-      return vs.samples[(static_cast<size_t>(i) * vs.width + j) * perPixel + static_cast<size_t>(s)];
-    }, st);
+    tracer.TraceTile(
+        x0, y0, x1, y1,
+        [&](int i, int j, int s) -> SurfaceSample& {
+          return vs.samples[(static_cast<size_t>(i) * vs.width + j) * perPixel + static_cast<size_t>(s)];
+        },
+        st);
     Accumulate(counters, st);
   });
   vs.stats = Collect(counters);
   return vs;
 }
 
-ShadedImage Shade(const Scene& scene, const Lighting& lighting, const VisibleSurfaces& vs, const RenderOptions& options) {
+ShadedImage Shade(const Scene& scene, const Lighting& lighting, const VisibleSurfaces& vs,
+                  const RenderOptions& options) {
   const Shader shader(scene, lighting);
   ShadedImage img;
   img.radiance = FrameBuffer(vs.height, vs.width, CV_32FC3);
@@ -974,9 +988,9 @@ ShadedImage Shade(const Scene& scene, const Lighting& lighting, const VisibleSur
   std::atomic<std::int64_t> counters[4] = {0, 0, 0, 0};
   ParallelTiles(vs.width, vs.height, options.threads, [&](int x0, int y0, int x1, int y1) {
     RenderStats st;
-    shader.ShadeTile(x0, y0, x1, y1, perPixel, vs.AovSample(),
-                     [&](int i, int j, int s) -> const SurfaceSample& { return vs.At(i, j, s); }, img.radiance,
-                     img.shadow, st);
+    shader.ShadeTile(
+        x0, y0, x1, y1, perPixel, vs.AovSample(),
+        [&](int i, int j, int s) -> const SurfaceSample& { return vs.At(i, j, s); }, img.radiance, img.shadow, st);
     Accumulate(counters, st);
   });
   img.stats = Collect(counters);

@@ -1,9 +1,4 @@
-#include "etalon/core/json_reader.h"
 #include "etalon/renderer/scene_io.h"
-
-#include "etalon/renderer/shapes.h"
-#include "etalon/renderer/texture.h"
-#include "sun_from_json.h"
 
 #include <fmt/format.h>
 
@@ -11,6 +6,11 @@
 #include <filesystem>
 #include <map>
 #include <mutex>
+
+#include "etalon/core/json_reader.h"
+#include "etalon/renderer/shapes.h"
+#include "etalon/renderer/texture.h"
+#include "sun_from_json.h"
 
 namespace etalon {
 namespace {
@@ -85,10 +85,15 @@ std::shared_ptr<const TextureImage> TextureImageAt(const JsonReader& v, bool srg
 TextureField ParseTextureField(const JsonReader& j, bool ground, bool bump, const Rgb& base) {
   TextureField f;
   const std::string type = j["type"].String();
-  if (type == "checker" && !bump) f.kind = TextureField::Kind::kChecker;
-  else if (type == "image") f.kind = TextureField::Kind::kImage;
-  else if (type == "noise") f.kind = TextureField::Kind::kNoise;
-  else j["type"].Fail(fmt::format("must be {}, got \"{}\"", bump ? "\"noise\" or \"image\"" : "\"checker\", \"image\" or \"noise\"", type));
+  if (type == "checker" && !bump)
+    f.kind = TextureField::Kind::kChecker;
+  else if (type == "image")
+    f.kind = TextureField::Kind::kImage;
+  else if (type == "noise")
+    f.kind = TextureField::Kind::kNoise;
+  else
+    j["type"].Fail(fmt::format("must be {}, got \"{}\"",
+                               bump ? "\"noise\" or \"image\"" : "\"checker\", \"image\" or \"noise\"", type));
   const Vec2 origin = j.Has("origin") ? Vec2Value(j["origin"]) : Vec2(0.0);
   const double rot = j.Number("rotate_deg", 0.0);
   if (!bump) {
@@ -112,10 +117,14 @@ TextureField ParseTextureField(const JsonReader& j, bool ground, bool bump, cons
   f.outside = j.Has("outside_albedo") ? AlbedoValue(j["outside_albedo"]) : base;
   std::string wrap = j.Has("georef") ? "none" : "repeat";
   if (j.Has("wrap")) wrap = j["wrap"].String();
-  if (wrap == "repeat") f.wrap = TextureWrap::kRepeat;
-  else if (wrap == "clamp") f.wrap = TextureWrap::kClamp;
-  else if (wrap == "none") f.wrap = TextureWrap::kNone;
-  else j["wrap"].Fail(fmt::format("must be \"repeat\", \"clamp\" or \"none\", got \"{}\"", wrap));
+  if (wrap == "repeat")
+    f.wrap = TextureWrap::kRepeat;
+  else if (wrap == "clamp")
+    f.wrap = TextureWrap::kClamp;
+  else if (wrap == "none")
+    f.wrap = TextureWrap::kNone;
+  else
+    j["wrap"].Fail(fmt::format("must be \"repeat\", \"clamp\" or \"none\", got \"{}\"", wrap));
   if (j.Has("georef")) {
     // §6.5.1: the aerial image laid on the ground. GDAL's geo-transform: X = g0 + c g1 + r g2,
     // Y = g3 + c g4 + r g5 for the pixel-corner coordinates (c, r); north up is g2 = g4 = 0, g5 < 0.
@@ -126,7 +135,8 @@ TextureField ParseTextureField(const JsonReader& j, bool ground, bool bump, cons
     g.CheckKeys({"corner", "pixel_size_m", "geotransform"});
     double gt[6];
     if (g.Has("geotransform")) {
-      if (g.Has("corner") || g.Has("pixel_size_m")) g.Fail("give either \"geotransform\" or \"corner\" + \"pixel_size_m\"");
+      if (g.Has("corner") || g.Has("pixel_size_m"))
+        g.Fail("give either \"geotransform\" or \"corner\" + \"pixel_size_m\"");
       const JsonReader t = g["geotransform"];
       if (!t.IsArray() || t.Size() != 6) t.Fail(fmt::format("must be an array of 6 numbers, got {}", t.Describe()));
       for (size_t k = 0; k < 6; ++k) gt[k] = t.At(k).Number();
@@ -169,8 +179,10 @@ std::shared_ptr<const Texture> ParseTexture(const JsonReader& j, bool ground, co
   if (j.Has("type")) {
     t->albedo = ParseTextureField(j, ground, false, base);
     const TextureField& f = *t->albedo;
-    if (f.kind == TextureField::Kind::kImage) t->mean = Rgb(cv::mean(f.image->rgb)[0], cv::mean(f.image->rgb)[1], cv::mean(f.image->rgb)[2]);
-    else t->mean = 0.5 * (f.a1 + f.a2);
+    if (f.kind == TextureField::Kind::kImage)
+      t->mean = Rgb(cv::mean(f.image->rgb)[0], cv::mean(f.image->rgb)[1], cv::mean(f.image->rgb)[2]);
+    else
+      t->mean = 0.5 * (f.a1 + f.a2);
   } else {
     t->mean = base;
   }
@@ -183,18 +195,25 @@ std::shared_ptr<const Texture> ParseTexture(const JsonReader& j, bool ground, co
   }
   if (!ground) {
     const std::string mapping = j.Has("mapping") ? j["mapping"].String() : "planar";
-    if (mapping == "planar") t->mapping = TextureMapping::kPlanar;
-    else if (mapping == "cylindrical") t->mapping = TextureMapping::kCylindrical;
-    else if (mapping == "spherical") t->mapping = TextureMapping::kSpherical;
-    else if (mapping == "conical") t->mapping = TextureMapping::kConical;
-    else j["mapping"].Fail(fmt::format("must be \"planar\", \"cylindrical\", \"spherical\" or \"conical\", got \"{}\"", mapping));
+    if (mapping == "planar")
+      t->mapping = TextureMapping::kPlanar;
+    else if (mapping == "cylindrical")
+      t->mapping = TextureMapping::kCylindrical;
+    else if (mapping == "spherical")
+      t->mapping = TextureMapping::kSpherical;
+    else if (mapping == "conical")
+      t->mapping = TextureMapping::kConical;
+    else
+      j["mapping"].Fail(
+          fmt::format("must be \"planar\", \"cylindrical\", \"spherical\" or \"conical\", got \"{}\"", mapping));
     if (j.Has("radius")) {
       if (t->mapping != TextureMapping::kCylindrical && t->mapping != TextureMapping::kSpherical)
         j["radius"].Fail("\"radius\" is for the cylindrical and spherical mappings");
       t->radius = j["radius"].Positive();
     }
     if (j.Has("half_angle_deg")) {
-      if (t->mapping != TextureMapping::kConical) j["half_angle_deg"].Fail("\"half_angle_deg\" is for the conical mapping");
+      if (t->mapping != TextureMapping::kConical)
+        j["half_angle_deg"].Fail("\"half_angle_deg\" is for the conical mapping");
       t->sinHalfAngle = std::sin(Radians(j["half_angle_deg"].NumberIn(1e-3, 90.0)));
     } else if (t->mapping == TextureMapping::kConical) {
       j.Fail("the conical mapping needs \"half_angle_deg\" (the cone's half-angle at its apex)");
@@ -228,12 +247,14 @@ class ModelBuilder {
   std::int32_t Node(const JsonReader& j, const Affine& parent, int parentMaterial, int depth = 0) {
     if (!j.IsObject()) j.Fail(fmt::format("a CSG node must be an object, got {}", j.Describe()));
     if (depth >= kMaxDepth) j.Fail(fmt::format("the CSG tree is nested more than {} levels deep", kMaxDepth));
-    static const char* kOps[] = {"union", "intersection", "difference", "complement", "box", "sphere", "ellipsoid",
-                                 "cylinder", "cone", "double_cone", "polyhedron", "quadric", "polygon", "bezier_patch"};
+    static const char* kOps[] = {"union",      "intersection", "difference", "complement",  "box",
+                                 "sphere",     "ellipsoid",    "cylinder",   "cone",        "double_cone",
+                                 "polyhedron", "quadric",      "polygon",    "bezier_patch"};
     std::string kind;
     for (const char* op : kOps) {
       if (j.Has(op)) {
-        if (!kind.empty()) j.Fail(fmt::format("a node has one operation or primitive, found both \"{}\" and \"{}\"", kind, op));
+        if (!kind.empty())
+          j.Fail(fmt::format("a node has one operation or primitive, found both \"{}\" and \"{}\"", kind, op));
         kind = op;
       }
     }
@@ -249,7 +270,8 @@ class ModelBuilder {
       if (k != kind && k != "transform" && k != "material" && k != "name" && k[0] != '_')
         throw InputError(j.file(), j.path() + "." + k,
                          fmt::format("unexpected key beside \"{}\" (a node holds one operation or primitive, "
-                                     "plus optional transform, material, name)", kind));
+                                     "plus optional transform, material, name)",
+                                     kind));
     }
     const Affine local = j.Has("transform") ? ParseTransform(j["transform"]) : Affine{};
     const Affine chain = local.Then(parent);
@@ -270,8 +292,7 @@ class ModelBuilder {
     const JsonReader body = j[kind];
     CsgNode node;
     if (kind == "union" || kind == "intersection" || kind == "difference") {
-      if (!body.IsArray())
-        body.Fail(fmt::format("must be an array of CSG nodes, got {}", body.Describe()));
+      if (!body.IsArray()) body.Fail(fmt::format("must be an array of CSG nodes, got {}", body.Describe()));
       const size_t minChildren = kind == "difference" ? 2 : 1;
       if (body.Size() < minChildren)
         body.Fail(fmt::format("{} needs at least {} operand{}, got {}", kind, minChildren, minChildren > 1 ? "s" : "",
@@ -294,8 +315,9 @@ class ModelBuilder {
         body.Fail(e.problem());
       }
       if (!IsFiniteSurfaces(p))
-        body.Fail("out of the representable range: after the transforms its surface equations are not finite (a "
-                  "size, scale or coordinate too large or too small)");
+        body.Fail(
+            "out of the representable range: after the transforms its surface equations are not finite (a "
+            "size, scale or coordinate too large or too small)");
       p.index = static_cast<std::int32_t>(m_.primitives.size());
       p.material = material;
       m_.primitives.push_back(std::move(p));
@@ -351,10 +373,14 @@ class ModelBuilder {
     PatchForm form = PatchForm::kBezier;
     if (b.Has("form")) {
       const std::string f = b["form"].String();
-      if (f == "bezier") form = PatchForm::kBezier;
-      else if (f == "hermite") form = PatchForm::kHermite;
-      else if (f == "bspline") form = PatchForm::kBSpline;
-      else b["form"].Fail(fmt::format("must be \"bezier\", \"hermite\" or \"bspline\", got \"{}\"", f));
+      if (f == "bezier")
+        form = PatchForm::kBezier;
+      else if (f == "hermite")
+        form = PatchForm::kHermite;
+      else if (f == "bspline")
+        form = PatchForm::kBSpline;
+      else
+        b["form"].Fail(fmt::format("must be \"bezier\", \"hermite\" or \"bspline\", got \"{}\"", f));
     }
     const int given = int(b.Has("control_points")) + int(b.Has("patches")) + int(b.Has("grid"));
     if (given != 1) b.Fail("needs exactly one of \"control_points\", \"patches\" or \"grid\"");
@@ -472,7 +498,8 @@ class ModelBuilder {
 Material ParseMaterial(const JsonReader& j, const Material& base, std::shared_ptr<const Texture>* texture) {
   j.CheckKeys({"albedo", "specular", "shininess", "retro", "retro_exponent", "mirror", "transparency", "ior",
                "absorption", "fresnel", "texture"});
-  if (j.Has("texture") && !texture) j["texture"].Fail("a material texture is not allowed here (the ground takes ground.texture)");
+  if (j.Has("texture") && !texture)
+    j["texture"].Fail("a material texture is not allowed here (the ground takes ground.texture)");
   Material m = base;
   if (j.Has("albedo")) {
     m.albedo = j["albedo"].RgbValue();
@@ -498,10 +525,14 @@ Material ParseMaterial(const JsonReader& j, const Material& base, std::shared_pt
                        m.transparency));
   if (j.Has("fresnel")) {
     const std::string f = j["fresnel"].String();
-    if (f == "none") m.fresnel = Fresnel::kNone;
-    else if (f == "schlick") m.fresnel = Fresnel::kSchlick;
-    else if (f == "dielectric") m.fresnel = Fresnel::kDielectric;
-    else j["fresnel"].Fail(fmt::format("must be \"none\", \"schlick\" or \"dielectric\", got \"{}\"", f));
+    if (f == "none")
+      m.fresnel = Fresnel::kNone;
+    else if (f == "schlick")
+      m.fresnel = Fresnel::kSchlick;
+    else if (f == "dielectric")
+      m.fresnel = Fresnel::kDielectric;
+    else
+      j["fresnel"].Fail(fmt::format("must be \"none\", \"schlick\" or \"dielectric\", got \"{}\"", f));
     // A Fresnel lobe of a smooth surface: ρ_s(θ) itself unless `specular` scales it.
     if (m.fresnel != Fresnel::kNone && !j.Has("specular") && !(m.specular > 0.0)) m.specular = 1.0;
   }
@@ -583,12 +614,17 @@ CameraSpec ParseCamera(const JsonReader& j) {
   std::string projection = "perspective";
   if (j.Has("projection")) {
     projection = j["projection"].String();
-    if (projection == "orthographic" || projection == "isometric") c.model = CameraModel::kOrthographic;
-    else if (projection == "pushbroom") c.model = CameraModel::kPushbroom;
-    else if (projection == "panoramic") c.model = CameraModel::kPanoramic;
+    if (projection == "orthographic" || projection == "isometric")
+      c.model = CameraModel::kOrthographic;
+    else if (projection == "pushbroom")
+      c.model = CameraModel::kPushbroom;
+    else if (projection == "panoramic")
+      c.model = CameraModel::kPanoramic;
     else if (projection != "perspective")
-      j["projection"].Fail(fmt::format("must be \"perspective\", \"orthographic\", \"isometric\", \"pushbroom\" or "
-                                       "\"panoramic\", got \"{}\"", projection));
+      j["projection"].Fail(
+          fmt::format("must be \"perspective\", \"orthographic\", \"isometric\", \"pushbroom\" or "
+                      "\"panoramic\", got \"{}\"",
+                      projection));
   }
   if (projection == "isometric") {
     // §1.5.1: the view along a cube diagonal, so that X, Y and Z appear at 120° with equal scale; the
@@ -618,15 +654,19 @@ CameraSpec ParseCamera(const JsonReader& j) {
     const double f = j["hfov_deg"].Number();
     const double maxFov = c.model == CameraModel::kPanoramic ? 360.0 : 180.0;
     const bool ok = c.model == CameraModel::kPanoramic ? (f > 0 && f <= maxFov) : (f > 0 && f < maxFov);
-    if (!ok) j["hfov_deg"].Fail(fmt::format("must be in (0, {}{} degrees, got {}", maxFov, c.model == CameraModel::kPanoramic ? "]" : ")", f));
+    if (!ok)
+      j["hfov_deg"].Fail(fmt::format("must be in (0, {}{} degrees, got {}", maxFov,
+                                     c.model == CameraModel::kPanoramic ? "]" : ")", f));
     c.hfov_deg = f;
   } else {
     if (!j.Has("focal_length_mm") && !j.Has("pixel_pitch_um"))
       j.Fail("needs hfov_deg, or focal_length_mm and pixel_pitch_um");
     if (!j.Has("pixel_pitch_um"))
-      throw InputError(j.file(), j.path() + ".pixel_pitch_um", "required with focal_length_mm (or give hfov_deg instead)");
+      throw InputError(j.file(), j.path() + ".pixel_pitch_um",
+                       "required with focal_length_mm (or give hfov_deg instead)");
     if (!j.Has("focal_length_mm"))
-      throw InputError(j.file(), j.path() + ".focal_length_mm", "required with pixel_pitch_um (or give hfov_deg instead)");
+      throw InputError(j.file(), j.path() + ".focal_length_mm",
+                       "required with pixel_pitch_um (or give hfov_deg instead)");
     c.focalLength_mm = j["focal_length_mm"].Positive();
     c.pixelPitch_um = j["pixel_pitch_um"].Positive();
   }
@@ -666,7 +706,8 @@ void AppendExtendedSource(const JsonReader& l, const PointLight& p, std::vector<
     const Vec3 u = r["u"].Vec3Value(), v = r["v"].Vec3Value();
     if (!(glm::length(glm::cross(u, v)) > 0)) r.Fail("u and v must be non-zero and not parallel");
     const int k = static_cast<int>(std::lround(std::sqrt(n)));
-    if (k * k != n) l["samples"].Fail(fmt::format("a rectangle's samples form a k x k grid: give a square number, got {}", n));
+    if (k * k != n)
+      l["samples"].Fail(fmt::format("a rectangle's samples form a k x k grid: give a square number, got {}", n));
     for (int a = 0; a < k; ++a)
       for (int b = 0; b < k; ++b) offsets.push_back(((a + 0.5) / k - 0.5) * u + ((b + 0.5) / k - 0.5) * v);
   } else {
@@ -739,7 +780,8 @@ std::vector<Cloud> ParseClouds(const JsonReader& j) {
       ce.radii = e["radii"].Vec3Value();
       for (int a = 0; a < 3; ++a) {
         if (!std::isfinite(ce.center[a])) e["center"].Fail("must be finite");
-        if (!(ce.radii[a] > 0) || !std::isfinite(ce.radii[a])) e["radii"].Fail(fmt::format("must be finite and > 0, got {}", ce.radii[a]));
+        if (!(ce.radii[a] > 0) || !std::isfinite(ce.radii[a]))
+          e["radii"].Fail(fmt::format("must be finite and > 0, got {}", ce.radii[a]));
       }
       cl.ellipsoids.push_back(ce);
     }
@@ -749,7 +791,8 @@ std::vector<Cloud> ParseClouds(const JsonReader& j) {
     if (c.Has("albedo")) {
       cl.albedo = c["albedo"].RgbValue();
       for (int a = 0; a < 3; ++a)
-        if (!(cl.albedo[a] >= 0 && cl.albedo[a] <= 1)) c["albedo"].Fail(fmt::format("must be in [0, 1], got {}", cl.albedo[a]));
+        if (!(cl.albedo[a] >= 0 && cl.albedo[a] <= 1))
+          c["albedo"].Fail(fmt::format("must be in [0, 1], got {}", cl.albedo[a]));
     }
     if (c.Has("texture_share")) cl.textureShare = c["texture_share"].NumberIn(0, 1);
     if (c.Has("terms")) cl.terms = c["terms"].IntIn(1, 12);
@@ -761,9 +804,10 @@ std::vector<Cloud> ParseClouds(const JsonReader& j) {
     for (int t = 0; t < cl.terms; ++t, amp /= std::sqrt(2.0)) sumC += amp;
     if (c.Has("contrast")) cl.contrast = c["contrast"].NumberIn(0, 1e6);
     if (cl.contrast < sumC / cl.terms)
-      (c.Has("contrast") ? c["contrast"] : c).Fail(fmt::format(
-          "contrast T0 = {} must be >= {:.4f} (the sum of the {} amplitudes / {}) so that the texture is >= 0",
-          cl.contrast, sumC / cl.terms, cl.terms, cl.terms));
+      (c.Has("contrast") ? c["contrast"] : c)
+          .Fail(fmt::format(
+              "contrast T0 = {} must be >= {:.4f} (the sum of the {} amplitudes / {}) so that the texture is >= 0",
+              cl.contrast, sumC / cl.terms, cl.terms, cl.terms));
     clouds.push_back(std::move(cl));
   }
   return clouds;
@@ -801,12 +845,17 @@ SceneDescription ParseSceneDescription(const JsonReader& j, std::initializer_lis
         d.cieSkyType = t.IntIn(1, 15);
       } else {
         const std::string name = t.String();
-        if (name == "cie_overcast") d.cieSkyType = 1;
-        else if (name == "cie_intermediate") d.cieSkyType = 7;
-        else if (name == "cie_clear") d.cieSkyType = 12;
+        if (name == "cie_overcast")
+          d.cieSkyType = 1;
+        else if (name == "cie_intermediate")
+          d.cieSkyType = 7;
+        else if (name == "cie_clear")
+          d.cieSkyType = 12;
         else if (name != "uniform")
-          t.Fail(fmt::format("must be \"uniform\", \"cie_overcast\", \"cie_intermediate\", \"cie_clear\" or a CIE "
-                             "standard sky type 1 ... 15, got \"{}\"", name));
+          t.Fail(
+              fmt::format("must be \"uniform\", \"cie_overcast\", \"cie_intermediate\", \"cie_clear\" or a CIE "
+                          "standard sky type 1 ... 15, got \"{}\"",
+                          name));
       }
     }
     if (s.Has("color_temperature_k")) d.skyTemperatureK = s["color_temperature_k"].NumberIn(1000, 100000);
@@ -827,7 +876,8 @@ SceneDescription ParseSceneDescription(const JsonReader& j, std::initializer_lis
     if (a.Has("extinction_per_km")) {
       const Rgb b = a["extinction_per_km"].RgbValue();
       for (int c = 0; c < 3; ++c)
-        if (!(b[c] >= 0 && b[c] <= 1000)) a["extinction_per_km"].Fail(fmt::format("must be in [0, 1000], got {}", b[c]));
+        if (!(b[c] >= 0 && b[c] <= 1000))
+          a["extinction_per_km"].Fail(fmt::format("must be in [0, 1000], got {}", b[c]));
       d.extinctionPerKm = b;
     }
     if (a.Has("visibility_km")) d.extinctionPerKm = Rgb(3.912 / a["visibility_km"].NumberIn(1e-3, 1e4));  // Koschmieder
@@ -878,9 +928,12 @@ SceneDescription ParseSceneDescription(const JsonReader& j, std::initializer_lis
         p.axis = glm::normalize(p.axis);
       }
       if (l.Has("exponent")) p.exponent = l["exponent"].NonNegative();
-      if (l.Has("shape")) AppendExtendedSource(l, p, d.lights);
-      else if (l.Has("samples")) l["samples"].Fail("needs a \"shape\" (an extended source)");
-      else d.lights.push_back(p);
+      if (l.Has("shape"))
+        AppendExtendedSource(l, p, d.lights);
+      else if (l.Has("samples"))
+        l["samples"].Fail("needs a \"shape\" (an extended source)");
+      else
+        d.lights.push_back(p);
     }
   }
   if (j.Has("render")) {
@@ -891,9 +944,12 @@ SceneDescription ParseSceneDescription(const JsonReader& j, std::initializer_lis
       ResponseCurve curve;
       if (c.IsString()) {
         const std::string k = c.String();
-        if (k == "srgb") curve.kind = ResponseCurve::Kind::kSrgb;
-        else if (k == "linear") curve.kind = ResponseCurve::Kind::kLinear;
-        else c.Fail(fmt::format("must be \"srgb\", \"linear\", {{\"gamma\": g}} or {{\"film\": {{...}}}}, got \"{}\"", k));
+        if (k == "srgb")
+          curve.kind = ResponseCurve::Kind::kSrgb;
+        else if (k == "linear")
+          curve.kind = ResponseCurve::Kind::kLinear;
+        else
+          c.Fail(fmt::format("must be \"srgb\", \"linear\", {{\"gamma\": g}} or {{\"film\": {{...}}}}, got \"{}\"", k));
       } else {
         c.CheckKeys({"gamma", "film"});
         if (c.Has("gamma") == c.Has("film")) c.Fail("give one of \"gamma\" or \"film\"");
@@ -917,7 +973,9 @@ SceneDescription ParseSceneDescription(const JsonReader& j, std::initializer_lis
     if (r.Has("samples_per_pixel")) {
       const int spp = r["samples_per_pixel"].IntIn(1, 1024);
       const int n = static_cast<int>(std::lround(std::sqrt(spp)));
-      if (n * n != spp) r["samples_per_pixel"].Fail(fmt::format("must be a square number (1, 4, 9, 16, ...): the samples form an n x n grid, got {}", spp));
+      if (n * n != spp)
+        r["samples_per_pixel"].Fail(
+            fmt::format("must be a square number (1, 4, 9, 16, ...): the samples form an n x n grid, got {}", spp));
       d.settings.samplesPerPixel = spp;
     }
     if (r.Has("exposure")) d.settings.exposure = r["exposure"].Positive();
@@ -985,13 +1043,17 @@ Lighting MakeLighting(const SceneDescription& d) {
   // The sun's irradiance normal to the beam: 1 in relative units, or (atmosphere.spectral) the Planck
   // colour of a 5770 K blackbody attenuated by exp(−τ(λ) m) per band, with the extraterrestrial G band = 1.
   Rgb sunIrr(1.0);
-  if (d.spectral && d.sun) sunIrr = PlanckBandWeights(d.sunTemperatureK) * DirectBeamTransmittance(d.tau0, d.sun->elevation_deg);
+  if (d.spectral && d.sun)
+    sunIrr = PlanckBandWeights(d.sunTemperatureK) * DirectBeamTransmittance(d.tau0, d.sun->elevation_deg);
   // Horizontal sky irradiance, as a fraction of the sun's (G band) normal irradiance. Without a direct sun
   // the scale is arbitrary (exposure normalises it), so the sky alone is given unit irradiance.
   double eSky;
-  if (d.diffuseRatio) eSky = *d.diffuseRatio;
-  else if (sunUp) eSky = EstimateDiffuseRatio(d.tau0, d.sun->elevation_deg);
-  else eSky = 1.0;
+  if (d.diffuseRatio)
+    eSky = *d.diffuseRatio;
+  else if (sunUp)
+    eSky = EstimateDiffuseRatio(d.tau0, d.sun->elevation_deg);
+  else
+    eSky = 1.0;
   if (!sunUp && d.diffuseRatio && *d.diffuseRatio == 0.0 && d.lights.empty()) eSky = 0.0;
   if (d.spectral && sunUp) eSky *= sunIrr.g;
   if (d.cloudCover > 0.0 && sunUp) {
@@ -1002,8 +1064,10 @@ Lighting MakeLighting(const SceneDescription& d) {
   }
   if (d.sun) L.sun = SunLight{d.sun->dirToSun, sunIrr};
   Rgb skyColour(1.0);
-  if (d.skyTemperatureK) skyColour = PlanckBandWeights(*d.skyTemperatureK);
-  else if (d.spectral) skyColour = PlanckBandWeights(12000.0);
+  if (d.skyTemperatureK)
+    skyColour = PlanckBandWeights(*d.skyTemperatureK);
+  else if (d.spectral)
+    skyColour = PlanckBandWeights(12000.0);
   L.sky.radiance = skyColour * (eSky / kPi);
   if (d.cieSkyType && L.sky.IsOn()) {
     // A sun below the horizon still orients the sky's brightness (twilight); no sun: the zenith.
@@ -1020,8 +1084,10 @@ Lighting MakeLighting(const SceneDescription& d) {
   }
   if (d.extinctionPerKm) {
     L.haze.beta = *d.extinctionPerKm * (d.lengthUnit_m / 1000.0);
-    if (d.airlight) L.haze.airlight = *d.airlight;
-    else L.haze.airlight = L.sky.radiance * (L.sky.distribution ? L.sky.distribution->HorizonScale() : 1.0);
+    if (d.airlight)
+      L.haze.airlight = *d.airlight;
+    else
+      L.haze.airlight = L.sky.radiance * (L.sky.distribution ? L.sky.distribution->HorizonScale() : 1.0);
   }
   return L;
 }

@@ -1,10 +1,10 @@
 #include "etalon/renderer/shapes.h"
 
-#include "etalon/core/error.h"
-
 #include <fmt/format.h>
 
 #include <cmath>
+
+#include "etalon/core/error.h"
 
 namespace etalon {
 namespace {
@@ -57,7 +57,8 @@ void CheckAxis(const Vec3& base, const Vec3& top) {
 
 Primitive MakeBox(const Vec3& lo, const Vec3& hi) {
   for (int a = 0; a < 3; ++a)
-    if (!(hi[a] > lo[a])) Bad(fmt::format("max must exceed min on every axis (axis {}: {} vs {})", "xyz"[a], lo[a], hi[a]));
+    if (!(hi[a] > lo[a]))
+      Bad(fmt::format("max must exceed min on every axis (axis {}: {} vs {})", "xyz"[a], lo[a], hi[a]));
   Primitive p;
   p.kind = PrimitiveKind::kPolyhedron;
   for (int a = 0; a < 3; ++a) {
@@ -162,7 +163,10 @@ Primitive MakePolyhedron(const std::vector<std::array<double, 4>>& planes) {
   if (v.size() < 4) Bad("the planes enclose no bounded solid (empty, flat or unbounded polyhedron)");
   Bounds3 b;
   Vec3 centroid(0.0);
-  for (const Vec3& x : v) { b.Extend(x); centroid += x; }
+  for (const Vec3& x : v) {
+    b.Extend(x);
+    centroid += x;
+  }
   centroid /= static_cast<double>(v.size());
   // A solid has an interior: the vertex centroid must be strictly inside every plane.
   for (const Plane& pl : p.planes)
@@ -187,7 +191,9 @@ Primitive MakeQuadric(const std::array<double, 10>& k, const std::vector<std::ar
   const int e = -std::ilogb(mag);
   auto sc = [&](size_t i) { return std::ldexp(k[i], e); };
   Mat3 A;
-  A[0][0] = sc(0); A[1][1] = sc(1); A[2][2] = sc(2);
+  A[0][0] = sc(0);
+  A[1][1] = sc(1);
+  A[2][2] = sc(2);
   A[0][1] = A[1][0] = sc(3);
   A[1][2] = A[2][1] = sc(4);
   A[0][2] = A[2][0] = sc(5);
@@ -226,7 +232,8 @@ Primitive MakePolygon(const std::vector<Vec3>& v) {
   const double tol = 1e-9 * std::fmax(size, MaxAbsComponent(centroid));
   for (const Vec3& x : v)
     if (std::fabs(glm::dot(x - centroid, nrm)) > 1e-6 * size + tol)
-      Bad(fmt::format("the polygon is not planar (a vertex is {:.3g} off its plane)", std::fabs(glm::dot(x - centroid, nrm))));
+      Bad(fmt::format("the polygon is not planar (a vertex is {:.3g} off its plane)",
+                      std::fabs(glm::dot(x - centroid, nrm))));
   Primitive p;
   p.kind = PrimitiveKind::kPolygon;
   p.support = {nrm, -glm::dot(nrm, centroid)};
@@ -270,7 +277,8 @@ std::vector<PatchGrid> BSplineGridPatches(const std::vector<std::vector<Vec3>>& 
       PatchGrid g{};
       for (int i = 0; i < 4; ++i)
         for (int j = 0; j < 4; ++j)
-          g[static_cast<size_t>(i)][static_cast<size_t>(j)] = grid[static_cast<size_t>((a + i) % m)][static_cast<size_t>((b + j) % n)];
+          g[static_cast<size_t>(i)][static_cast<size_t>(j)] =
+              grid[static_cast<size_t>((a + i) % m)][static_cast<size_t>((b + j) % n)];
       out.push_back(g);
     }
   return out;

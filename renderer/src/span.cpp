@@ -52,7 +52,10 @@ void SpanIntersect(const SpanList& a, const SpanList& b, double joinGap, SpanLis
         out.push_back(Span{lo, hi});
       }
     }
-    if (x.out.t < y.out.t) ++i; else ++j;
+    if (x.out.t < y.out.t)
+      ++i;
+    else
+      ++j;
   }
 }
 

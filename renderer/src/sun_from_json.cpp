@@ -1,9 +1,9 @@
 #include "sun_from_json.h"
 
+#include <cmath>
+
 #include "etalon/core/datetime.h"
 #include "etalon/renderer/sun_position.h"
-
-#include <cmath>
 
 namespace etalon {
 

@@ -1,13 +1,13 @@
 // NREL SPA (Reda & Andreas, NREL/TP-560-34302, rev. 2008). Equation numbers below are the paper's.
 #include "etalon/renderer/sun_position.h"
 
-#include "etalon/core/error.h"
-#include "etalon/core/math.h"
-
 #include <cmath>
 #include <cstdio>
 #include <span>
 #include <string>
+
+#include "etalon/core/error.h"
+#include "etalon/core/math.h"
 
 namespace etalon {
 namespace {

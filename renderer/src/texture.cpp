@@ -1,10 +1,4 @@
-#include "etalon/core/colour.h"
 #include "etalon/renderer/texture.h"
-
-#include "etalon/core/image_io.h"
-#include "etalon/core/json_reader.h"
-#include "etalon/renderer/render.h"
-#include "etalon/renderer/scene.h"
 
 #include <fmt/format.h>
 
@@ -12,14 +6,19 @@
 #include <cmath>
 #include <filesystem>
 
+#include "etalon/core/colour.h"
+#include "etalon/core/image_io.h"
+#include "etalon/core/json_reader.h"
+#include "etalon/renderer/render.h"
+#include "etalon/renderer/scene.h"
+
 namespace etalon {
 namespace {
 
-
 // 32-bit integer mix (a bijective avalanche of the lattice point and the seed).
 std::uint32_t Hash(std::int64_t x, std::int64_t y, std::uint32_t seed) {
-  std::uint64_t h = static_cast<std::uint64_t>(x) * 0x9E3779B97F4A7C15ull ^ static_cast<std::uint64_t>(y) * 0xC2B2AE3D27D4EB4Full ^
-                    (static_cast<std::uint64_t>(seed) << 17);
+  std::uint64_t h = static_cast<std::uint64_t>(x) * 0x9E3779B97F4A7C15ull ^
+                    static_cast<std::uint64_t>(y) * 0xC2B2AE3D27D4EB4Full ^ (static_cast<std::uint64_t>(seed) << 17);
   h ^= h >> 33;
   h *= 0xFF51AFD7ED558CCDull;
   h ^= h >> 33;
@@ -89,7 +88,8 @@ double GradientNoise(const Vec2& s, std::uint32_t seed) {
   // 16 unit gradients at equal angles; the lattice cell's corners pick one each by hash.
   static const Vec2* const kGrad = [] {
     static Vec2 g[16];
-    for (int i = 0; i < 16; ++i) g[i] = Vec2(std::cos(2.0 * kPi * (i + 0.5) / 16), std::sin(2.0 * kPi * (i + 0.5) / 16));
+    for (int i = 0; i < 16; ++i)
+      g[i] = Vec2(std::cos(2.0 * kPi * (i + 0.5) / 16), std::sin(2.0 * kPi * (i + 0.5) / 16));
     return g;
   }();
   const double fx = std::floor(s.x), fy = std::floor(s.y);
@@ -131,8 +131,11 @@ std::shared_ptr<const TextureImage> LoadTextureImage(const std::string& file, bo
       for (int k = 0; k < 3; ++k) {
         const int ch = nch >= 3 ? k : 0;  // grey (and grey + alpha): the one channel
         const float x = src[c * nch + ch];
-        if (lut.empty()) v[k] = std::isfinite(x) ? std::max(x, 0.0f) : 0.0f;
-        else v[k] = lut[static_cast<size_t>(std::clamp(static_cast<int>(std::lround(x)), 0, static_cast<int>(lut.size()) - 1))];
+        if (lut.empty())
+          v[k] = std::isfinite(x) ? std::max(x, 0.0f) : 0.0f;
+        else
+          v[k] = lut[static_cast<size_t>(
+              std::clamp(static_cast<int>(std::lround(x)), 0, static_cast<int>(lut.size()) - 1))];
       }
       dst[c] = cv::Vec3f(v[0], v[1], v[2]);
     }
@@ -166,9 +169,12 @@ Rgb TextureField::Value(const Vec2& uw) const {
 
 double TextureField::Scalar(const Vec2& uw) const {
   switch (kind) {
-    case Kind::kChecker: return Value(uw) == a1 ? 0.0 : 1.0;
-    case Kind::kImage: return Luminance(Bilinear(*this, PatternCoords(uw)));
-    case Kind::kNoise: return Fbm(*this, PatternCoords(uw));
+    case Kind::kChecker:
+      return Value(uw) == a1 ? 0.0 : 1.0;
+    case Kind::kImage:
+      return Luminance(Bilinear(*this, PatternCoords(uw)));
+    case Kind::kNoise:
+      return Fbm(*this, PatternCoords(uw));
   }
   return 0.0;
 }
@@ -182,8 +188,10 @@ void SetTextureTransform(Texture& t, const Affine& textureToModel) {
 
 Vec2 Texture::Map(const Vec3& q) const {
   switch (mapping) {
-    case TextureMapping::kPlanar: return {q.x, q.y};
-    case TextureMapping::kCylindrical: return {radius * std::atan2(q.y, q.x), q.z};
+    case TextureMapping::kPlanar:
+      return {q.x, q.y};
+    case TextureMapping::kCylindrical:
+      return {radius * std::atan2(q.y, q.x), q.z};
     case TextureMapping::kSpherical:
       return {radius * std::atan2(q.y, q.x), radius * std::atan2(q.z, std::hypot(q.x, q.y))};
     case TextureMapping::kConical: {

@@ -1,17 +1,16 @@
 // `etalon bench` as a subprocess: the smallest quick run writes all four outputs, well-formed; bad input
 // gives one line and exit code 2 (../shared/contract.md).
-#include "cli_run.h"
-
-#include "etalon/core/image_io.h"
-
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
+
+#include "cli_run.h"
+#include "etalon/core/image_io.h"
 
 namespace fs = std::filesystem;
 
@@ -45,8 +44,9 @@ TEST_F(BenchCli, SmallestQuickRunWritesAllOutputs) {
   ASSERT_GE(cs.size(), 5u);
   bool sawDefault = false;
   for (const nlohmann::json& c : cs) {
-    for (const char* key : {"latency_median_ms", "latency_p95_ms", "type_accuracy", "azimuth_median_deg",
-                            "position_median_px", "false_alarm_rate", "miss_rate", "error", "time_ratio", "cpu_median_ms"})
+    for (const char* key :
+         {"latency_median_ms", "latency_p95_ms", "type_accuracy", "azimuth_median_deg", "position_median_px",
+          "false_alarm_rate", "miss_rate", "error", "time_ratio", "cpu_median_ms"})
       EXPECT_TRUE(c.at(key).is_number()) << c.at("name") << " " << key;
     EXPECT_TRUE(c.at("pareto").is_boolean());
     EXPECT_TRUE(c.at("knobs").is_object());

@@ -1,20 +1,19 @@
 // The pieces of `etalon bench` that decide what the report says: the Pareto front, the default's place
 // against it, the wrong-answer rate, the 2-D rotation of baseline (c), and the output formats.
-#include "etalon/core/json_interop.h"
-#include "etalon/bench/baselines.h"
-#include "etalon/bench/report.h"
-#include "etalon/pyramid/reference.h"
-#include "etalon/recognition/correlation.h"
-#include "etalon/renderer/scene_io.h"
-
 #include <gtest/gtest.h>
-
-#include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 #include <random>
 #include <set>
+
+#include "etalon/bench/baselines.h"
+#include "etalon/bench/report.h"
+#include "etalon/core/json_interop.h"
+#include "etalon/pyramid/reference.h"
+#include "etalon/recognition/correlation.h"
+#include "etalon/renderer/scene_io.h"
 
 namespace etalon {
 namespace {
@@ -216,12 +215,16 @@ namespace {
 // same place — the rotation sense, angle and origin bookkeeping are then right, and what the benchmark
 // measures for (c) under oblique views and low suns is the method's failure, not a bookkeeping error.
 TEST(BenchRotate2D, NadirHighSunRotationMatchesTheRenderedAzimuth) {
-  const nlohmann::json j = {
-      {"camera", {{"position", {0.0, 0.0, 0.6}}, {"look_at", {0.0, 0.0, 0.0}}, {"up", {0.0, 1.0, 0.0}},
-                  {"width", 160}, {"height", 160}, {"hfov_deg", 20.0}}},
-      {"sun", {{"azimuth_deg", 180.0}, {"elevation_deg", 89.0}}},
-      {"sky", {{"diffuse_ratio", 0.25}}},
-      {"ground", {{"height", 0.0}, {"albedo", 0.3}}}};
+  const nlohmann::json j = {{"camera",
+                             {{"position", {0.0, 0.0, 0.6}},
+                              {"look_at", {0.0, 0.0, 0.0}},
+                              {"up", {0.0, 1.0, 0.0}},
+                              {"width", 160},
+                              {"height", 160},
+                              {"hfov_deg", 20.0}}},
+                            {"sun", {{"azimuth_deg", 180.0}, {"elevation_deg", 89.0}}},
+                            {"sky", {{"diffuse_ratio", 0.25}}},
+                            {"ground", {{"height", 0.0}, {"albedo", 0.3}}}};
   const Conditions cond = ParseConditions(ReadJson(j, "test", ""));
   const Model model = LoadModel(std::string(ETALON_SOURCE_DIR) + "/models/parts/bracket.json");
   auto render = [&](double az) {
@@ -234,7 +237,8 @@ TEST(BenchRotate2D, NadirHighSunRotationMatchesTheRenderedAzimuth) {
   };
   const Reference r0 = render(0), r40 = render(40);
   const Camera camera(cond.scene.camera);
-  const double angle = ImageAngleOfAzimuth(camera, Vec3(0.0), 40, 0.02) - ImageAngleOfAzimuth(camera, Vec3(0.0), 0, 0.02);
+  const double angle =
+      ImageAngleOfAzimuth(camera, Vec3(0.0), 40, 0.02) - ImageAngleOfAzimuth(camera, Vec3(0.0), 0, 0.02);
   Vec2 centre = r0.origin_px - Vec2(r0.rect.x, r0.rect.y);
   const cv::Mat rotated = RotateAbout(r0.image, r0.mask, angle, centre, 3);
   cv::Mat canvas;

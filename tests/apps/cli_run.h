@@ -1,9 +1,8 @@
 // Running the etalon program as a subprocess (ETALON_BINARY) from the CLI tests.
 #pragma once
 
-#include <gtest/gtest.h>
-
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <poll.h>
 #include <sys/wait.h>
 #include <unistd.h>

@@ -1,13 +1,13 @@
 // `etalon evaluate --compare-flat` on a tiny generated set (a smoke test of the pyramid-vs-flat benchmark,
 // docs/recognition.md): both searches run on every photo, their answers are compared and the speed-up is
 // printed. No timed assertion: the ratio is reported, never required.
-#include "cli_run.h"
-
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include <cstdio>
+#include <nlohmann/json.hpp>
 #include <string>
+
+#include "cli_run.h"
 
 namespace {
 
@@ -18,10 +18,10 @@ class EvaluateCli : public etalon::test::TempDirTest {};
 
 TEST_F(EvaluateCli, PyramidAndFlatSearchesAgreeOnATinySet) {
   const std::string parts = std::string(ETALON_SOURCE_DIR) + "/models/parts/";
-  const RunResult s = RunEtalon({"synth", "--out", "set", "--count", "2", "--object-free", "1", "--seed", "5", "--width",
-                                 "160", "--height", "120", "--supersample", "2", "--models", parts + "cube.json",
-                                 parts + "bracket.json", "-q"},
-                                dir_);
+  const RunResult s = RunEtalon(
+      {"synth", "--out", "set", "--count", "2", "--object-free", "1", "--seed", "5", "--width", "160", "--height",
+       "120", "--supersample", "2", "--models", parts + "cube.json", parts + "bracket.json", "-q"},
+      dir_);
   ASSERT_EQ(s.code, 0) << s.err;
   const RunResult r = RunEtalon({"evaluate", "--set", "set", "--compare-flat", "-q"}, dir_);
   ASSERT_EQ(r.code, 0) << r.err;

@@ -2,18 +2,17 @@
 // whose size differs from the camera's, conditions without a camera, no models, a model that fails to
 // parse — each one line on stderr naming the file (or flag) and the problem, exit code 2, no output file —
 // and a sun below the horizon, which is legitimate: the part is still recognised on sky light alone.
-#include "cli_run.h"
-
-#include "etalon/core/image_io.h"
-
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cstdlib>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
 #include <string>
 #include <vector>
+
+#include "cli_run.h"
+#include "etalon/core/image_io.h"
 
 namespace {
 
@@ -55,7 +54,8 @@ class RecognizeCli : public etalon::test::TempDirTest {
   }
   RunResult Recognize(const std::vector<std::string>& models = {kParts + "cube.json", kParts + "bracket.json"},
                       const std::string& photo = "photo.png") {
-    std::vector<std::string> args = {"recognize", "--photo", photo, "--conditions", "cond.json", "-o", "out.json", "-q"};
+    std::vector<std::string> args = {"recognize", "--photo", photo,      "--conditions",
+                                     "cond.json", "-o",      "out.json", "-q"};
     if (!models.empty()) {
       args.push_back("--models");
       args.insert(args.end(), models.begin(), models.end());
@@ -147,17 +147,19 @@ TEST_F(RecognizeCli, SunBelowTheHorizonStillRecognisesOnSkyLight) {
 // bracket's shadow reaches well beyond the part, and every outline pixel must lie next to the part.
 TEST_F(RecognizeCli, OverlayOutlinesTheObjectNotItsShadow) {
   Write("scene.json", PhotoScene(25));
-  RunResult r = RunEtalon({"render", "scene.json", "-o", "photo.png", "--id", "id.png", "--shadow", "shadow.png", "-q"}, dir_);
+  RunResult r =
+      RunEtalon({"render", "scene.json", "-o", "photo.png", "--id", "id.png", "--shadow", "shadow.png", "-q"}, dir_);
   ASSERT_EQ(r.code, 0) << r.err;
   Write("cond.json", Conditions(25));
   r = RunEtalon({"recognize", "--photo", "photo.png", "--conditions", "cond.json", "--models", kParts + "bracket.json",
-                 "--overlay", "overlay.png", "-q"}, dir_);
+                 "--overlay", "overlay.png", "-q"},
+                dir_);
   ASSERT_EQ(r.code, 0) << r.err;
   const cv::Mat ov = etalon::ReadImage((dir_ / "overlay.png").string());
   const cv::Mat id = etalon::ReadImage((dir_ / "id.png").string());
   const cv::Mat shadow = etalon::ReadImage((dir_ / "shadow.png").string());
   ASSERT_EQ(ov.size(), id.size());
-  cv::Mat object = id >= 2.0f, near;  // CV_8U 255 on the part
+  cv::Mat object = id >= 2.0f, near;                     // CV_8U 255 on the part
   cv::dilate(object, near, cv::Mat::ones(5, 5, CV_8U));  // 2 px: the outline is drawn around the pixels
   // The ground in shadow, more than 2 px from the part: where an outline of object ∪ shadow would run.
   const cv::Mat groundShadow = (id == 1.0f) & (shadow > 127.0f) & ~near;
@@ -165,9 +167,9 @@ TEST_F(RecognizeCli, OverlayOutlinesTheObjectNotItsShadow) {
   int outline = 0, strays = 0;
   for (int i = 0; i < ov.rows; ++i)
     for (int j = 0; j < ov.cols; ++j) {
-      const cv::Vec3f p = ov.at<cv::Vec3f>(i, j);  // R, G, B
+      const cv::Vec3f p = ov.at<cv::Vec3f>(i, j);                      // R, G, B
       if (!(p[1] > 200.0f && p[0] < 90.0f && p[2] < 90.0f)) continue;  // the green outline
-      if (i < 28) continue;                                               // the caption band
+      if (i < 28) continue;                                            // the caption band
       ++outline;
       if (!near.at<std::uint8_t>(i, j)) ++strays;
     }
@@ -180,12 +182,14 @@ TEST_F(RecognizeCli, OverlayOutlinesTheObjectNotItsShadow) {
 // object itself. The old rule (≥ 60 % of object ∪ shadow, all-or-nothing) never placed the template there
 // and returned a wrong azimuth and position (230°, 14 mm off, score 0.69).
 TEST_F(RecognizeCli, PartWhoseShadowLeavesTheImageIsFound) {
-  const std::string cond = R"({ "camera": { "position": [0.24366, 0.08772, 0.61341], "look_at": [0.22257, -0.10852, 0.0],
+  const std::string cond =
+      R"({ "camera": { "position": [0.24366, 0.08772, 0.61341], "look_at": [0.22257, -0.10852, 0.0],
     "width": 640, "height": 480, "hfov_deg": 33.458997 },
     "sun": { "azimuth_deg": 270.64, "elevation_deg": 29.8 }, "ground": { "height": 0, "albedo": 0.222 },
     "sky": { "diffuse_ratio": 0.3126 } })";
   nlohmann::json scene = nlohmann::json::parse(cond);
-  scene["objects"] = {{{"model", kParts + "bracket.json"}, {"position", {0.35188, -0.08706, 0}}, {"azimuth_deg", 255.79}}};
+  scene["objects"] = {
+      {{"model", kParts + "bracket.json"}, {"position", {0.35188, -0.08706, 0}}, {"azimuth_deg", 255.79}}};
   scene["render"] = {{"samples_per_pixel", 4}};
   Write("scene.json", scene.dump());
   RunResult r = RunEtalon({"render", "scene.json", "-o", "photo.png", "-q"}, dir_);

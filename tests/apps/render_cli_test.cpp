@@ -1,11 +1,8 @@
 // The `etalon` program on bad input (../shared/contract.md): every mistake gives exactly one line on stderr
 // that names the file, the JSON path (or the flag) and the problem, exit code 2, no crash, and no output
 // file (nor any temporary) left behind. Each test runs the real binary as a subprocess in a fresh directory.
-#include "cli_run.h"
-
-#include <gtest/gtest.h>
-
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <poll.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -19,6 +16,8 @@
 #include <set>
 #include <string>
 #include <vector>
+
+#include "cli_run.h"
 
 namespace fs = std::filesystem;
 
@@ -35,12 +34,12 @@ const char* kCamera =
 
 std::string SceneWithModel(const std::string& csg) {
   return std::string("{") + kCamera + R"(, "sun": {"azimuth_deg": 135, "elevation_deg": 40},
-  "objects": [ { "model": { "name": "m", "csg": )" + csg + R"( } } ] })";
+  "objects": [ { "model": { "name": "m", "csg": )" +
+         csg + R"( } } ] })";
 }
 
 class RenderCli : public etalon::test::TempDirTest {
  protected:
-
   RunResult Run(const std::vector<std::string>& args) {
     before_ = Listing(dir_);
     return RunEtalon(args, dir_);
@@ -85,10 +84,12 @@ TEST_F(RenderCli, MissingOrCorruptTextureImageNamesTheImageAndJsonPath) {
   Write("aerial.png", "this is not a PNG");
   EXPECT_CONTAINS(BadInput(Render(std::string("{") + kCamera + ground)),
                   "scene.json: ground.texture.image: aerial.png: cannot read image");
-  const std::string model = R"({"sphere": {"radius": 1}, "material": {"texture": {"type": "checker", "size": 0.5, "albedo2": 0.2, "mapping": "toroidal"}}})";
-  EXPECT_EQ(BadInput(Render(SceneWithModel(model))),
-            "scene.json: objects[0].model.csg.material.texture.mapping: must be \"planar\", \"cylindrical\", \"spherical\" "
-            "or \"conical\", got \"toroidal\"");
+  const std::string model =
+      R"({"sphere": {"radius": 1}, "material": {"texture": {"type": "checker", "size": 0.5, "albedo2": 0.2, "mapping": "toroidal"}}})";
+  EXPECT_EQ(
+      BadInput(Render(SceneWithModel(model))),
+      "scene.json: objects[0].model.csg.material.texture.mapping: must be \"planar\", \"cylindrical\", \"spherical\" "
+      "or \"conical\", got \"toroidal\"");
 }
 
 // --- JSON syntax ------------------------------------------------------------------------------------------
@@ -109,7 +110,9 @@ TEST_F(RenderCli, EmptyFile) { EXPECT_EQ(BadInput(Render("")), "scene.json: file
 
 TEST_F(RenderCli, BlankFile) { EXPECT_EQ(BadInput(Render(" \n\t\n")), "scene.json: file is empty"); }
 
-TEST_F(RenderCli, NotAnObject) { EXPECT_EQ(BadInput(Render("[1, 2]")), "scene.json: must be an object, got an array of 2"); }
+TEST_F(RenderCli, NotAnObject) {
+  EXPECT_EQ(BadInput(Render("[1, 2]")), "scene.json: must be an object, got an array of 2");
+}
 
 TEST_F(RenderCli, DuplicateKey) {
   EXPECT_EQ(BadInput(Render(std::string("{") + kCamera + R"(, "sun": null, "sun": null})")),
@@ -145,9 +148,10 @@ TEST_F(RenderCli, SceneIsADirectory) {
 // --- keys and types ---------------------------------------------------------------------------------------
 
 TEST_F(RenderCli, UnknownTopLevelKey) {
-  EXPECT_EQ(BadInput(Render(std::string("{") + kCamera + R"(, "light": []})")),
-            "scene.json: light: unknown key (expected one of: camera, sun, sky, atmosphere, ground, lights, render, clouds, "
-            "objects)");
+  EXPECT_EQ(
+      BadInput(Render(std::string("{") + kCamera + R"(, "light": []})")),
+      "scene.json: light: unknown key (expected one of: camera, sun, sky, atmosphere, ground, lights, render, clouds, "
+      "objects)");
 }
 
 TEST_F(RenderCli, UnknownKeyInsidePrimitive) {
@@ -166,8 +170,9 @@ TEST_F(RenderCli, WrongTypeStringForNumber) {
 }
 
 TEST_F(RenderCli, WrongTypeNumberForVector) {
-  EXPECT_EQ(BadInput(Render(std::string("{") +
-                            R"("camera": {"position": 5, "look_at": [0, 0, 0], "width": 32, "height": 24, "hfov_deg": 40}})")),
+  EXPECT_EQ(BadInput(Render(
+                std::string("{") +
+                R"("camera": {"position": 5, "look_at": [0, 0, 0], "width": 32, "height": 24, "hfov_deg": 40}})")),
             "scene.json: camera.position: must be an array of 3 numbers [x, y, z], got 5");
 }
 
@@ -180,9 +185,10 @@ TEST_F(RenderCli, NonFiniteNumber) {
 }
 
 TEST_F(RenderCli, NonIntegerWidth) {
-  EXPECT_EQ(BadInput(Render(
-                R"({"camera": {"position": [0, -5, 2], "look_at": [0, 0, 0], "width": 32.5, "height": 24, "hfov_deg": 40}})")),
-            "scene.json: camera.width: must be an integer, got 32.5");
+  EXPECT_EQ(
+      BadInput(Render(
+          R"({"camera": {"position": [0, -5, 2], "look_at": [0, 0, 0], "width": 32.5, "height": 24, "hfov_deg": 40}})")),
+      "scene.json: camera.width: must be an integer, got 32.5");
 }
 
 // --- degenerate primitives and CSG ------------------------------------------------------------------------
@@ -212,15 +218,17 @@ TEST_F(RenderCli, EmptyPolyhedronContradictoryPlanes) {
   // z >= 1 and z <= 0: nothing is inside.
   const std::string msg = BadInput(Render(SceneWithModel(
       R"({"polyhedron": {"planes": [[0,0,1,-1], [0,0,-1,0], [1,0,0,1], [-1,0,0,1], [0,1,0,1], [0,-1,0,1]]}})")));
-  EXPECT_EQ(msg, "scene.json: objects[0].model.csg.polyhedron.planes: the planes enclose no bounded solid (empty, flat "
-                 "or unbounded polyhedron)");
+  EXPECT_EQ(msg,
+            "scene.json: objects[0].model.csg.polyhedron.planes: the planes enclose no bounded solid (empty, flat "
+            "or unbounded polyhedron)");
 }
 
 TEST_F(RenderCli, UnboundedPolyhedron) {
   // A slab in x and z, open along y.
-  EXPECT_EQ(BadInput(Render(SceneWithModel(R"({"polyhedron": {"planes": [[0,0,1,0], [0,0,-1,1], [1,0,0,0], [-1,0,0,1]]}})"))),
-            "scene.json: objects[0].model.csg.polyhedron.planes: the planes enclose no bounded solid (empty, flat or "
-            "unbounded polyhedron)");
+  EXPECT_EQ(
+      BadInput(Render(SceneWithModel(R"({"polyhedron": {"planes": [[0,0,1,0], [0,0,-1,1], [1,0,0,0], [-1,0,0,1]]}})"))),
+      "scene.json: objects[0].model.csg.polyhedron.planes: the planes enclose no bounded solid (empty, flat or "
+      "unbounded polyhedron)");
 }
 
 TEST_F(RenderCli, NonPlanarPolygon) {
@@ -230,9 +238,10 @@ TEST_F(RenderCli, NonPlanarPolygon) {
 }
 
 TEST_F(RenderCli, NonConvexPolygon) {
-  EXPECT_EQ(BadInput(Render(SceneWithModel(R"({"polygon": {"vertices": [[0,0,0], [2,0,0], [1,0.3,0], [2,2,0], [0,2,0]]}})"))),
-            "scene.json: objects[0].model.csg.polygon.vertices: the polygon is not convex (vertices must go round it "
-            "in one direction)");
+  EXPECT_EQ(
+      BadInput(Render(SceneWithModel(R"({"polygon": {"vertices": [[0,0,0], [2,0,0], [1,0.3,0], [2,2,0], [0,2,0]]}})"))),
+      "scene.json: objects[0].model.csg.polygon.vertices: the polygon is not convex (vertices must go round it "
+      "in one direction)");
 }
 
 TEST_F(RenderCli, CollinearPolygon) {
@@ -285,7 +294,8 @@ TEST_F(RenderCli, InlineModelFailsDeepInside) {
 }
 
 TEST_F(RenderCli, ModelFileErrorNamesTheModelFile) {
-  Write("parts/bad.json", R"({"name": "bad", "csg": {"union": [{"sphere": {"radius": 1}}, {"sphere": {"radius": 0}}]}})");
+  Write("parts/bad.json",
+        R"({"name": "bad", "csg": {"union": [{"sphere": {"radius": 1}}, {"sphere": {"radius": 0}}]}})");
   EXPECT_EQ(BadInput(Render(std::string("{") + kCamera + R"(, "objects": [{"model": "parts/bad.json"}]})")),
             "parts/bad.json: csg.union[1].sphere.radius: must be > 0, got 0 (model of scene.json: objects[0].model)");
 }
@@ -309,15 +319,17 @@ TEST_F(RenderCli, MissingCamera) {
 }
 
 TEST_F(RenderCli, CameraLookAtEqualsPosition) {
-  EXPECT_EQ(BadInput(Render(
-                R"({"camera": {"position": [1, 2, 3], "look_at": [1, 2, 3], "width": 32, "height": 24, "hfov_deg": 40}})")),
-            "scene.json: camera.look_at: must differ from camera.position");
+  EXPECT_EQ(
+      BadInput(Render(
+          R"({"camera": {"position": [1, 2, 3], "look_at": [1, 2, 3], "width": 32, "height": 24, "hfov_deg": 40}})")),
+      "scene.json: camera.look_at: must differ from camera.position");
 }
 
 TEST_F(RenderCli, CameraFocalLengthWithoutPitch) {
-  EXPECT_EQ(BadInput(Render(
-                R"({"camera": {"position": [0, -5, 2], "look_at": [0, 0, 0], "width": 32, "height": 24, "focal_length_mm": 8}})")),
-            "scene.json: camera.pixel_pitch_um: required with focal_length_mm (or give hfov_deg instead)");
+  EXPECT_EQ(
+      BadInput(Render(
+          R"({"camera": {"position": [0, -5, 2], "look_at": [0, 0, 0], "width": 32, "height": 24, "focal_length_mm": 8}})")),
+      "scene.json: camera.pixel_pitch_um: required with focal_length_mm (or give hfov_deg instead)");
 }
 
 TEST_F(RenderCli, SamplesPerPixelNotASquare) {
@@ -327,15 +339,17 @@ TEST_F(RenderCli, SamplesPerPixelNotASquare) {
 }
 
 TEST_F(RenderCli, BadSunTime) {
-  const std::string msg = BadInput(Render(
-      std::string("{") + kCamera + R"(, "sun": {"latitude_deg": 45, "longitude_deg": 7, "time": "2021-06-21 12:00"}})"));
+  const std::string msg =
+      BadInput(Render(std::string("{") + kCamera +
+                      R"(, "sun": {"latitude_deg": 45, "longitude_deg": 7, "time": "2021-06-21 12:00"}})"));
   EXPECT_CONTAINS(msg, "scene.json: sun.time: invalid ISO 8601 time \"2021-06-21 12:00\"");
 }
 
 TEST_F(RenderCli, SunLatitudeOutOfRange) {
-  EXPECT_EQ(BadInput(Render(std::string("{") + kCamera +
-                            R"(, "sun": {"latitude_deg": 91, "longitude_deg": 7, "time": "2021-06-21T12:00:00+02:00"}})")),
-            "scene.json: sun.latitude_deg: must be a finite number in [-90, 90] degrees, got 91");
+  EXPECT_EQ(
+      BadInput(Render(std::string("{") + kCamera +
+                      R"(, "sun": {"latitude_deg": 91, "longitude_deg": 7, "time": "2021-06-21T12:00:00+02:00"}})")),
+      "scene.json: sun.latitude_deg: must be a finite number in [-90, 90] degrees, got 91");
 }
 
 TEST_F(RenderCli, SunFormsMixed) {
@@ -357,13 +371,15 @@ class RenderCliOutputs : public RenderCli {
 };
 
 TEST_F(RenderCliOutputs, OutputDirectoryMissing) {
-  EXPECT_EQ(BadInput(RenderTo({"-o", "nodir/out.png"})), "nodir/out.png: cannot write: the directory nodir does not exist");
+  EXPECT_EQ(BadInput(RenderTo({"-o", "nodir/out.png"})),
+            "nodir/out.png: cannot write: the directory nodir does not exist");
 }
 
 TEST_F(RenderCliOutputs, OutputUnderARegularFile) {
   // Tests run as root, for whom a read-only directory is writable: a path under a regular file cannot be.
   Write("file.txt", "x");
-  EXPECT_EQ(BadInput(RenderTo({"-o", "file.txt/out.png"})), "file.txt/out.png: cannot write: file.txt is not a directory");
+  EXPECT_EQ(BadInput(RenderTo({"-o", "file.txt/out.png"})),
+            "file.txt/out.png: cannot write: file.txt is not a directory");
 }
 
 TEST_F(RenderCliOutputs, OutputInUnwritableDirectory) {
@@ -389,7 +405,8 @@ TEST_F(RenderCliOutputs, OutputIsADirectory) {
 }
 
 TEST_F(RenderCliOutputs, WrongOutputExtension) {
-  EXPECT_EQ(BadInput(RenderTo({"-o", "out.bmp"})), "out.bmp: -o must be a .exr, .png, .tif or .tiff file, got \".bmp\"");
+  EXPECT_EQ(BadInput(RenderTo({"-o", "out.bmp"})),
+            "out.bmp: -o must be a .exr, .png, .tif or .tiff file, got \".bmp\"");
   EXPECT_FALSE(fs::exists(dir_ / "out.bmp"));
 }
 
@@ -398,7 +415,8 @@ TEST_F(RenderCliOutputs, WrongIdExtension) {
 }
 
 TEST_F(RenderCliOutputs, TwoOutputsSameFile) {
-  EXPECT_EQ(BadInput(RenderTo({"-o", "out.png", "--shadow", "./out.png"})), "./out.png: --shadow names the same file as -o");
+  EXPECT_EQ(BadInput(RenderTo({"-o", "out.png", "--shadow", "./out.png"})),
+            "./out.png: --shadow names the same file as -o");
 }
 
 TEST_F(RenderCliOutputs, RoiOutsideTheImage) {
@@ -457,9 +475,7 @@ TEST_F(RenderCli, SunBadNumber) {
             "--latitude: expected a finite number, got \"abc\"");
 }
 
-TEST_F(RenderCli, SunMissingFlag) {
-  EXPECT_EQ(BadInput(Run({"sun", "--latitude", "45"})), "--longitude: is required");
-}
+TEST_F(RenderCli, SunMissingFlag) { EXPECT_EQ(BadInput(Run({"sun", "--latitude", "45"})), "--longitude: is required"); }
 
 TEST_F(RenderCli, SunLatitudeOutOfRangeFlag) {
   EXPECT_EQ(BadInput(Run({"sun", "--latitude", "100", "--longitude", "0", "--time", "2020-01-01T00:00:00Z"})),
@@ -467,7 +483,8 @@ TEST_F(RenderCli, SunLatitudeOutOfRangeFlag) {
 }
 
 TEST_F(RenderCli, SunTimeWithoutOffset) {
-  const std::string msg = BadInput(Run({"sun", "--latitude", "45", "--longitude", "0", "--time", "2020-01-01T00:00:00"}));
+  const std::string msg =
+      BadInput(Run({"sun", "--latitude", "45", "--longitude", "0", "--time", "2020-01-01T00:00:00"}));
   EXPECT_CONTAINS(msg, "--time: ");
 }
 
@@ -476,9 +493,7 @@ TEST_F(RenderCli, UnknownSubcommand) {
   EXPECT_CONTAINS(msg, "unknown command \"frobnicate\" (expected one of: render, sun");
 }
 
-TEST_F(RenderCli, NoSubcommand) {
-  EXPECT_CONTAINS(BadInput(Run({})), "a command is required (one of: render, sun");
-}
+TEST_F(RenderCli, NoSubcommand) { EXPECT_CONTAINS(BadInput(Run({})), "a command is required (one of: render, sun"); }
 
 TEST_F(RenderCli, UnknownFlag) {
   Write("scene.json", SceneWithModel(R"({"sphere": {"radius": 1}})"));

@@ -2,14 +2,14 @@
 // no temporary left behind.
 #include "etalon/core/atomic_file.h"
 
-#include "etalon/core/error.h"
-
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+
+#include "etalon/core/error.h"
 
 namespace etalon {
 namespace {
@@ -33,7 +33,9 @@ class AtomicFileTest : public ::testing::Test {
     s << f.rdbuf();
     return s.str();
   }
-  size_t Entries() const { return static_cast<size_t>(std::distance(fs::directory_iterator(dir_), fs::directory_iterator{})); }
+  size_t Entries() const {
+    return static_cast<size_t>(std::distance(fs::directory_iterator(dir_), fs::directory_iterator{}));
+  }
   fs::path dir_;
 };
 

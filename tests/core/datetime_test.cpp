@@ -1,11 +1,11 @@
 #include "etalon/core/datetime.h"
 
-#include "etalon/core/error.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <string>
+
+#include "etalon/core/error.h"
 
 namespace etalon {
 namespace {

@@ -1,9 +1,9 @@
 // Planar geometry (core/src/geometry2d.cpp): hulls, containment, areas and clipping.
 #include "etalon/core/geometry2d.h"
 
-#include "etalon/core/rng.h"
-
 #include <gtest/gtest.h>
+
+#include "etalon/core/rng.h"
 
 namespace etalon {
 namespace {

@@ -5,18 +5,17 @@
 // ctest runs every case in its own process, so "loaded" below is the state this case left.
 #include "etalon/core/image_io.h"
 
-#include "etalon/core/error.h"
-
 #include <gtest/gtest.h>
+#include <stdlib.h>
 
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <vector>
 #include <string>
+#include <vector>
 
-#include <stdlib.h>
+#include "etalon/core/error.h"
 
 namespace etalon {
 namespace {
@@ -91,7 +90,8 @@ TEST_F(ImageIo, PngRoundTripsExactly8And16BitGreyAndRgbWithoutOpenImageIO) {
   WriteImage(Path("roi.png"), roi);
   ExpectSameValues(roi, ReadImage(Path("roi.png")));
   EXPECT_FALSE(OiioLoaded());
-  for (const auto& e : fs::directory_iterator(dir_)) EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << e.path();
+  for (const auto& e : fs::directory_iterator(dir_))
+    EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << e.path();
 }
 
 TEST_F(ImageIo, JpegReadsBackCloseWithoutOpenImageIO) {

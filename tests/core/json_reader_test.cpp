@@ -2,15 +2,14 @@
 // the document/reader pair that keeps the JSON library out of the public interface.
 #include "etalon/core/json_reader.h"
 
-#include "etalon/core/json_interop.h"
-
-#include "support/input_error.h"
-
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 #include <functional>
+
+#include "etalon/core/json_interop.h"
+#include "support/input_error.h"
 
 namespace etalon {
 namespace {

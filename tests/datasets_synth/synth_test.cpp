@@ -1,22 +1,22 @@
-#include "etalon/core/colour.h"
 #include "etalon/datasets_synth/synth.h"
 
-#include "etalon/datasets_synth/photo_chain.h"
-#include "etalon/datasets_synth/povray_export.h"
-#include "etalon/core/datetime.h"
-#include "etalon/core/error.h"
-#include "etalon/core/image_io.h"
-#include "etalon/core/json_interop.h"
-#include "etalon/renderer/render.h"
-#include "etalon/renderer/scene_io.h"
-
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
+
+#include "etalon/core/colour.h"
+#include "etalon/core/datetime.h"
+#include "etalon/core/error.h"
+#include "etalon/core/image_io.h"
+#include "etalon/core/json_interop.h"
+#include "etalon/datasets_synth/photo_chain.h"
+#include "etalon/datasets_synth/povray_export.h"
+#include "etalon/renderer/render.h"
+#include "etalon/renderer/scene_io.h"
 
 namespace etalon {
 namespace {

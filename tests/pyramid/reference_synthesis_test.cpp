@@ -1,12 +1,12 @@
-#include "etalon/core/json_interop.h"
 #include "etalon/pyramid/reference_synthesis.h"
 
-#include "etalon/pyramid/image_pyramid.h"
-
 #include <gtest/gtest.h>
-#include <opencv2/imgproc.hpp>
 
 #include <cstdio>
+#include <opencv2/imgproc.hpp>
+
+#include "etalon/core/json_interop.h"
+#include "etalon/pyramid/image_pyramid.h"
 
 namespace etalon {
 namespace {
@@ -14,7 +14,8 @@ namespace {
 SceneDescription Conditions() {
   const nlohmann::json j = ParseJsonText(R"({ "camera": { "position": [0.05, -0.3, 0.4], "look_at": [0, 0, 0],
       "width": 256, "height": 192, "hfov_deg": 40 }, "sun": { "azimuth_deg": 210, "elevation_deg": 40 },
-      "sky": { "diffuse_ratio": 0.2 }, "ground": { "height": 0, "albedo": 0.3 } })", "c.json");
+      "sky": { "diffuse_ratio": 0.2 }, "ground": { "height": 0, "albedo": 0.3 } })",
+                                         "c.json");
   return ParseSceneDescription(ReadJson(j, "c.json", ""));
 }
 
@@ -71,10 +72,12 @@ TEST(ReferenceSynthesizer, ReuseMatchesTheFullyTracedReferenceWithFewerRays) {
     // The estimate of the saving (from the traced nodes' mean rays per node) is within 25 % of the measured one.
     const double saved = static_cast<double>(full.raysTraced() - adaptive.raysTraced());
     EXPECT_NEAR(static_cast<double>(adaptive.raysSaved()), saved, 0.25 * saved);
-    std::printf("%s: levels 3..0 traced %lld rays from scratch, %lld with reuse (%.0f %%), %lld with reuse + four-corner rule (%.0f %%)\n",
-                part, static_cast<long long>(full.raysTraced()), static_cast<long long>(exact.raysTraced()),
-                100.0 * exact.raysTraced() / full.raysTraced(), static_cast<long long>(adaptive.raysTraced()),
-                100.0 * adaptive.raysTraced() / full.raysTraced());
+    std::printf(
+        "%s: levels 3..0 traced %lld rays from scratch, %lld with reuse (%.0f %%), %lld with reuse + four-corner rule "
+        "(%.0f %%)\n",
+        part, static_cast<long long>(full.raysTraced()), static_cast<long long>(exact.raysTraced()),
+        100.0 * exact.raysTraced() / full.raysTraced(), static_cast<long long>(adaptive.raysTraced()),
+        100.0 * adaptive.raysTraced() / full.raysTraced());
   }
 }
 
@@ -108,8 +111,9 @@ TEST(ReferenceSynthesizer, LevelMatchesTheAveragedFullResolutionRender) {
     const double nodeNcc = Ncc(p, r.image(rr)), centreNcc = Ncc(p, centre.image(rr));
     EXPECT_GE(nodeNcc, 0.98) << "level " << level;
     EXPECT_GE(nodeNcc, centreNcc - 0.005) << "level " << level;
-    std::printf("level %d: correlation with the averaged 4x4-supersampled render: node cubature %.4f, block centres %.4f\n",
-                level, nodeNcc, centreNcc);
+    std::printf(
+        "level %d: correlation with the averaged 4x4-supersampled render: node cubature %.4f, block centres %.4f\n",
+        level, nodeNcc, centreNcc);
   }
 }
 

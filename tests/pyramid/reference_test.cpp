@@ -1,10 +1,10 @@
-#include "etalon/core/json_interop.h"
-#include "etalon/core/colour.h"
 #include "etalon/pyramid/reference.h"
 
-#include "etalon/pyramid/image_pyramid.h"
-
 #include <gtest/gtest.h>
+
+#include "etalon/core/colour.h"
+#include "etalon/core/json_interop.h"
+#include "etalon/pyramid/image_pyramid.h"
 
 namespace etalon {
 namespace {
@@ -12,7 +12,8 @@ namespace {
 SceneDescription Conditions() {
   const nlohmann::json j = ParseJsonText(R"({ "camera": { "position": [0.05, -0.3, 0.4], "look_at": [0, 0, 0],
       "width": 256, "height": 192, "hfov_deg": 40 }, "sun": { "azimuth_deg": 210, "elevation_deg": 40 },
-      "sky": { "diffuse_ratio": 0.2 }, "ground": { "height": 0, "albedo": 0.3 } })", "c.json");
+      "sky": { "diffuse_ratio": 0.2 }, "ground": { "height": 0, "albedo": 0.3 } })",
+                                         "c.json");
   return ParseSceneDescription(ReadJson(j, "c.json", ""));
 }
 
@@ -64,7 +65,8 @@ TEST(RenderReference, SupersampledLevelEqualsAveragedFinerLevel) {
   ASSERT_EQ(avg.size(), yb.size());
   double maxDiff = 0;
   for (int i = 0; i < avg.rows; ++i)
-    for (int j = 0; j < avg.cols; ++j) maxDiff = std::max(maxDiff, std::fabs(double(avg.at<float>(i, j)) - double(yb.at<float>(i, j))));
+    for (int j = 0; j < avg.cols; ++j)
+      maxDiff = std::max(maxDiff, std::fabs(double(avg.at<float>(i, j)) - double(yb.at<float>(i, j))));
   EXPECT_LT(maxDiff, 1e-6);
 }
 

@@ -1,8 +1,8 @@
 #include "etalon/recognition/correlation.h"
 
 #include <gtest/gtest.h>
-#include <opencv2/imgproc.hpp>
 
+#include <opencv2/imgproc.hpp>
 #include <random>
 
 namespace etalon {
@@ -43,8 +43,8 @@ TEST(CorrelateNormed, SaturatedAndTinyTemplatesStayInRange) {
   cv::Mat img = Noise(64, 64, 7) * 1e6;  // huge values
   cv::Mat sat = img.clone();
   cv::threshold(sat, sat, 5e5, 1e6, cv::THRESH_TRUNC);
-  for (const cv::Mat& t : {sat(cv::Rect(3, 3, 2, 2)).clone(), img(cv::Rect(10, 10, 1, 2)).clone(),
-                           sat(cv::Rect(0, 0, 64, 64)).clone()}) {
+  for (const cv::Mat& t :
+       {sat(cv::Rect(3, 3, 2, 2)).clone(), img(cv::Rect(10, 10, 1, 2)).clone(), sat(cv::Rect(0, 0, 64, 64)).clone()}) {
     const cv::Mat c = CorrelateNormed(sat, t);
     if (c.empty()) continue;
     EXPECT_TRUE(cv::checkRange(c, true, nullptr, -1.0, 1.0 + 1e-6));
@@ -55,7 +55,8 @@ TEST(CorrelateNormed, SaturatedAndTinyTemplatesStayInRange) {
 TEST(SubpixelPeak, RecoversAParabolaVertex) {
   cv::Mat c(5, 5, CV_32F);
   for (int y = 0; y < 5; ++y)
-    for (int x = 0; x < 5; ++x) c.at<float>(y, x) = static_cast<float>(1.0 - 0.1 * ((x - 2.3) * (x - 2.3) + (y - 1.8) * (y - 1.8)));
+    for (int x = 0; x < 5; ++x)
+      c.at<float>(y, x) = static_cast<float>(1.0 - 0.1 * ((x - 2.3) * (x - 2.3) + (y - 1.8) * (y - 1.8)));
   const cv::Point2d p = SubpixelPeak(c, {2, 2});
   EXPECT_NEAR(p.x, 2.3, 1e-5);
   EXPECT_NEAR(p.y, 1.8, 1e-5);

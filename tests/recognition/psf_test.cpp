@@ -4,13 +4,12 @@
 
 #include <gtest/gtest.h>
 
-#include <opencv2/imgproc.hpp>
-
 #include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <limits>
+#include <opencv2/imgproc.hpp>
 #include <random>
 #include <string>
 #include <vector>
@@ -200,18 +199,20 @@ void RunAccuracyTable(Blur blur, std::uint64_t seed) {
         spec.blur = blur;
         rows.push_back({spec, etalon::EstimatePsf(RenderEdge(spec))});
       }
-  std::printf("\n%s blur\n angle  sigma noise flip | sigma_est  err%%  | noise_est  err%%  | angle_err  kind      res_g   res_m  meas_dev\n",
-              blur == Blur::Discrete ? "Discrete (antialiased step, then cv::GaussianBlur)"
-                                     : "Optical (continuous Gaussian, then 16x16 pixel integration)");
+  std::printf(
+      "\n%s blur\n angle  sigma noise flip | sigma_est  err%%  | noise_est  err%%  | angle_err  kind      res_g   "
+      "res_m  meas_dev\n",
+      blur == Blur::Discrete ? "Discrete (antialiased step, then cv::GaussianBlur)"
+                             : "Optical (continuous Gaussian, then 16x16 pixel integration)");
   double worst_s = 0, worst_n = 0;
   for (const auto& r : rows) {
     const double es = 100.0 * (r.est.gaussian_sigma_px - r.spec.sigma) / r.spec.sigma;
     const double en = 100.0 * (r.est.noise_sigma - r.spec.noise) / r.spec.noise;
     worst_s = std::max(worst_s, std::abs(es));
     worst_n = std::max(worst_n, std::abs(en));
-    std::printf("%6.1f %6.2f %5.1f %4d | %8.4f %+6.2f | %8.4f %+6.2f | %8.3f  %-8s %7.3f %7.3f %7.3f\n", r.spec.angle_deg,
-                r.spec.sigma, r.spec.noise, r.spec.flip ? 1 : 0, r.est.gaussian_sigma_px, es, r.est.noise_sigma, en,
-                AngleError(r.est.edge_angle_deg, r.spec.angle_deg),
+    std::printf("%6.1f %6.2f %5.1f %4d | %8.4f %+6.2f | %8.4f %+6.2f | %8.3f  %-8s %7.3f %7.3f %7.3f\n",
+                r.spec.angle_deg, r.spec.sigma, r.spec.noise, r.spec.flip ? 1 : 0, r.est.gaussian_sigma_px, es,
+                r.est.noise_sigma, en, AngleError(r.est.edge_angle_deg, r.spec.angle_deg),
                 r.est.psf.kind == etalon::PsfModel::Kind::Gaussian ? "Gaussian" : "Measured",
                 r.est.fit_residual_gaussian, r.est.fit_residual_measured, MeasuredDeviation(r.est, r.spec.sigma));
   }
@@ -238,28 +239,28 @@ TEST(PsfEstimate, SlantedEdgeAccuracyTableOpticalBlur) { RunAccuracyTable(Blur::
 // Exactly axis-aligned edges give no sub-pixel phase diversity (only 1 of 4 bins fills) but must still work.
 TEST(PsfEstimate, AxisAlignedEdges) {
   for (Blur blur : {Blur::Discrete, Blur::Optical})
-  for (double a : {0.0, 90.0}) {
-    for (double s : {0.7, 1.5}) {
-      EdgeSpec spec;
-      spec.angle_deg = a;
-      spec.sigma = s;
-      spec.noise = 2.0;
-      spec.blur = blur;
-      spec.seed = 77 + static_cast<std::uint64_t>(a + 10 * s);
-      SCOPED_TRACE(Describe(spec));
-      const auto est = etalon::EstimatePsf(RenderEdge(spec));
-      ASSERT_TRUE(est.edge_found);
-      ExpectFinite(est);
-      // Discrete blur of an exactly axis-aligned edge: the ESF is seen at one sub-pixel phase only, where the
-      // grid blur's piecewise-linear ESF and a continuous one differ; allow 20% at 0.7 px there.
-      const double tol = blur == Blur::Discrete && s < 1.0 ? 0.20 : 0.10;
-      EXPECT_LE(std::abs(est.gaussian_sigma_px - s), tol * s) << est.gaussian_sigma_px;
-      EXPECT_LE(AngleError(est.edge_angle_deg, a), 0.3);
-      std::printf("axis-aligned %s angle %.0f sigma %.2f -> %.4f (%+.1f%%)\n",
-                  blur == Blur::Discrete ? "discrete" : "optical", a, s, est.gaussian_sigma_px,
-                  100.0 * (est.gaussian_sigma_px - s) / s);
+    for (double a : {0.0, 90.0}) {
+      for (double s : {0.7, 1.5}) {
+        EdgeSpec spec;
+        spec.angle_deg = a;
+        spec.sigma = s;
+        spec.noise = 2.0;
+        spec.blur = blur;
+        spec.seed = 77 + static_cast<std::uint64_t>(a + 10 * s);
+        SCOPED_TRACE(Describe(spec));
+        const auto est = etalon::EstimatePsf(RenderEdge(spec));
+        ASSERT_TRUE(est.edge_found);
+        ExpectFinite(est);
+        // Discrete blur of an exactly axis-aligned edge: the ESF is seen at one sub-pixel phase only, where the
+        // grid blur's piecewise-linear ESF and a continuous one differ; allow 20% at 0.7 px there.
+        const double tol = blur == Blur::Discrete && s < 1.0 ? 0.20 : 0.10;
+        EXPECT_LE(std::abs(est.gaussian_sigma_px - s), tol * s) << est.gaussian_sigma_px;
+        EXPECT_LE(AngleError(est.edge_angle_deg, a), 0.3);
+        std::printf("axis-aligned %s angle %.0f sigma %.2f -> %.4f (%+.1f%%)\n",
+                    blur == Blur::Discrete ? "discrete" : "optical", a, s, est.gaussian_sigma_px,
+                    100.0 * (est.gaussian_sigma_px - s) / s);
+      }
     }
-  }
 }
 
 TEST(PsfEstimate, TinyAndHugeSigma) {
@@ -479,7 +480,7 @@ TEST(NoiseSigma, RobustToTextureAndEdges) {
   cv::Mat img(256, 256, CV_32F);
   for (int y = 0; y < 256; ++y)
     for (int x = 0; x < 256; ++x) {
-      double v = 100.0 + 0.1 * x - 0.05 * y;                           // shading: the plane fit absorbs it
+      double v = 100.0 + 0.1 * x - 0.05 * y;                            // shading: the plane fit absorbs it
       if (x < 200) v += 40.0 * std::sin(0.7 * x) * std::cos(0.45 * y);  // texture over 78% of the picture
       if ((x / 23 + y / 31) % 2 == 0 && x < 200) v += 60.0;             // and a checkerboard of edges
       img.at<float>(y, x) = static_cast<float>(v + 3.0 * nd(rng));
@@ -650,8 +651,8 @@ TEST(PsfEstimate, MeasuredKernelOfGaussianEdgeResemblesGaussian) {
   ASSERT_FALSE(est.measured_kernel.empty());
   const cv::Mat g = Outer(etalon::MakeGaussianKernel(spec.sigma));
   const int r = std::min(g.rows, est.measured_kernel.rows) / 2;
-  const cv::Mat a = est.measured_kernel(cv::Rect(est.measured_kernel.cols / 2 - r, est.measured_kernel.rows / 2 - r,
-                                                 2 * r + 1, 2 * r + 1));
+  const cv::Mat a = est.measured_kernel(
+      cv::Rect(est.measured_kernel.cols / 2 - r, est.measured_kernel.rows / 2 - r, 2 * r + 1, 2 * r + 1));
   const cv::Mat b = g(cv::Rect(g.cols / 2 - r, g.rows / 2 - r, 2 * r + 1, 2 * r + 1));
   double maxdiff = 0, peak = 0;
   cv::minMaxLoc(cv::abs(a - b), nullptr, &maxdiff);

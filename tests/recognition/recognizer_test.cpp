@@ -1,14 +1,14 @@
-#include "etalon/core/json_interop.h"
 #include "etalon/recognition/recognizer.h"
 
-#include "etalon/recognition/evaluation.h"
-#include "etalon/core/image_io.h"
-#include "etalon/renderer/render.h"
-
 #include <gtest/gtest.h>
-#include <opencv2/imgproc.hpp>
 
+#include <opencv2/imgproc.hpp>
 #include <random>
+
+#include "etalon/core/image_io.h"
+#include "etalon/core/json_interop.h"
+#include "etalon/recognition/evaluation.h"
+#include "etalon/renderer/render.h"
 
 namespace etalon {
 namespace {
@@ -38,7 +38,8 @@ Conditions MakeConditions(int w, int h) {
 
 // A photo of `model` at a pose: supersampled render, Gaussian PSF, sRGB, noise, 8 bit — as ReadImage
 // would return it (CV_32F, 0–255).
-cv::Mat Photo(const Conditions& c, const Model& m, const Vec3& at, double az, double sigma, double noise, unsigned seed) {
+cv::Mat Photo(const Conditions& c, const Model& m, const Vec3& at, double az, double sigma, double noise,
+              unsigned seed) {
   SceneDescription d = c.scene;
   d.settings.samplesPerPixel = 9;
   Scene s = BuildScene(d);

@@ -150,12 +150,15 @@ TEST(OtherCameras, IsometricViewShowsTheAxesAt120DegreesWithEqualScale) {
   s.position = s.lookAt + glm::length(v) * glm::normalize(Vec3(1, -1, 1));
   const Camera c(s);
   const Vec2 o = *c.Project(s.lookAt);
-  const Vec2 ex = *c.Project(s.lookAt + Vec3(1, 0, 0)) - o, ey = *c.Project(s.lookAt + Vec3(0, -1, 0)) - o,  // the octant's axes: +X, −Y, +Z
-            
-             ez = *c.Project(s.lookAt + Vec3(0, 0, 1)) - o;
+  const Vec2 ex = *c.Project(s.lookAt + Vec3(1, 0, 0)) - o,
+             ey = *c.Project(s.lookAt + Vec3(0, -1, 0)) - o,  // the octant's axes: +X, −Y, +Z
+
+      ez = *c.Project(s.lookAt + Vec3(0, 0, 1)) - o;
   EXPECT_NEAR(glm::length(ex), glm::length(ey), 1e-9);
   EXPECT_NEAR(glm::length(ey), glm::length(ez), 1e-9);
-  auto angle = [](const Vec2& a, const Vec2& b) { return Degrees(std::acos(glm::dot(a, b) / (glm::length(a) * glm::length(b)))); };
+  auto angle = [](const Vec2& a, const Vec2& b) {
+    return Degrees(std::acos(glm::dot(a, b) / (glm::length(a) * glm::length(b))));
+  };
   EXPECT_NEAR(angle(ex, ey), 120.0, 1e-9);
   EXPECT_NEAR(angle(ey, ez), 120.0, 1e-9);
   EXPECT_NEAR(angle(ez, ex), 120.0, 1e-9);
@@ -168,7 +171,7 @@ TEST(OtherCameras, PushbroomRowsComeFromSuccessivePlatformPositions) {
   EXPECT_NEAR(glm::length(r1.o - r0.o), 0.05, 1e-14);  // one line spacing per row
   EXPECT_NEAR(glm::length(r1.d - r0.d), 0.0, 1e-14);   // the same look within the line
   EXPECT_NEAR(glm::length(r2.o - r1.o), 0.0, 1e-15);   // one position per row
-  EXPECT_NEAR(glm::dot(r2.d, c.up()), 0.0, 1e-15);      // each row scans the plane ⊥ the flight direction
+  EXPECT_NEAR(glm::dot(r2.d, c.up()), 0.0, 1e-15);     // each row scans the plane ⊥ the flight direction
 }
 
 TEST(OtherCameras, PanoramicColumnsAreLinearInAzimuth) {

@@ -1,15 +1,16 @@
 // Cumulus clouds (§6.5.2; docs/optics.md): the transparency and texture functions, the ray–ellipsoid
 // crossing, the blending over what lies behind, the soft shadows on the ground, finiteness, determinism.
-#include "etalon/core/json_interop.h"
 #include "etalon/renderer/clouds.h"
-#include "etalon/renderer/render.h"
-#include "etalon/renderer/scene_io.h"
 
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <random>
+
+#include "etalon/core/json_interop.h"
+#include "etalon/renderer/render.h"
+#include "etalon/renderer/scene_io.h"
 
 namespace etalon {
 namespace {
@@ -92,7 +93,8 @@ json CloudScene(double albedo) {
     "objects": [],
     "clouds": [{"ellipsoids": [{"center": [0, 0, 6], "radii": [5, 4, 2]}, {"center": [3, 1, 7], "radii": [3, 3, 2]}],
                 "frequency": 0.6, "threshold_centre": -0.2, "threshold_edge": 0.6, "range": 0.8,
-                "albedo": )" + std::to_string(albedo) + R"(}]})");
+                "albedo": )" +
+                     std::to_string(albedo) + R"(}]})");
 }
 
 // The product of the transparencies along a ray, from the public functions.
@@ -126,11 +128,12 @@ TEST(Clouds, SoftShadowOnTheGroundIsTheSunTransmittance) {
       const double a = Transmittance(s.clouds, p, Vec3(0, 0, 1));
       ++ground;
       partial += a > 0.05 && a < 0.95;
-      worst = std::max(worst, std::fabs(static_cast<double>(out.radiance.at<cv::Vec3f>(i, j)[1]) - 0.5 * 2.0 / kPi * a));
+      worst =
+          std::max(worst, std::fabs(static_cast<double>(out.radiance.at<cv::Vec3f>(i, j)[1]) - 0.5 * 2.0 / kPi * a));
     }
   EXPECT_GT(ground, 500);
   EXPECT_GT(partial, 100);  // soft: many partial values
-  EXPECT_LT(worst, 1e-5);  // float output; the offset origin moves a by far less
+  EXPECT_LT(worst, 1e-5);   // float output; the offset origin moves a by far less
 }
 
 TEST(Clouds, BlendedOverTheSkyAndNoIds) {

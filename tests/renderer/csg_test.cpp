@@ -1,16 +1,18 @@
 #include "etalon/renderer/csg.h"
 
-#include "etalon/renderer/shapes.h"
-
 #include <gtest/gtest.h>
 
 #include <random>
+
+#include "etalon/renderer/shapes.h"
 
 namespace etalon {
 namespace {
 
 // Table 3.2.1 of §3.2.4, cell by cell: rows (φA, φB) → φ(¬A), φ(A−B), φ(B−A), φ(A+B), φ(A&B).
-struct Row { int a, b, notA, aMinusB, bMinusA, aPlusB, aAndB; };
+struct Row {
+  int a, b, notA, aMinusB, bMinusA, aPlusB, aAndB;
+};
 constexpr Row kTable321[] = {
     {-1, -1, 1, -1, -1, -1, -1}, {-1, 0, 1, -1, 0, 0, -1}, {-1, 1, 1, -1, 1, 1, -1},
     {0, -1, 0, 0, -1, 0, -1},    {0, 0, 0, -1, -1, 0, 0},  {0, 1, 0, -1, 0, 1, 0},
@@ -36,8 +38,10 @@ TEST(Table321, CsgTreesReproduceTheTableAtRealPoints) {
   prims[1].index = 1;
   auto tree = [&](CsgOp op, std::vector<std::int32_t> order) {
     std::vector<CsgNode> nodes(3);
-    nodes[0].op = CsgOp::kPrimitive; nodes[0].prim = 0;
-    nodes[1].op = CsgOp::kPrimitive; nodes[1].prim = 1;
+    nodes[0].op = CsgOp::kPrimitive;
+    nodes[0].prim = 0;
+    nodes[1].op = CsgOp::kPrimitive;
+    nodes[1].prim = 1;
     nodes[2].op = op;
     nodes[2].children = order;
     CsgTree t(nodes, 2);
@@ -45,10 +49,13 @@ TEST(Table321, CsgTreesReproduceTheTableAtRealPoints) {
     return t;
   };
   // Points per (φA, φB): on A's face x=0 is φA=0; x=2 is on A and inside B, etc.
-  struct P { int a, b; Vec3 p; };
-  const P pts[] = {{-1, -1, {5, 1, 1}}, {-1, 0, {3, 1, 1}}, {-1, 1, {2.5, 1, 1}}, {0, -1, {0, 1, 1}},
-                   {0, 0, {1.5, 2, 1}}, {0, 1, {2, 1, 1}}, {1, -1, {0.5, 1, 1}}, {1, 0, {1, 1, 1}},
-                   {1, 1, {1.5, 1, 1}}};
+  struct P {
+    int a, b;
+    Vec3 p;
+  };
+  const P pts[] = {{-1, -1, {5, 1, 1}},  {-1, 0, {3, 1, 1}},  {-1, 1, {2.5, 1, 1}},
+                   {0, -1, {0, 1, 1}},   {0, 0, {1.5, 2, 1}}, {0, 1, {2, 1, 1}},
+                   {1, -1, {0.5, 1, 1}}, {1, 0, {1, 1, 1}},   {1, 1, {1.5, 1, 1}}};
   const CsgTree uni = tree(CsgOp::kUnion, {0, 1}), inter = tree(CsgOp::kIntersection, {0, 1});
   const CsgTree amb = tree(CsgOp::kDifference, {0, 1}), bma = tree(CsgOp::kDifference, {1, 0});
   for (const P& q : pts) {
@@ -80,21 +87,36 @@ TEST(CsgTree, SpansAgreeWithPointClassification) {
     for (int k = 0; k < 6; ++k) {
       const Vec3 c(u(rng), u(rng), u(rng));
       switch (k % 3) {
-        case 0: prims.push_back(MakeBox(c - Vec3(0.5 + 0.3 * u(rng)), c + Vec3(0.4 + 0.3 * u(rng)))); break;
-        case 1: prims.push_back(MakeSphere(c, 0.6 + 0.3 * u(rng))); break;
-        default: prims.push_back(MakeCone(c, 0.5 + 0.2 * u(rng), c + Vec3(u(rng), u(rng), 1), 0.2 * (u(rng) + 1))); break;
+        case 0:
+          prims.push_back(MakeBox(c - Vec3(0.5 + 0.3 * u(rng)), c + Vec3(0.4 + 0.3 * u(rng))));
+          break;
+        case 1:
+          prims.push_back(MakeSphere(c, 0.6 + 0.3 * u(rng)));
+          break;
+        default:
+          prims.push_back(MakeCone(c, 0.5 + 0.2 * u(rng), c + Vec3(u(rng), u(rng), 1), 0.2 * (u(rng) + 1)));
+          break;
       }
       prims.back().index = k;
     }
     // ((P0 + P1) − P2) & ¬(P3 & P4) + P5, a tree with every operation.
     std::vector<CsgNode> n(12);
-    for (int k = 0; k < 6; ++k) { n[static_cast<size_t>(k)].op = CsgOp::kPrimitive; n[static_cast<size_t>(k)].prim = k; }
-    n[6].op = CsgOp::kUnion; n[6].children = {0, 1};
-    n[7].op = CsgOp::kDifference; n[7].children = {6, 2};
-    n[8].op = CsgOp::kIntersection; n[8].children = {3, 4};
-    n[9].op = CsgOp::kComplement; n[9].children = {8};
-    n[10].op = CsgOp::kIntersection; n[10].children = {7, 9};
-    n[11].op = CsgOp::kUnion; n[11].children = {10, 5};
+    for (int k = 0; k < 6; ++k) {
+      n[static_cast<size_t>(k)].op = CsgOp::kPrimitive;
+      n[static_cast<size_t>(k)].prim = k;
+    }
+    n[6].op = CsgOp::kUnion;
+    n[6].children = {0, 1};
+    n[7].op = CsgOp::kDifference;
+    n[7].children = {6, 2};
+    n[8].op = CsgOp::kIntersection;
+    n[8].children = {3, 4};
+    n[9].op = CsgOp::kComplement;
+    n[9].children = {8};
+    n[10].op = CsgOp::kIntersection;
+    n[10].children = {7, 9};
+    n[11].op = CsgOp::kUnion;
+    n[11].children = {10, 5};
     CsgTree t(n, 11);
     t.Finalize(prims);
     for (int r = 0; r < 50; ++r) {

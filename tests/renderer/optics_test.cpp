@@ -1,16 +1,17 @@
 // The ray tree of mirror and refracting surfaces (§3.5, §3.6; docs/optics.md): the Snell vector form, total
 // internal reflection, the Fresnel energy split, Bouguer–Lambert decay, termination, rays starting inside
 // solids, shadows of transparent bodies, determinism and finiteness.
-#include "etalon/core/json_interop.h"
 #include "etalon/renderer/optics.h"
-#include "etalon/renderer/render.h"
-#include "etalon/renderer/scene_io.h"
 
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <random>
+
+#include "etalon/core/json_interop.h"
+#include "etalon/renderer/render.h"
+#include "etalon/renderer/scene_io.h"
 
 namespace etalon {
 namespace {
@@ -20,16 +21,22 @@ using json = nlohmann::json;
 SceneDescription Describe(const json& j) { return ParseSceneDescription(ReadJson(j, "test.json", "")); }
 
 json Camera(const Vec3& pos, const Vec3& at, int w, int h, double hfov, const Vec3& up = Vec3(0, 0, 1)) {
-  return {{"position", {pos.x, pos.y, pos.z}}, {"look_at", {at.x, at.y, at.z}}, {"up", {up.x, up.y, up.z}},
-          {"width", w}, {"height", h}, {"hfov_deg", hfov}};
+  return {{"position", {pos.x, pos.y, pos.z}},
+          {"look_at", {at.x, at.y, at.z}},
+          {"up", {up.x, up.y, up.z}},
+          {"width", w},
+          {"height", h},
+          {"hfov_deg", hfov}};
 }
 
 json Object(const json& material, const json& csg, const Vec3& pos = Vec3(0.0), double azimuth = 0) {
-  return {{"model", {{"material", material}, {"csg", csg}}}, {"position", {pos.x, pos.y, pos.z}},
-          {"azimuth_deg", azimuth}};
+  return {
+      {"model", {{"material", material}, {"csg", csg}}}, {"position", {pos.x, pos.y, pos.z}}, {"azimuth_deg", azimuth}};
 }
 
-json Box(const Vec3& lo, const Vec3& hi) { return {{"box", {{"min", {lo.x, lo.y, lo.z}}, {"max", {hi.x, hi.y, hi.z}}}}}; }
+json Box(const Vec3& lo, const Vec3& hi) {
+  return {{"box", {{"min", {lo.x, lo.y, lo.z}}, {"max", {hi.x, hi.y, hi.z}}}}};
+}
 
 Vec3 Px(const cv::Mat& m, int i, int j) {
   const cv::Vec3f v = m.at<cv::Vec3f>(i, j);
@@ -70,7 +77,7 @@ TEST(Optics, SnellVectorFormIsUnitCoplanarAndObeysSnell) {
     EXPECT_NEAR(glm::length(*t), 1.0, 1e-12) << "seed " << seed << " k " << k;
     EXPECT_NEAR(n1 * sin1, n2 * glm::length(glm::cross(*t, n)), 1e-9) << "seed " << seed << " k " << k;
     EXPECT_NEAR(glm::dot(*t, glm::cross(d, n)), 0.0, 1e-12) << "seed " << seed << " k " << k;  // coplanar
-    EXPECT_LT(glm::dot(*t, n), 0.0) << "seed " << seed << " k " << k;  // it crosses the surface
+    EXPECT_LT(glm::dot(*t, n), 0.0) << "seed " << seed << " k " << k;                          // it crosses the surface
   }
   EXPECT_GT(refracted, 12000);  // TIR takes a part of the n1 > n2 half
   // Normal incidence goes straight on; n1 = n2 leaves any direction unchanged.
@@ -146,7 +153,8 @@ TEST(OpticsRender, SlabReflectanceAndTransmittanceSumToOne) {
 TEST(OpticsRender, BouguerLambertDecayThroughASlab) {
   const double h = 0.3;
   // ior 1: no interface reflection, the decay alone.
-  for (double alpha : {0.5, 2.0, 5.0}) EXPECT_NEAR(SlabSeenRadiance(1.0, alpha, h, 5, 1e-9), std::exp(-alpha * h), 1e-6);
+  for (double alpha : {0.5, 2.0, 5.0})
+    EXPECT_NEAR(SlabSeenRadiance(1.0, alpha, h, 5, 1e-9), std::exp(-alpha * h), 1e-6);
   // A dielectric slab: the series of inner reflections, cosine 1 (the central pixel is on the axis to 1e-6).
   const double R = 0.04, alpha = 2.0, e = std::exp(-alpha * h);
   const double expected = R + (1 - R) * (1 - R) * e * (1 + R * e) / (1 - R * R * e * e);
@@ -247,11 +255,11 @@ TEST(OpticsRender, GlassSphereInAUniformSkyShowsTheSky) {
   // No absorption, no ground: every branch ends in the sky, R + T = 1 at each split, so every pixel of
   // the sphere (refractions, inner reflections) sees L_sky to the weight cut away. (Each inner hit's
   // refracted branch ends in the sky at once: the tree is a chain, 64 generations are cheap.)
-  const json j = {{"camera", Camera({0, -4, 0}, {0, 0, 0}, 24, 24, 32)},
-                  {"ground", nullptr},
-                  {"render", {{"max_depth", 64}, {"min_weight", 1e-9}}},
-                  {"objects",
-                   {Object({{"albedo", 0.0}, {"transparency", 1.0}, {"ior", 1.5}}, {{"sphere", {{"radius", 1.0}}}})}}};
+  const json j = {
+      {"camera", Camera({0, -4, 0}, {0, 0, 0}, 24, 24, 32)},
+      {"ground", nullptr},
+      {"render", {{"max_depth", 64}, {"min_weight", 1e-9}}},
+      {"objects", {Object({{"albedo", 0.0}, {"transparency", 1.0}, {"ior", 1.5}}, {{"sphere", {{"radius", 1.0}}}})}}};
   Scene s = BuildScene(Describe(j));
   SetLights(s, Rgb(1.0));
   const RenderOutput out = Render(s);
@@ -295,10 +303,12 @@ TEST(OpticsRender, DeterministicAndFiniteWhateverTheThreads) {
   json objects = json::array();
   for (int k = 0; k < 8; ++k) {
     const double m = f(rng), t = (1 - m) * f(rng);
-    json mat = {{"albedo", f(rng)}, {"mirror", m}, {"transparency", t}, {"ior", 1 + 1.5 * f(rng)},
-                {"absorption", 2 * f(rng)}};
-    if (k % 2) objects.push_back(Object(mat, {{"sphere", {{"radius", r(rng)}}}}, {u(rng), u(rng), r(rng)}));
-    else objects.push_back(Object(mat, Box({0, 0, 0}, {r(rng), r(rng), r(rng)}), {u(rng), u(rng), 0}, 360 * f(rng)));
+    json mat = {
+        {"albedo", f(rng)}, {"mirror", m}, {"transparency", t}, {"ior", 1 + 1.5 * f(rng)}, {"absorption", 2 * f(rng)}};
+    if (k % 2)
+      objects.push_back(Object(mat, {{"sphere", {{"radius", r(rng)}}}}, {u(rng), u(rng), r(rng)}));
+    else
+      objects.push_back(Object(mat, Box({0, 0, 0}, {r(rng), r(rng), r(rng)}), {u(rng), u(rng), 0}, 360 * f(rng)));
   }
   const json j = {{"camera", Camera({1, -7, 3}, {0, 0, 0.5}, 64, 48, 50)},
                   {"sun", {{"azimuth_deg", 200}, {"elevation_deg", 40}}},
@@ -328,7 +338,8 @@ TEST(OpticsIo, AbsorptionFormsAndLimits) {
   EXPECT_THROW(material({{"mirror", 0.7}, {"transparency", 0.5}}), InputError);
   const json j = {{"camera", Camera({0, -5, 1}, {0, 0, 0}, 8, 8, 30)}, {"render", {{"max_depth", 65}}}};
   EXPECT_THROW(Describe(j), InputError);
-  const json k = {{"camera", Camera({0, -5, 1}, {0, 0, 0}, 8, 8, 30)}, {"render", {{"max_depth", 3}, {"min_weight", 0.01}}}};
+  const json k = {{"camera", Camera({0, -5, 1}, {0, 0, 0}, 8, 8, 30)},
+                  {"render", {{"max_depth", 3}, {"min_weight", 0.01}}}};
   const SceneDescription d = Describe(k);
   EXPECT_EQ(d.settings.maxDepth, 3);
   EXPECT_EQ(d.settings.minWeight, 0.01);

@@ -1,15 +1,16 @@
 // Bicubic patches (§3.4.4): the basis changes against the book's forms, ray–patch Newton against points
 // known to lie on the surface, seams, closed patch solids in CSG, transforms.
-#include "etalon/renderer/csg.h"
-#include "etalon/core/error.h"
 #include "etalon/renderer/patch.h"
-#include "etalon/renderer/shapes.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <iostream>
 #include <random>
+
+#include "etalon/core/error.h"
+#include "etalon/renderer/csg.h"
+#include "etalon/renderer/shapes.h"
 
 namespace etalon {
 namespace {
@@ -21,7 +22,8 @@ PatchGrid RandomGrid(std::mt19937_64& rng, double bump) {
   PatchGrid g{};
   for (int i = 0; i < 4; ++i)
     for (int j = 0; j < 4; ++j)
-      g[static_cast<size_t>(i)][static_cast<size_t>(j)] = Vec3(i - 1.5 + 0.2 * u(rng), j - 1.5 + 0.2 * u(rng), bump * u(rng));
+      g[static_cast<size_t>(i)][static_cast<size_t>(j)] =
+          Vec3(i - 1.5 + 0.2 * u(rng), j - 1.5 + 0.2 * u(rng), bump * u(rng));
   return g;
 }
 
@@ -81,7 +83,8 @@ TEST(PatchBasis, DerivativesMatchFiniteDifferencesAndSubPatchesCoincide) {
 TEST(PatchIntersect, AFlatPatchIsItsPlane) {
   PatchGrid g{};
   for (int i = 0; i < 4; ++i)
-    for (int j = 0; j < 4; ++j) g[static_cast<size_t>(i)][static_cast<size_t>(j)] = Vec3(i / 3.0 * 2 - 1, j / 3.0 * 2 - 1, 0.5);
+    for (int j = 0; j < 4; ++j)
+      g[static_cast<size_t>(i)][static_cast<size_t>(j)] = Vec3(i / 3.0 * 2 - 1, j / 3.0 * 2 - 1, 0.5);
   const Primitive p = MakePatchSurface(PatchForm::kBezier, {g}, false);
   std::mt19937_64 rng(kSeed + 2);
   std::uniform_real_distribution<double> u(-1.5, 1.5);
@@ -145,7 +148,8 @@ TEST(PatchIntersect, C2SeamsOfABSplineSurfaceHaveNoCracksAndNoDoubleHits) {
   // A 4 × 7 grid: 1 × 4 patches along t, joined C² across three seams (t = 0, 1 of neighbours).
   std::vector<std::vector<Vec3>> grid(4, std::vector<Vec3>(7));
   for (int i = 0; i < 4; ++i)
-    for (int j = 0; j < 7; ++j) grid[static_cast<size_t>(i)][static_cast<size_t>(j)] = Vec3(i, j, 0.6 * std::sin(1.3 * i + 0.9 * j));
+    for (int j = 0; j < 7; ++j)
+      grid[static_cast<size_t>(i)][static_cast<size_t>(j)] = Vec3(i, j, 0.6 * std::sin(1.3 * i + 0.9 * j));
   const std::vector<PatchGrid> patches = BSplineGridPatches(grid, false, false);
   ASSERT_EQ(patches.size(), 4u);
   std::vector<PatchGrid> bez;
@@ -201,7 +205,8 @@ TEST(PatchSolid, AClosedTorusClassifiesAndGivesAlternatingSpans) {
     torus.Intersect(ray, 0.0, kInf, spans);
     for (int i = 0; i < spans.size(); ++i) {
       if (spans[i].out.t - spans[i].in.t < 1e-3) continue;
-      EXPECT_EQ(torus.Classify(ray.At(0.5 * (spans[i].in.t + spans[i].out.t)), 1e-9), 1) << "seed " << kSeed + 5 << " ray " << k;
+      EXPECT_EQ(torus.Classify(ray.At(0.5 * (spans[i].in.t + spans[i].out.t)), 1e-9), 1)
+          << "seed " << kSeed + 5 << " ray " << k;
       ++checked;
       if (i + 1 < spans.size() && spans[i + 1].in.t - spans[i].out.t > 1e-3) {
         EXPECT_EQ(torus.Classify(ray.At(0.5 * (spans[i].out.t + spans[i + 1].in.t)), 1e-9), -1) << "ray " << k;

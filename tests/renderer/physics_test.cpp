@@ -1,4 +1,9 @@
 // Analytic checks of the light, atmosphere, reflectance and camera physics (docs/physics.md).
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <random>
+
 #include "etalon/core/json_interop.h"
 #include "etalon/renderer/atmosphere.h"
 #include "etalon/renderer/camera_physics.h"
@@ -6,18 +11,16 @@
 #include "etalon/renderer/render.h"
 #include "etalon/renderer/scene_io.h"
 
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
-
-#include <random>
-
 namespace etalon {
 namespace {
 
 SceneDescription Describe(const nlohmann::json& j) { return ParseSceneDescription(ReadJson(j, "test.json", "")); }
 
 nlohmann::json Camera(const Vec3& pos, const Vec3& at, int w = 64, int h = 48, double hfov = 40) {
-  return {{"position", {pos.x, pos.y, pos.z}}, {"look_at", {at.x, at.y, at.z}}, {"width", w}, {"height", h},
+  return {{"position", {pos.x, pos.y, pos.z}},
+          {"look_at", {at.x, at.y, at.z}},
+          {"width", w},
+          {"height", h},
           {"hfov_deg", hfov}};
 }
 
@@ -94,13 +97,16 @@ TEST(Physics, CosMIndicatrixPointSource) { CheckPointSource(3.0); }
 // R gives on its axis at distance h the exact E = I₀ / (h² + R²); the sampled sum converges to it.
 TEST(Physics, ExtendedDiscSourceMatchesTheAnalyticIrradiance) {
   const double R = 1.0, h = 1.0, I0 = 3.0;
-  const nlohmann::json j = {
-      {"camera", Camera({0, 0, 30}, {0, 0, 0}, 9, 9, 1)},
-      {"sky", {{"diffuse_ratio", 0}}},
-      {"ground", {{"albedo", 1.0}}},
-      {"lights",
-       {{{"position", {0, 0, h}}, {"intensity", I0}, {"axis", {0, 0, -1}}, {"exponent", 1}, {"samples", 400},
-         {"shape", {{"disc", {{"radius", R}}}}}}}}};
+  const nlohmann::json j = {{"camera", Camera({0, 0, 30}, {0, 0, 0}, 9, 9, 1)},
+                            {"sky", {{"diffuse_ratio", 0}}},
+                            {"ground", {{"albedo", 1.0}}},
+                            {"lights",
+                             {{{"position", {0, 0, h}},
+                               {"intensity", I0},
+                               {"axis", {0, 0, -1}},
+                               {"exponent", 1},
+                               {"samples", 400},
+                               {"shape", {{"disc", {{"radius", R}}}}}}}}};
   const SceneDescription d = Describe(j);
   ASSERT_EQ(d.lights.size(), 400u);
   const Scene s = BuildScene(d);
@@ -160,12 +166,12 @@ TEST(Physics, SkyTermOnTiltedPlanesCieTableMatchesBruteForce) {
   std::vector<Vec3> normals;
   for (double zen = 0; zen <= 180; zen += 22.5)
     for (double az = 7; az < 360; az += 41)
-      normals.emplace_back(std::sin(Radians(zen)) * std::sin(Radians(az)), std::sin(Radians(zen)) * std::cos(Radians(az)),
-                           std::cos(Radians(zen)));
+      normals.emplace_back(std::sin(Radians(zen)) * std::sin(Radians(az)),
+                           std::sin(Radians(zen)) * std::cos(Radians(az)), std::cos(Radians(zen)));
   for (int type : {1, 7, 12, 15})
     for (double elev : {10.0, 45.0, 80.0}) {
-      const Vec3 sun(std::sin(Radians(130.0)) * std::cos(Radians(elev)), std::cos(Radians(130.0)) * std::cos(Radians(elev)),
-                     std::sin(Radians(elev)));
+      const Vec3 sun(std::sin(Radians(130.0)) * std::cos(Radians(elev)),
+                     std::cos(Radians(130.0)) * std::cos(Radians(elev)), std::sin(Radians(elev)));
       const SkyDistribution dist(CieStandardSky(type), sun);
       // The brute-force integral ∫ L max(0, n·ω) dω / ∫ L ω_z dω, sin θ dθ dφ midpoint rule over 300 × 1200
       // cells, all normals in one pass.
@@ -201,7 +207,8 @@ TEST(Physics, SkyTermOnTiltedPlanesCieTableMatchesBruteForce) {
     for (int k = 0; k < 4 * nt; ++k) {
       const double t = (i + 0.5) * kPi / 2 / nt, ph = (k + 0.5) * 2 * kPi / (4 * nt);
       const double dw = (std::cos(i * kPi / 2 / nt) - std::cos((i + 1) * kPi / 2 / nt)) * 2 * kPi / (4 * nt);
-      e += d12.RadianceScale(Vec3(std::sin(t) * std::sin(ph), std::sin(t) * std::cos(ph), std::cos(t))) * std::cos(t) * dw;
+      e += d12.RadianceScale(Vec3(std::sin(t) * std::sin(ph), std::sin(t) * std::cos(ph), std::cos(t))) * std::cos(t) *
+           dw;
     }
   EXPECT_NEAR(e / kPi, 1.0, 2e-3);
   // A clear sky is brightest around the sun and darkest opposite it, at a 90° scattering angle.
@@ -225,8 +232,7 @@ TEST(Physics, RenderedTiltedPlaneUnderCieSky) {
   ASSERT_EQ(out.id.at<std::uint16_t>(16, 16), 2);
   const Vec3 n = glm::normalize(At3(out.normal, 16, 16));
   const Vec3 u = s.lighting.sun->dirToSun;
-  const double sky = s.lighting.sky.radiance.g *
-                     SkyDistribution::TiltFactorBruteForce(CieStandardSky(12), u, n, 200);
+  const double sky = s.lighting.sky.radiance.g * SkyDistribution::TiltFactorBruteForce(CieStandardSky(12), u, n, 200);
   const double sun = std::max(0.0, glm::dot(n, u)) / kPi;
   EXPECT_NEAR(At3(out.radiance, 16, 16).g / (sky + sun), 1.0, 0.01);
   // The sky behind the plane is the CIE distribution seen directly.
@@ -251,7 +257,8 @@ TEST(Physics, GroundReflectedLightOnAVerticalWall) {
       {"sky", {{"diffuse_ratio", 0.2}}},
       {"ground", {{"albedo", 0.25}, {"reflected_light", true}}},
       {"objects",
-       {{{"model", {{"material", {{"albedo", 1.0}}}, {"csg", {{"box", {{"min", {-3, 0, 0}}, {"max", {3, 1, 4}}}}}}}}}}}};
+       {{{"model",
+          {{"material", {{"albedo", 1.0}}}, {"csg", {{"box", {{"min", {-3, 0, 0}}, {"max", {3, 1, 4}}}}}}}}}}}};
   const Scene s = BuildScene(Describe(j));
   const RenderOutput out = Render(s);
   ASSERT_EQ(out.id.at<std::uint16_t>(8, 8), 2);
@@ -317,8 +324,9 @@ TEST(Physics, WhiteLambertPlaneNeverExceedsTheIncidentIrradiance) {
         {"camera", Camera(cam, c, 9, 9, 2)},
         {"sun", {{"azimuth_deg", az}, {"elevation_deg", elev}}},
         {"atmosphere", {{"tau0", tau0}, {"spectral", k % 2 == 0}}},
-        {"sky", {{"distribution", k % 3 == 0 ? "uniform" : (k % 3 == 1 ? "cie_clear" : "cie_overcast")},
-                 {"cloud_cover", k % 4 == 0 ? U(rng) : 0.0}}},
+        {"sky",
+         {{"distribution", k % 3 == 0 ? "uniform" : (k % 3 == 1 ? "cie_clear" : "cie_overcast")},
+          {"cloud_cover", k % 4 == 0 ? U(rng) : 0.0}}},
         {"ground", {{"albedo", 0.5}, {"reflected_light", true}}},
         {"objects", {{{"model", {{"material", {{"albedo", 1.0}}}, {"csg", {{"polygon", {{"vertices", verts}}}}}}}}}}};
     const Scene s = BuildScene(Describe(j));
@@ -416,7 +424,8 @@ TEST(Physics, FresnelLobeAndE2) {
   // E2: sun + sky + specular with ed + ez + et = 1; a white horizontal matte plane under a zenith sun gets ed + et.
   EXPECT_NEAR(E2Brightness(1, 0, 10, 1, 1, 0, 0.6, 0.1, 0.3, true), 0.9, 1e-12);
   EXPECT_NEAR(E2Brightness(1, 1, 10, 1, 1, 1, 0.6, 0.1, 0.3, true), 1.0, 1e-12);
-  EXPECT_NEAR(E2Brightness(0.5, 0.9, 3, 0, 0.5, 0.2, 0.6, 0.1, 0.3, false), 0.5 * 0.3 * 0.5, 1e-12);  // shadow: sky only
+  EXPECT_NEAR(E2Brightness(0.5, 0.9, 3, 0, 0.5, 0.2, 0.6, 0.1, 0.3, false), 0.5 * 0.3 * 0.5,
+              1e-12);  // shadow: sky only
   EXPECT_NEAR(E2Brightness(0.5, 0.04, 3, 0, 0.5, 0.2, 0.6, 0.1, 0.3, true), 0.5 * 0.3 * 0.5 + 0.6 * 0.5 * 0.5, 1e-12);
 }
 
@@ -431,8 +440,8 @@ TEST(Physics, ResponseCurvesAndPsfChain) {
   film.lgHMid = -1;
   EXPECT_NEAR(film.Density(0.1), 0.5 * (film.dFog + film.dMax), 1e-12);
   const double dl = 1e-5;  // the slope dD/d lg H at the midpoint is the film's γ
-  EXPECT_NEAR((film.Density(std::pow(10.0, -1 + dl)) - film.Density(std::pow(10.0, -1 - dl))) / (2 * dl), film.filmGamma,
-              1e-6);
+  EXPECT_NEAR((film.Density(std::pow(10.0, -1 + dl)) - film.Density(std::pow(10.0, -1 - dl))) / (2 * dl),
+              film.filmGamma, 1e-6);
   double prev = -1;
   for (double x = 1e-4; x < 100; x *= 1.5) {
     const double v = film.Apply(x);
@@ -504,7 +513,8 @@ TEST(Physics, BadPhysicsKeysAreReported) {
   j["lights"] = {{{"position", {0, 0, 1}}, {"shape", {{"rectangle", {{"u", {1, 0, 0}}, {"v", {2, 0, 0}}}}}}}};
   EXPECT_NE(message(j).find("lights[0].shape.rectangle"), std::string::npos) << message(j);
   j = base;
-  j["lights"] = {{{"position", {0, 0, 1}}, {"samples", 7}, {"shape", {{"rectangle", {{"u", {1, 0, 0}}, {"v", {0, 1, 0}}}}}}}};
+  j["lights"] = {
+      {{"position", {0, 0, 1}}, {"samples", 7}, {"shape", {{"rectangle", {{"u", {1, 0, 0}}, {"v", {0, 1, 0}}}}}}}};
   EXPECT_NE(message(j).find("lights[0].samples"), std::string::npos) << message(j);
   j = base;
   j["camera"]["optics"] = {{"f_number", 0}};

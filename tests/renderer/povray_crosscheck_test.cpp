@@ -1,22 +1,22 @@
 // Agreement with an independent CSG tracer: each scene is rendered by etalon and by POV-Ray 3.7 (exported
-// exactly by datasets_synth/include/etalon/datasets_synth/povray_export.h) and the id and shadow images are compared away from boundaries.
-#include "etalon/core/image_io.h"
-#include "etalon/core/json_interop.h"
-#include "etalon/renderer/render.h"
-#include "etalon/renderer/scene_io.h"
-#include "etalon/datasets_synth/povray_export.h"
-
+// exactly by datasets_synth/include/etalon/datasets_synth/povray_export.h) and the id and shadow images are compared
+// away from boundaries.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
-#include <filesystem>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <opencv2/imgproc.hpp>
 #include <tuple>
 
-#include <fmt/format.h>
-#include <opencv2/imgproc.hpp>
-#include <unistd.h>
+#include "etalon/core/image_io.h"
+#include "etalon/core/json_interop.h"
+#include "etalon/datasets_synth/povray_export.h"
+#include "etalon/renderer/render.h"
+#include "etalon/renderer/scene_io.h"
 
 namespace etalon {
 namespace {
@@ -120,7 +120,8 @@ const char* kNestedTransforms = R"({
 
 // Bicubic patches (§3.4.4): a curved sail and a hill (single Bézier patches), two Bézier patches joined
 // along a seam, and a closed periodic B-spline torus; POV-Ray tessellates its bicubic_patch 64 × 64 per patch.
-const char* kBicubicPatches = R"({"camera":{"position":[11,-13,9],"look_at":[0,0,0.8],"hfov_deg":32,"width":240,"height":180},"sun":{"azimuth_deg":140,"elevation_deg":42},"ground":{"height":0},"objects":[{"model":{"name":"sail","csg":{"bezier_patch":{"control_points":[[-1.5,-0.135,0.2],[-1.5,-0.135,1.0],[-1.5,-0.135,1.8],[-1.5,-0.135,2.6],[-0.5,-0.045,0.2],[-0.5,0.63,1.0],[-0.5,0.63,1.8],[-0.5,-0.045,2.6],[0.5,0.045,0.2],[0.5,0.72,1.0],[0.5,0.72,1.8],[0.5,0.045,2.6],[1.5,0.135,0.2],[1.5,0.135,1.0],[1.5,0.135,1.8],[1.5,0.135,2.6]]}}},"position":[0,0,0],"azimuth_deg":15},{"model":{"name":"hill","csg":{"bezier_patch":{"control_points":[[-1.2,-1.2,0.15],[-1.2,-0.4,0.35],[-1.2,0.4,0.55],[-1.2,1.2,0.75],[-0.4,-1.2,0.15],[-0.4,-0.4,1.95],[-0.4,0.4,2.15],[-0.4,1.2,0.75],[0.4,-1.2,0.15],[0.4,-0.4,1.95],[0.4,0.4,2.15],[0.4,1.2,0.75],[1.2,-1.2,0.15],[1.2,-0.4,0.35],[1.2,0.4,0.55],[1.2,1.2,0.75]]}}},"position":[3.2,1.8,0],"azimuth_deg":30},{"model":{"name":"torus","csg":{"bezier_patch":{"form":"bspline","grid":[[[1.75,0.0,0.9],[1.6182,0.0,1.2182],[1.3,0.0,1.35],[0.9818,0.0,1.2182],[0.85,0.0,0.9],[0.9818,0.0,0.5818],[1.3,0.0,0.45],[1.6182,0.0,0.5818]],[[1.5155,0.875,0.9],[1.4014,0.8091,1.2182],[1.1258,0.65,1.35],[0.8503,0.4909,1.2182],[0.7361,0.425,0.9],[0.8503,0.4909,0.5818],[1.1258,0.65,0.45],[1.4014,0.8091,0.5818]],[[0.875,1.5155,0.9],[0.8091,1.4014,1.2182],[0.65,1.1258,1.35],[0.4909,0.8503,1.2182],[0.425,0.7361,0.9],[0.4909,0.8503,0.5818],[0.65,1.1258,0.45],[0.8091,1.4014,0.5818]],[[0.0,1.75,0.9],[0.0,1.6182,1.2182],[0.0,1.3,1.35],[0.0,0.9818,1.2182],[0.0,0.85,0.9],[0.0,0.9818,0.5818],[0.0,1.3,0.45],[0.0,1.6182,0.5818]],[[-0.875,1.5155,0.9],[-0.8091,1.4014,1.2182],[-0.65,1.1258,1.35],[-0.4909,0.8503,1.2182],[-0.425,0.7361,0.9],[-0.4909,0.8503,0.5818],[-0.65,1.1258,0.45],[-0.8091,1.4014,0.5818]],[[-1.5155,0.875,0.9],[-1.4014,0.8091,1.2182],[-1.1258,0.65,1.35],[-0.8503,0.4909,1.2182],[-0.7361,0.425,0.9],[-0.8503,0.4909,0.5818],[-1.1258,0.65,0.45],[-1.4014,0.8091,0.5818]],[[-1.75,0.0,0.9],[-1.6182,0.0,1.2182],[-1.3,0.0,1.35],[-0.9818,0.0,1.2182],[-0.85,0.0,0.9],[-0.9818,0.0,0.5818],[-1.3,0.0,0.45],[-1.6182,0.0,0.5818]],[[-1.5155,-0.875,0.9],[-1.4014,-0.8091,1.2182],[-1.1258,-0.65,1.35],[-0.8503,-0.4909,1.2182],[-0.7361,-0.425,0.9],[-0.8503,-0.4909,0.5818],[-1.1258,-0.65,0.45],[-1.4014,-0.8091,0.5818]],[[-0.875,-1.5155,0.9],[-0.8091,-1.4014,1.2182],[-0.65,-1.1258,1.35],[-0.4909,-0.8503,1.2182],[-0.425,-0.7361,0.9],[-0.4909,-0.8503,0.5818],[-0.65,-1.1258,0.45],[-0.8091,-1.4014,0.5818]],[[-0.0,-1.75,0.9],[-0.0,-1.6182,1.2182],[-0.0,-1.3,1.35],[-0.0,-0.9818,1.2182],[-0.0,-0.85,0.9],[-0.0,-0.9818,0.5818],[-0.0,-1.3,0.45],[-0.0,-1.6182,0.5818]],[[0.875,-1.5155,0.9],[0.8091,-1.4014,1.2182],[0.65,-1.1258,1.35],[0.4909,-0.8503,1.2182],[0.425,-0.7361,0.9],[0.4909,-0.8503,0.5818],[0.65,-1.1258,0.45],[0.8091,-1.4014,0.5818]],[[1.5155,-0.875,0.9],[1.4014,-0.8091,1.2182],[1.1258,-0.65,1.35],[0.8503,-0.4909,1.2182],[0.7361,-0.425,0.9],[0.8503,-0.4909,0.5818],[1.1258,-0.65,0.45],[1.4014,-0.8091,0.5818]]],"wrap":[true,true],"closed":true}}},"position":[-3,1,0]},{"model":{"name":"wall","csg":{"bezier_patch":{"patches":[[[-2.0,0.0,0.1],[-1.3333,0.4456,0.1],[-0.6667,0.4042,0.1],[0.0,-0.0789,0.1],[-2.0,0.1947,0.7],[-1.3333,0.4987,0.7],[-0.6667,0.2578,0.7],[0.0,-0.2649,0.7],[-2.0,0.3587,1.3],[-1.3333,0.4732,1.3],[-0.6667,0.0706,1.3],[0.0,-0.4091,1.3],[-2.0,0.466,1.9],[-1.3333,0.3729,1.9],[-0.6667,-0.1278,1.9],[0.0,-0.4888,1.9]],[[0.0,-0.0789,0.1],[0.6667,-0.4758,0.1],[1.3333,-0.3528,0.1],[2.0,0.1558,0.1],[0.0,-0.2649,0.7],[0.6667,-0.4981,0.7],[1.3333,-0.1869,0.7],[2.0,0.3285,0.7],[0.0,-0.4091,1.3],[0.6667,-0.4417,1.3],[1.3333,0.0084,1.3],[2.0,0.4494,1.3],[0.0,-0.4888,1.9],[0.6667,-0.3156,1.9],[1.3333,0.2024,1.9],[2.0,0.4993,1.9]]]}}},"position":[0.5,-3.3,0],"azimuth_deg":-10}]})";
+const char* kBicubicPatches =
+    R"({"camera":{"position":[11,-13,9],"look_at":[0,0,0.8],"hfov_deg":32,"width":240,"height":180},"sun":{"azimuth_deg":140,"elevation_deg":42},"ground":{"height":0},"objects":[{"model":{"name":"sail","csg":{"bezier_patch":{"control_points":[[-1.5,-0.135,0.2],[-1.5,-0.135,1.0],[-1.5,-0.135,1.8],[-1.5,-0.135,2.6],[-0.5,-0.045,0.2],[-0.5,0.63,1.0],[-0.5,0.63,1.8],[-0.5,-0.045,2.6],[0.5,0.045,0.2],[0.5,0.72,1.0],[0.5,0.72,1.8],[0.5,0.045,2.6],[1.5,0.135,0.2],[1.5,0.135,1.0],[1.5,0.135,1.8],[1.5,0.135,2.6]]}}},"position":[0,0,0],"azimuth_deg":15},{"model":{"name":"hill","csg":{"bezier_patch":{"control_points":[[-1.2,-1.2,0.15],[-1.2,-0.4,0.35],[-1.2,0.4,0.55],[-1.2,1.2,0.75],[-0.4,-1.2,0.15],[-0.4,-0.4,1.95],[-0.4,0.4,2.15],[-0.4,1.2,0.75],[0.4,-1.2,0.15],[0.4,-0.4,1.95],[0.4,0.4,2.15],[0.4,1.2,0.75],[1.2,-1.2,0.15],[1.2,-0.4,0.35],[1.2,0.4,0.55],[1.2,1.2,0.75]]}}},"position":[3.2,1.8,0],"azimuth_deg":30},{"model":{"name":"torus","csg":{"bezier_patch":{"form":"bspline","grid":[[[1.75,0.0,0.9],[1.6182,0.0,1.2182],[1.3,0.0,1.35],[0.9818,0.0,1.2182],[0.85,0.0,0.9],[0.9818,0.0,0.5818],[1.3,0.0,0.45],[1.6182,0.0,0.5818]],[[1.5155,0.875,0.9],[1.4014,0.8091,1.2182],[1.1258,0.65,1.35],[0.8503,0.4909,1.2182],[0.7361,0.425,0.9],[0.8503,0.4909,0.5818],[1.1258,0.65,0.45],[1.4014,0.8091,0.5818]],[[0.875,1.5155,0.9],[0.8091,1.4014,1.2182],[0.65,1.1258,1.35],[0.4909,0.8503,1.2182],[0.425,0.7361,0.9],[0.4909,0.8503,0.5818],[0.65,1.1258,0.45],[0.8091,1.4014,0.5818]],[[0.0,1.75,0.9],[0.0,1.6182,1.2182],[0.0,1.3,1.35],[0.0,0.9818,1.2182],[0.0,0.85,0.9],[0.0,0.9818,0.5818],[0.0,1.3,0.45],[0.0,1.6182,0.5818]],[[-0.875,1.5155,0.9],[-0.8091,1.4014,1.2182],[-0.65,1.1258,1.35],[-0.4909,0.8503,1.2182],[-0.425,0.7361,0.9],[-0.4909,0.8503,0.5818],[-0.65,1.1258,0.45],[-0.8091,1.4014,0.5818]],[[-1.5155,0.875,0.9],[-1.4014,0.8091,1.2182],[-1.1258,0.65,1.35],[-0.8503,0.4909,1.2182],[-0.7361,0.425,0.9],[-0.8503,0.4909,0.5818],[-1.1258,0.65,0.45],[-1.4014,0.8091,0.5818]],[[-1.75,0.0,0.9],[-1.6182,0.0,1.2182],[-1.3,0.0,1.35],[-0.9818,0.0,1.2182],[-0.85,0.0,0.9],[-0.9818,0.0,0.5818],[-1.3,0.0,0.45],[-1.6182,0.0,0.5818]],[[-1.5155,-0.875,0.9],[-1.4014,-0.8091,1.2182],[-1.1258,-0.65,1.35],[-0.8503,-0.4909,1.2182],[-0.7361,-0.425,0.9],[-0.8503,-0.4909,0.5818],[-1.1258,-0.65,0.45],[-1.4014,-0.8091,0.5818]],[[-0.875,-1.5155,0.9],[-0.8091,-1.4014,1.2182],[-0.65,-1.1258,1.35],[-0.4909,-0.8503,1.2182],[-0.425,-0.7361,0.9],[-0.4909,-0.8503,0.5818],[-0.65,-1.1258,0.45],[-0.8091,-1.4014,0.5818]],[[-0.0,-1.75,0.9],[-0.0,-1.6182,1.2182],[-0.0,-1.3,1.35],[-0.0,-0.9818,1.2182],[-0.0,-0.85,0.9],[-0.0,-0.9818,0.5818],[-0.0,-1.3,0.45],[-0.0,-1.6182,0.5818]],[[0.875,-1.5155,0.9],[0.8091,-1.4014,1.2182],[0.65,-1.1258,1.35],[0.4909,-0.8503,1.2182],[0.425,-0.7361,0.9],[0.4909,-0.8503,0.5818],[0.65,-1.1258,0.45],[0.8091,-1.4014,0.5818]],[[1.5155,-0.875,0.9],[1.4014,-0.8091,1.2182],[1.1258,-0.65,1.35],[0.8503,-0.4909,1.2182],[0.7361,-0.425,0.9],[0.8503,-0.4909,0.5818],[1.1258,-0.65,0.45],[1.4014,-0.8091,0.5818]]],"wrap":[true,true],"closed":true}}},"position":[-3,1,0]},{"model":{"name":"wall","csg":{"bezier_patch":{"patches":[[[-2.0,0.0,0.1],[-1.3333,0.4456,0.1],[-0.6667,0.4042,0.1],[0.0,-0.0789,0.1],[-2.0,0.1947,0.7],[-1.3333,0.4987,0.7],[-0.6667,0.2578,0.7],[0.0,-0.2649,0.7],[-2.0,0.3587,1.3],[-1.3333,0.4732,1.3],[-0.6667,0.0706,1.3],[0.0,-0.4091,1.3],[-2.0,0.466,1.9],[-1.3333,0.3729,1.9],[-0.6667,-0.1278,1.9],[0.0,-0.4888,1.9]],[[0.0,-0.0789,0.1],[0.6667,-0.4758,0.1],[1.3333,-0.3528,0.1],[2.0,0.1558,0.1],[0.0,-0.2649,0.7],[0.6667,-0.4981,0.7],[1.3333,-0.1869,0.7],[2.0,0.3285,0.7],[0.0,-0.4091,1.3],[0.6667,-0.4417,1.3],[1.3333,0.0084,1.3],[2.0,0.4494,1.3],[0.0,-0.4888,1.9],[0.6667,-0.3156,1.9],[1.3333,0.2024,1.9],[2.0,0.4993,1.9]]]}}},"position":[0.5,-3.3,0],"azimuth_deg":-10}]})";
 
 const char* kMutualShadows = R"({
   "camera": {"position": [-6, -14, 7], "look_at": [0, 0, 1], "hfov_deg": 30, "width": 240, "height": 180},
@@ -191,8 +192,10 @@ class PovrayCrossCheck : public ::testing::Test {
   }
   void TearDown() override {
     if (dir_.empty()) return;
-    if (HasFailure() || std::getenv("ETALON_KEEP_POVRAY")) std::cout << "[ povray  ] files kept in " << dir_.string() << "\n";
-    else fs::remove_all(dir_);
+    if (HasFailure() || std::getenv("ETALON_KEEP_POVRAY"))
+      std::cout << "[ povray  ] files kept in " << dir_.string() << "\n";
+    else
+      fs::remove_all(dir_);
   }
 
   // Renders `mode` with POV-Ray into dir_/<tag>.png and returns the image (CV_32FC3, 0–65535).
@@ -250,13 +253,14 @@ class PovrayCrossCheck : public ::testing::Test {
     a.id = a.idPixels ? static_cast<double>(idOk) / a.idPixels : 0;
     a.shadow = a.shadowPixels ? static_cast<double>(shOk) / a.shadowPixels : 0;
     const int idDiffAll = cv::countNonZero(e.id != ids), shDiffAll = cv::countNonZero(e.shadow != shadow);
-    std::cout << fmt::format("[ povray  ] {:<16} id agreement {:.4f}% of {} px, shadow agreement {:.4f}% of {} px"
-                             " (all {} px incl. boundaries: {} id, {} shadow differ)\n",
-                             name, 100 * a.id, a.idPixels, 100 * a.shadow, a.shadowPixels, ids.total(), idDiffAll,
-                             shDiffAll);
+    std::cout << fmt::format(
+        "[ povray  ] {:<16} id agreement {:.4f}% of {} px, shadow agreement {:.4f}% of {} px"
+        " (all {} px incl. boundaries: {} id, {} shadow differ)\n",
+        name, 100 * a.id, a.idPixels, 100 * a.shadow, a.shadowPixels, ids.total(), idDiffAll, shDiffAll);
     // Every object must actually be in view, or the scene tests nothing.
     for (size_t k = 0; k < scene.objects().size(); ++k)
-      EXPECT_GT(cv::countNonZero(e.id == static_cast<std::uint16_t>(k + 2)), 400) << "object " << k << " hardly visible";
+      EXPECT_GT(cv::countNonZero(e.id == static_cast<std::uint16_t>(k + 2)), 400)
+          << "object " << k << " hardly visible";
     EXPECT_GE(a.id, 0.995) << name;
     EXPECT_GE(a.shadow, 0.99) << name;
     return a;
@@ -281,15 +285,19 @@ nlohmann::json CheckerSpheres(const nlohmann::json& glass, bool groundTexture) {
       tiles.push_back({{"box", {{"min", {1.5 * x, 1.5 * y, -0.2}}, {"max", {1.5 * (x + 1), 1.5 * (y + 1), 0}}}},
                        {"material", {{"albedo", (x + y) % 2 == 0 ? 0.9 : 0.1}}}});
   nlohmann::json j = {
-      {"camera", {{"position", {0.4, -8, 2.2}}, {"look_at", {0, 0, 1.1}}, {"hfov_deg", 40}, {"width", 240}, {"height", 180}}},
+      {"camera",
+       {{"position", {0.4, -8, 2.2}}, {"look_at", {0, 0, 1.1}}, {"hfov_deg", 40}, {"width", 240}, {"height", 180}}},
       {"ground", nullptr},
       {"render", {{"max_depth", 8}, {"min_weight", 1.0 / 255}}},
       {"objects",
        {{{"model", {{"name", "board"}, {"csg", {{"union", tiles}}}}}},
-        {{"model", {{"name", "mirror"}, {"material", {{"albedo", 0.0}, {"mirror", 1.0}}},
-                    {"csg", {{"sphere", {{"center", {0, 0, 0}}, {"radius", 1.3}}}}}}},
+        {{"model",
+          {{"name", "mirror"},
+           {"material", {{"albedo", 0.0}, {"mirror", 1.0}}},
+           {"csg", {{"sphere", {{"center", {0, 0, 0}}, {"radius", 1.3}}}}}}},
          {"position", {-1.6, 0.3, 1.4}}},
-        {{"model", {{"name", "glass"}, {"material", glass}, {"csg", {{"sphere", {{"center", {0, 0, 0}}, {"radius", 1.3}}}}}}},
+        {{"model",
+          {{"name", "glass"}, {"material", glass}, {"csg", {{"sphere", {{"center", {0, 0, 0}}, {"radius", 1.3}}}}}}},
          {"position", {1.6, -0.2, 1.4}}}}}};
   if (groundTexture) {
     // The same board as the ground's checker texture (texture.h), exported as POV's checker pigment.
@@ -328,7 +336,8 @@ TEST_F(PovrayCrossCheck, MirrorAndGlassSpheresOverACheckerBoard) {
       for (int j = 2; j < ids.cols - 2; ++j) {
         bool same = true;
         for (int di = -2; di <= 2 && same; ++di)
-          for (int dj = -2; dj <= 2 && same; ++dj) same = ids.at<std::uint16_t>(i + di, j + dj) == ids.at<std::uint16_t>(i, j);
+          for (int dj = -2; dj <= 2 && same; ++dj)
+            same = ids.at<std::uint16_t>(i + di, j + dj) == ids.at<std::uint16_t>(i, j);
         idInner.at<std::uint8_t>(i, j) = same ? 255 : 0;
       }
     const cv::Mat mask = idInner & Interior<std::uint8_t>(eBin) & Interior<std::uint8_t>(pBin);
@@ -342,8 +351,8 @@ TEST_F(PovrayCrossCheck, MirrorAndGlassSpheresOverACheckerBoard) {
           white += eBin.at<std::uint8_t>(i, j) != 0;
         }
       const double frac = n ? static_cast<double>(agree) / n : 0.0;
-      std::cout << fmt::format("[ povray  ] {} {} sphere: pattern agreement {:.2f}% of {} px ({} white)\n", name, sphere,
-                               100 * frac, n, white);
+      std::cout << fmt::format("[ povray  ] {} {} sphere: pattern agreement {:.2f}% of {} px ({} white)\n", name,
+                               sphere, 100 * frac, n, white);
       EXPECT_GT(n, 800) << name << " " << sphere;
       EXPECT_GT(white, n / 10) << name << " " << sphere;  // the pattern is really there: both colours
       EXPECT_LT(white, n - n / 10) << name << " " << sphere;
@@ -371,14 +380,19 @@ TEST_F(PovrayCrossCheck, BicubicPatches) { CheckScene(kBicubicPatches, "bicubic_
 
 TEST_F(PovrayCrossCheck, CameraLookingStraightDown) {
   nlohmann::json j = nlohmann::json::parse(kCsgOperations);
-  j["camera"] = {{"position", {0.3, -0.5, 16}}, {"look_at", {0.3, -0.5, 0}}, {"hfov_deg", 36}, {"width", 240}, {"height", 180}};
+  j["camera"] = {
+      {"position", {0.3, -0.5, 16}}, {"look_at", {0.3, -0.5, 0}}, {"hfov_deg", 36}, {"width", 240}, {"height", 180}};
   Compare(BuildFromJson(j, "top_down"), "top_down");
 }
 
 TEST_F(PovrayCrossCheck, OrthographicAndIsometricCameras) {
   nlohmann::json j = nlohmann::json::parse(kCsgOperations);
-  j["camera"] = {{"projection", "orthographic"}, {"position", {10, -12, 9}}, {"look_at", {0, 0, 0.8}},
-                 {"view_width_m", 11}, {"width", 240}, {"height", 180}};
+  j["camera"] = {{"projection", "orthographic"},
+                 {"position", {10, -12, 9}},
+                 {"look_at", {0, 0, 0.8}},
+                 {"view_width_m", 11},
+                 {"width", 240},
+                 {"height", 180}};
   Compare(BuildFromJson(j, "ortho"), "orthographic");
   j["camera"]["projection"] = "isometric";
   Compare(BuildFromJson(j, "iso"), "isometric");
@@ -386,7 +400,8 @@ TEST_F(PovrayCrossCheck, OrthographicAndIsometricCameras) {
 
 TEST_F(PovrayCrossCheck, FarFromTheOrigin) {
   Compare(BuildFromJson(Shifted(nlohmann::json::parse(kCsgOperations), Vec3(1e4, -1e4, 0)), "far"), "far_1e4");
-  Compare(BuildFromJson(Shifted(nlohmann::json::parse(kCylindersAndCones), Vec3(-1e4, 1e4, 25)), "far2"), "far_1e4_cones");
+  Compare(BuildFromJson(Shifted(nlohmann::json::parse(kCylindersAndCones), Vec3(-1e4, 1e4, 25)), "far2"),
+          "far_1e4_cones");
 }
 
 // The native-shape export (box/sphere/cylinder/cone, used by the benchmark) must draw the same solids.

@@ -1,11 +1,11 @@
 #include "etalon/renderer/primitive.h"
 
-#include "etalon/core/error.h"
-#include "etalon/renderer/shapes.h"
-
 #include <gtest/gtest.h>
 
 #include <random>
+
+#include "etalon/core/error.h"
+#include "etalon/renderer/shapes.h"
 
 namespace etalon {
 namespace {
@@ -145,9 +145,9 @@ TEST(Shapes, DegenerateInputsAreRejected) {
   EXPECT_THROW(MakeBox({0, 0, 0}, {1, 0, 1}), InputError);
   EXPECT_THROW(MakeCylinder({0, 0, 0}, {0, 0, 0}, 1), InputError);
   EXPECT_THROW(MakePolyhedron({{1, 0, 0, 0}, {-1, 0, 0, -1}, {0, 1, 0, 0}, {0, 0, 1, 0}}), InputError);  // empty
-  EXPECT_THROW(MakePolygon({{0, 0, 0}, {1, 0, 0}, {2, 0, 0}}), InputError);                            // collinear
-  EXPECT_THROW(MakePolygon({{0, 0, 0}, {1, 0, 0}, {1, 1, 0.5}, {0, 1, 0}}), InputError);              // non-planar
-  EXPECT_THROW(MakePolygon({{0, 0, 0}, {2, 0, 0}, {1, 0.3, 0}, {2, 2, 0}, {0, 2, 0}}), InputError);    // non-convex
+  EXPECT_THROW(MakePolygon({{0, 0, 0}, {1, 0, 0}, {2, 0, 0}}), InputError);                              // collinear
+  EXPECT_THROW(MakePolygon({{0, 0, 0}, {1, 0, 0}, {1, 1, 0.5}, {0, 1, 0}}), InputError);                 // non-planar
+  EXPECT_THROW(MakePolygon({{0, 0, 0}, {2, 0, 0}, {1, 0.3, 0}, {2, 2, 0}, {0, 2, 0}}), InputError);      // non-convex
 }
 
 TEST(Shapes, EllipsoidBoundsAreExact) {

@@ -1,9 +1,9 @@
 #include "etalon/renderer/render.h"
 
+#include <gtest/gtest.h>
+
 #include "etalon/renderer/scene_io.h"
 #include "etalon/renderer/shapes.h"
-
-#include <gtest/gtest.h>
 
 namespace etalon {
 namespace {
@@ -18,8 +18,7 @@ Scene DemoScene(int w = 160, int h = 120) {
 }
 
 bool SameBits(const cv::Mat& a, const cv::Mat& b) {
-  return a.size() == b.size() && a.type() == b.type() &&
-         std::memcmp(a.data, b.data, a.total() * a.elemSize()) == 0;
+  return a.size() == b.size() && a.type() == b.type() && std::memcmp(a.data, b.data, a.total() * a.elemSize()) == 0;
 }
 
 TEST(Render, BitIdenticalWhateverTheThreadCount) {

@@ -1,18 +1,11 @@
 // Model and scene parsing (renderer/src/scene_io.cpp, json_reader.cpp): the meaning of every construct of
 // docs/file-formats.md, checked on its effect (a transformed point, an inherited material, a camera basis,
 // a sun direction), and the InputError fields of bad input.
-#include "etalon/core/json_interop.h"
 #include "etalon/renderer/scene_io.h"
 
-#include "etalon/core/datetime.h"
-#include "etalon/renderer/sun_position.h"
-#include "etalon/renderer/texture.h"
-
-#include "support/input_error.h"
-
-#include <gtest/gtest.h>
-
 #include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -20,7 +13,11 @@
 #include <fstream>
 #include <functional>
 
-#include <unistd.h>
+#include "etalon/core/datetime.h"
+#include "etalon/core/json_interop.h"
+#include "etalon/renderer/sun_position.h"
+#include "etalon/renderer/texture.h"
+#include "support/input_error.h"
 
 namespace etalon {
 namespace {
@@ -210,8 +207,9 @@ TEST(SceneIo, SunFromPlaceAndTimeAgreesWithSunPositionAndAngles) {
   EXPECT_NEAR(d.sun->elevation_deg, p.elevation_deg, 1e-12);
   EXPECT_NEAR(d.sun->azimuth_deg, 194.34, 0.01);  // the NREL test case
   // The same angles in the azimuth/elevation form give the same direction.
-  const SceneDescription e = SceneFromText(fmt::format("{{{}, \"sun\": {{\"azimuth_deg\": {:.17g}, \"elevation_deg\": {:.17g}}}}}",
-                                                       kCamera, d.sun->azimuth_deg, d.sun->elevation_deg));
+  const SceneDescription e =
+      SceneFromText(fmt::format("{{{}, \"sun\": {{\"azimuth_deg\": {:.17g}, \"elevation_deg\": {:.17g}}}}}", kCamera,
+                                d.sun->azimuth_deg, d.sun->elevation_deg));
   ExpectNear(e.sun->dirToSun, d.sun->dirToSun, 1e-12);
 }
 
@@ -229,7 +227,8 @@ TEST(SceneIo, GroundNullMeansNoGround) {
   const SceneDescription d = SceneFromText(std::string("{") + kCamera + "}");
   ASSERT_TRUE(d.ground);  // absent: the default ground
   EXPECT_DOUBLE_EQ(d.ground->height, 0);
-  const SceneDescription g = SceneFromText(std::string("{") + kCamera + R"(, "ground": {"height": -1, "albedo": 0.5}})");
+  const SceneDescription g =
+      SceneFromText(std::string("{") + kCamera + R"(, "ground": {"height": -1, "albedo": 0.5}})");
   ASSERT_TRUE(g.ground);
   EXPECT_DOUBLE_EQ(g.ground->height, -1);
   EXPECT_DOUBLE_EQ(g.ground->material.albedo.r, 0.5);
@@ -278,7 +277,8 @@ TEST(SceneIo, RelativeModelPathIsResolvedAgainstTheSceneFile) {
   TempDir t;
   t.Write("parts/ball.json", R"({"name": "ball", "csg": {"sphere": {"radius": 1}}})");
   t.Write("scenes/s.json", std::string("{") + kCamera + R"(, "objects": [{"model": "../parts/ball.json"},
-      {"model": ")" + (t.path() / "parts/ball.json").string() + R"("}]})");
+      {"model": ")" + (t.path() / "parts/ball.json").string() +
+                               R"("}]})");
   // From another working directory: the path is relative to the scene file, not to the process.
   const fs::path cwd = fs::current_path();
   fs::current_path("/");
@@ -318,7 +318,8 @@ TEST(SceneIo, ErrorInAModelFileNamesTheModelFile) {
 std::string Grid16(double bump) {
   std::string s = "[";
   for (int i = 0; i < 16; ++i)
-    s += fmt::format("{}[{}, {}, {}]", i ? ", " : "", i / 4, i % 4, (i == 5 || i == 6 || i == 9 || i == 10) ? bump : 0.0);
+    s += fmt::format("{}[{}, {}, {}]", i ? ", " : "", i / 4, i % 4,
+                     (i == 5 || i == 6 || i == 9 || i == 10) ? bump : 0.0);
   return s + "]";
 }
 
@@ -349,17 +350,21 @@ TEST(SceneIo, BezierPatchFormsGridsAndBadInput) {
     std::string body, path, problem;
   };
   const std::vector<Case> cases = {
-      {R"({"control_points": [[0,0,0]]})", "csg.bezier_patch.control_points", "must hold 16 points (a row-major 4×4 grid), got an array of 1"},
+      {R"({"control_points": [[0,0,0]]})", "csg.bezier_patch.control_points",
+       "must hold 16 points (a row-major 4×4 grid), got an array of 1"},
       {R"({"control_points": )" + Grid16(0) + R"(, "form": "nurbs"})", "csg.bezier_patch.form",
        "must be \"bezier\", \"hermite\" or \"bspline\", got \"nurbs\""},
-      {R"({"form": "bspline"})", "csg.bezier_patch", "needs exactly one of \"control_points\", \"patches\" or \"grid\""},
+      {R"({"form": "bspline"})", "csg.bezier_patch",
+       "needs exactly one of \"control_points\", \"patches\" or \"grid\""},
       {R"({"grid": [[[0,0,0]]]})", "csg.bezier_patch.grid", "a control grid needs \"form\": \"bspline\""},
       {R"({"form": "bspline", "grid": [[[0,0,0],[1,0,0]],[[0,1,0],[1,1,0]]]})", "csg.bezier_patch.grid",
        "a B-spline control grid needs at least 4×4 points"},
-      {R"({"control_points": [)" + std::string("[1,2,3], [1,2,3], [1,2,3], [1,2,3], [1,2,3], [1,2,3], [1,2,3], [1,2,3], ") +
+      {R"({"control_points": [)" +
+           std::string("[1,2,3], [1,2,3], [1,2,3], [1,2,3], [1,2,3], [1,2,3], [1,2,3], [1,2,3], ") +
            "[1,2,3], [1,2,3], [1,2,3], [1,2,3], [1,2,3], [1,2,3], [1,2,3], [1,2,3]]}",
        "csg.bezier_patch", "the bicubic patch surface is degenerate (all its control points coincide)"},
-      {R"({"control_points": )" + Grid16(0) + R"(, "wrap": [true, true]})", "csg.bezier_patch.wrap", "applies only to a \"grid\""},
+      {R"({"control_points": )" + Grid16(0) + R"(, "wrap": [true, true]})", "csg.bezier_patch.wrap",
+       "applies only to a \"grid\""},
   };
   for (const Case& c : cases) {
     const InputError e = ErrorOf([&] { ModelFromText(R"({"csg": {"bezier_patch": )" + c.body + "}}"); });
@@ -370,11 +375,15 @@ TEST(SceneIo, BezierPatchFormsGridsAndBadInput) {
 
 TEST(SceneIo, OtherCameraProjectionsAndTheirBadInput) {
   const std::string objs = R"(, "objects": []})";
-  auto cam = [&](const std::string& c) { return SceneFromText(R"({"camera": {"position": [0, -5, 2], "look_at": [0, 0, 0], "width": 64, "height": 48, )" + c + "}" + objs); };
+  auto cam = [&](const std::string& c) {
+    return SceneFromText(R"({"camera": {"position": [0, -5, 2], "look_at": [0, 0, 0], "width": 64, "height": 48, )" +
+                         c + "}" + objs);
+  };
   EXPECT_EQ(cam(R"("projection": "orthographic", "view_width_m": 4)").camera.model, CameraModel::kOrthographic);
   const SceneDescription iso = cam(R"("projection": "isometric", "view_width_m": 4)");
   ExpectNear(glm::normalize(iso.camera.position - iso.camera.lookAt), glm::normalize(Vec3(1, -1, 1)), 1e-12);
-  EXPECT_EQ(cam(R"("projection": "pushbroom", "line_spacing_m": 0.1, "hfov_deg": 30)").camera.model, CameraModel::kPushbroom);
+  EXPECT_EQ(cam(R"("projection": "pushbroom", "line_spacing_m": 0.1, "hfov_deg": 30)").camera.model,
+            CameraModel::kPushbroom);
   EXPECT_EQ(cam(R"("projection": "panoramic", "hfov_deg": 360)").camera.model, CameraModel::kPanoramic);
   struct Case {
     std::string camera, path, problem;
@@ -382,10 +391,12 @@ TEST(SceneIo, OtherCameraProjectionsAndTheirBadInput) {
   const std::vector<Case> cases = {
       {R"("projection": "fisheye", "hfov_deg": 30)", "camera.projection",
        "must be \"perspective\", \"orthographic\", \"isometric\", \"pushbroom\" or \"panoramic\", got \"fisheye\""},
-      {R"("projection": "orthographic")", "camera", "an orthographic or isometric camera needs view_width_m (the width of the view in metres)"},
+      {R"("projection": "orthographic")", "camera",
+       "an orthographic or isometric camera needs view_width_m (the width of the view in metres)"},
       {R"("projection": "orthographic", "view_width_m": 4, "hfov_deg": 30)", "camera",
        "an orthographic camera has no field of view: give view_width_m only"},
-      {R"("hfov_deg": 30, "view_width_m": 4)", "camera.view_width_m", "applies only to an orthographic or isometric camera"},
+      {R"("hfov_deg": 30, "view_width_m": 4)", "camera.view_width_m",
+       "applies only to an orthographic or isometric camera"},
       {R"("projection": "pushbroom", "hfov_deg": 30)", "camera",
        "a pushbroom camera needs line_spacing_m (the platform's travel between image rows, metres)"},
       {R"("projection": "orthographic", "view_width_m": -1)", "camera.view_width_m", "must be > 0, got -1"},
@@ -446,12 +457,15 @@ TEST(SceneIo, TextureErrorsNameTheFileAndJsonPath) {
       {R"({"type": "tartan", "size": 1})", "ground.texture.type", "must be \"checker\", \"image\" or \"noise\""},
       {R"({"type": "noise", "size": 1, "albedo2": 0.5, "mapping": "planar"})", "ground.texture.mapping", "unknown key"},
       {R"({"size": 1})", "ground.texture", "needs a \"type\""},
-      {R"({"bump": {"type": "checker", "size": 1, "height": 1}})", "ground.texture.bump.type", "must be \"noise\" or \"image\""},
-      {R"({"type": "image", "image": "corrupt.png", "georef": {"corner": [0, 0]}})", "ground.texture.image", "cannot read image"},
+      {R"({"bump": {"type": "checker", "size": 1, "height": 1}})", "ground.texture.bump.type",
+       "must be \"noise\" or \"image\""},
+      {R"({"type": "image", "image": "corrupt.png", "georef": {"corner": [0, 0]}})", "ground.texture.image",
+       "cannot read image"},
   };
   for (const Case& c : cases) {
     const InputError e = ErrorOf([&] {
-      const nlohmann::json j = ParseJsonText(std::string("{") + kCamera + R"(, "ground": {"texture": )" + c.ground + "}}", file);
+      const nlohmann::json j =
+          ParseJsonText(std::string("{") + kCamera + R"(, "ground": {"texture": )" + c.ground + "}}", file);
       ParseSceneDescription(ReadJson(j, file, ""));
     });
     EXPECT_EQ(e.file(), file) << c.ground;
@@ -459,15 +473,18 @@ TEST(SceneIo, TextureErrorsNameTheFileAndJsonPath) {
     EXPECT_NE(e.problem().find(c.problem), std::string::npos) << c.ground << " → " << e.problem();
   }
   const InputError cone = ErrorOf([&] {
-    ModelFromText(R"({"csg": {"sphere": {"radius": 1}, "material": {"texture": {"type": "noise", "size": 1, "albedo2": 0.5, "mapping": "conical"}}}})");
+    ModelFromText(
+        R"({"csg": {"sphere": {"radius": 1}, "material": {"texture": {"type": "noise", "size": 1, "albedo2": 0.5, "mapping": "conical"}}}})");
   });
   EXPECT_EQ(cone.jsonPath(), "csg.material.texture");
   const InputError georef = ErrorOf([&] {
-    ModelFromText(R"({"csg": {"sphere": {"radius": 1}, "material": {"texture": {"type": "noise", "size": 1, "albedo2": 0.5, "georef": {}}}}})");
+    ModelFromText(
+        R"({"csg": {"sphere": {"radius": 1}, "material": {"texture": {"type": "noise", "size": 1, "albedo2": 0.5, "georef": {}}}}})");
   });
   EXPECT_EQ(georef.jsonPath(), "csg.material.texture.georef");
   const InputError groundMaterial = ErrorOf([&] {
-    SceneFromText(std::string("{") + kCamera + R"(, "ground": {"material": {"texture": {"type": "noise", "size": 1, "albedo2": 0.5}}}})");
+    SceneFromText(std::string("{") + kCamera +
+                  R"(, "ground": {"material": {"texture": {"type": "noise", "size": 1, "albedo2": 0.5}}}})");
   });
   EXPECT_EQ(groundMaterial.jsonPath(), "ground.material.texture");
   fs::remove_all(dir);

@@ -1,17 +1,17 @@
 #include "etalon/renderer/sun_position.h"
 
-#include "etalon/core/error.h"
-
 #include <gtest/gtest.h>
-#include <glm/geometric.hpp>
-#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <glm/geometric.hpp>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <string>
+
+#include "etalon/core/error.h"
 
 namespace etalon {
 namespace {
@@ -234,7 +234,7 @@ TEST(SunPosition, DateLineOffsetsAndAutumnDstFallback) {
   const SunPosition cest = ComputeSunPosition(ParseIso8601("2021-10-31T02:30:00+02:00"), munich);
   const SunPosition cet = ComputeSunPosition(ParseIso8601("2021-10-31T02:30:00+01:00"), munich);
   EXPECT_NEAR((cet.julian_day - cest.julian_day) * 24.0, 1.0, 1e-7);  // the ulp of a Julian day is 5e-10 d
-  EXPECT_LT(cest.elevation_deg, 0.0);  // night either way
+  EXPECT_LT(cest.elevation_deg, 0.0);                                 // night either way
   EXPECT_LT(cet.elevation_deg, 0.0);
 }
 

@@ -1,22 +1,21 @@
 // Textures (renderer/src/texture.cpp, docs/textures.md): the checker, image and noise fields, the (u, w)
 // mappings and their gradients, bump mapping against the finite-difference normal of the displaced surface,
 // the placement carrying a model's texture, and textured grounds in renders.
-#include "etalon/core/json_interop.h"
-#include "etalon/core/colour.h"
 #include "etalon/renderer/texture.h"
 
-#include "etalon/core/image_io.h"
-#include "etalon/renderer/render.h"
-#include "etalon/renderer/scene_io.h"
-
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <random>
 #include <string>
 
-#include <unistd.h>
+#include "etalon/core/colour.h"
+#include "etalon/core/image_io.h"
+#include "etalon/core/json_interop.h"
+#include "etalon/renderer/render.h"
+#include "etalon/renderer/scene_io.h"
 
 namespace etalon {
 namespace {
@@ -63,15 +62,15 @@ TEST(Texture, CheckerCellsAlternateAndFollowOriginAndRotation) {
 TEST(Texture, MappingGradientsMatchFiniteDifferences) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> U(-2.0, 2.0);
-  for (TextureMapping mp : {TextureMapping::kPlanar, TextureMapping::kCylindrical, TextureMapping::kSpherical,
-                            TextureMapping::kConical}) {
+  for (TextureMapping mp :
+       {TextureMapping::kPlanar, TextureMapping::kCylindrical, TextureMapping::kSpherical, TextureMapping::kConical}) {
     Texture t;
     t.mapping = mp;
     t.radius = 1.7;
     t.sinHalfAngle = std::sin(Radians(30));
     for (int k = 0; k < 50; ++k) {
       const Vec3 q(U(rng), U(rng), U(rng));
-      if (std::hypot(q.x, q.y) < 0.2) continue;  // away from the axis
+      if (std::hypot(q.x, q.y) < 0.2) continue;        // away from the axis
       if (std::fabs(q.y) < 0.05 && q.x < 0) continue;  // away from the seam φ = ±π
       Vec3 gu(0.0), gw(0.0);
       t.MapGradients(q, gu, gw);
@@ -183,8 +182,8 @@ TEST(Texture, NoiseIsDeterministicSeededAndInRange) {
   }
   EXPECT_GE(lo, 0.0);
   EXPECT_LE(hi, 1.0);
-  EXPECT_GT(hi - lo, 0.3);  // it varies
-  EXPECT_GT(diff / 2000, 0.02);  // another seed, another field
+  EXPECT_GT(hi - lo, 0.3);                        // it varies
+  EXPECT_GT(diff / 2000, 0.02);                   // another seed, another field
   EXPECT_EQ(GradientNoise({3.0, -5.0}, 9), 0.0);  // zero on the lattice
 }
 
@@ -211,9 +210,9 @@ TEST(Texture, ImageIsSrgbDecodedAndBilinear) {
   f.row0 = Vec3(1, 0, 0);  // (u, w) = pixel coordinates directly
   f.row1 = Vec3(0, 1, 0);
   const auto px = [&](int c, int r) { return static_cast<double>(img->rgb.at<cv::Vec3f>(r, c)[0]); };
-  EXPECT_NEAR(f.Value({2.5, 1.5}).r, px(2, 1), 1e-7);                         // a pixel centre
-  EXPECT_NEAR(f.Value({2.0, 0.5}).r, 0.5 * (px(1, 0) + px(2, 0)), 1e-7);     // between two centres
-  EXPECT_NEAR(f.Value({2.5 + 4.0, 1.5 - 6.0}).r, px(2, 1), 1e-6);            // repeat
+  EXPECT_NEAR(f.Value({2.5, 1.5}).r, px(2, 1), 1e-7);                     // a pixel centre
+  EXPECT_NEAR(f.Value({2.0, 0.5}).r, 0.5 * (px(1, 0) + px(2, 0)), 1e-7);  // between two centres
+  EXPECT_NEAR(f.Value({2.5 + 4.0, 1.5 - 6.0}).r, px(2, 1), 1e-6);         // repeat
   f.wrap = TextureWrap::kClamp;
   EXPECT_NEAR(f.Value({100.0, 0.2}).r, px(3, 0), 1e-7);
   f.wrap = TextureWrap::kNone;
@@ -222,16 +221,18 @@ TEST(Texture, ImageIsSrgbDecodedAndBilinear) {
   fs::remove_all(dir);
 }
 
-
 // The checkered ground (ground.texture type "checker") in a render: each cell's radiance is that of an
 // untextured ground of the cell's albedo, lit and in shadow alike (the constant-ground fast path scaled).
 TEST(Texture, CheckerGroundRendersEachCellAsAPlainGroundOfItsAlbedo) {
   const std::string sun = R"("sun": {"azimuth_deg": 30, "elevation_deg": 50}, "sky": {"diffuse_ratio": 0.2})";
-  const std::string box = R"("objects": [{"model": {"csg": {"box": {"min": [-1, -1, 0], "max": [1, 1, 3]}}}, "position": [0, 0, 0]}])";
+  const std::string box =
+      R"("objects": [{"model": {"csg": {"box": {"min": [-1, -1, 0], "max": [1, 1, 3]}}}, "position": [0, 0, 0]}])";
   auto render = [&](const std::string& ground) {
-    return Render(BuildScene(SceneFromText(std::string("{") + kTopCamera + "," + sun + "," + ground + "," + box + "}")));
+    return Render(
+        BuildScene(SceneFromText(std::string("{") + kTopCamera + "," + sun + "," + ground + "," + box + "}")));
   };
-  const RenderOutput tex = render(R"("ground": {"texture": {"type": "checker", "size": 2.5, "albedo": 0.2, "albedo2": [0.6, 0.5, 0.4]}})");
+  const RenderOutput tex =
+      render(R"("ground": {"texture": {"type": "checker", "size": 2.5, "albedo": 0.2, "albedo2": [0.6, 0.5, 0.4]}})");
   const RenderOutput a = render(R"("ground": {"albedo": 0.2})");
   const RenderOutput b = render(R"("ground": {"albedo": [0.6, 0.5, 0.4]})");
   const Camera cam(SceneFromText(std::string("{") + kTopCamera + "}").camera);
@@ -257,7 +258,8 @@ TEST(Texture, CheckerGroundRendersEachCellAsAPlainGroundOfItsAlbedo) {
 }
 
 TEST(Texture, RendersAreTheSameWhateverTheThreadCount) {
-  const SceneDescription d = SceneFromText(std::string("{") + kTopCamera + R"(, "sun": {"azimuth_deg": 10, "elevation_deg": 40},
+  const SceneDescription d =
+      SceneFromText(std::string("{") + kTopCamera + R"(, "sun": {"azimuth_deg": 10, "elevation_deg": 40},
       "ground": {"texture": {"type": "noise", "size": 1.5, "albedo": 0.1, "albedo2": 0.7, "seed": 4,
                              "bump": {"type": "noise", "size": 0.7, "height": 0.05}}},
       "render": {"samples_per_pixel": 4},
@@ -306,7 +308,8 @@ TEST(Texture, GeoreferencedAerialImageGround) {
   WriteTestImage(dir);  // 4 × 2 pixels: X ∈ [−2, 0], Y ∈ [0, 1]
   const std::string file = (dir / "s.json").string();
   const SceneDescription d = SceneFromText(std::string("{") + kTopCamera + R"(, "ground": {"albedo": 0.25,
-      "texture": {"type": "image", "image": "tex.png", "georef": {"corner": [-2, 1], "pixel_size_m": 0.5}}}})", file);
+      "texture": {"type": "image", "image": "tex.png", "georef": {"corner": [-2, 1], "pixel_size_m": 0.5}}}})",
+                                           file);
   const Scene s = BuildScene(d);
   const auto img = LoadTextureImage((dir / "tex.png").string());
   auto albedo = [&](double X, double Y) {
@@ -318,11 +321,12 @@ TEST(Texture, GeoreferencedAerialImageGround) {
   // Pixel (c, r) = (2, 1) is centred at X = −2 + 2.5·0.5 = −0.75, Y = 1 − 1.5·0.5 = 0.25.
   EXPECT_NEAR(albedo(-0.75, 0.25), img->rgb.at<cv::Vec3f>(1, 2)[0], 1e-6);
   EXPECT_NEAR(albedo(-1.75, 0.75), img->rgb.at<cv::Vec3f>(0, 0)[0], 1e-6);
-  EXPECT_EQ(albedo(0.5, 0.5), 0.25);   // east of the image: the ground's albedo
-  EXPECT_EQ(albedo(-1.0, -0.1), 0.25); // south of it
+  EXPECT_EQ(albedo(0.5, 0.5), 0.25);    // east of the image: the ground's albedo
+  EXPECT_EQ(albedo(-1.0, -0.1), 0.25);  // south of it
   // The same by GDAL's six numbers.
   const SceneDescription g = SceneFromText(std::string("{") + kTopCamera + R"(, "ground": {"albedo": 0.25,
-      "texture": {"type": "image", "image": "tex.png", "georef": {"geotransform": [-2, 0.5, 0, 1, 0, -0.5]}}}})", file);
+      "texture": {"type": "image", "image": "tex.png", "georef": {"geotransform": [-2, 0.5, 0, 1, 0, -0.5]}}}})",
+                                           file);
   const Scene sg = BuildScene(g);
   Material m = sg.materials()[static_cast<size_t>(sg.groundMaterial())];
   Vec3 n(0, 0, 1);
@@ -334,15 +338,20 @@ TEST(Texture, GeoreferencedAerialImageGround) {
 TEST(Texture, SupersamplingAveragesTheCheckerAcrossAPixel) {
   // A checker much finer than a pixel: with 5×5 samples every ground pixel is near the cells' mean albedo
   // (the texture is integrated over the pixel), not one cell's albedo.
-  const std::string base = std::string(kTopCamera) + R"(, "sun": {"azimuth_deg": 0, "elevation_deg": 90}, "sky": {"diffuse_ratio": 0})";
-  auto render = [&](const std::string& extra) { return Render(BuildScene(SceneFromText(std::string("{").append(base).append(extra).append("}")))); };
+  const std::string base =
+      std::string(kTopCamera) + R"(, "sun": {"azimuth_deg": 0, "elevation_deg": 90}, "sky": {"diffuse_ratio": 0})";
+  auto render = [&](const std::string& extra) {
+    return Render(BuildScene(SceneFromText(std::string("{").append(base).append(extra).append("}"))));
+  };
   const RenderOutput fine = render(R"(, "render": {"samples_per_pixel": 25},
       "ground": {"texture": {"type": "checker", "size": 0.0371, "albedo": 0.0, "albedo2": 1.0}})");
   const RenderOutput mean = render(R"(, "ground": {"albedo": 0.5})");
   double worst = 0;
   for (int i = 20; i < 44; ++i)
     for (int j = 20; j < 44; ++j)
-      worst = std::max(worst, std::fabs(static_cast<double>(fine.radiance.at<cv::Vec3f>(i, j)[1] / mean.radiance.at<cv::Vec3f>(i, j)[1]) - 1.0));
+      worst = std::max(worst, std::fabs(static_cast<double>(fine.radiance.at<cv::Vec3f>(i, j)[1] /
+                                                            mean.radiance.at<cv::Vec3f>(i, j)[1]) -
+                                        1.0));
   EXPECT_LT(worst, 0.45);  // one sample per pixel would give 1 (0 or 2× the mean)
 }
 

@@ -1,11 +1,11 @@
 // Test support: the InputError a piece of code throws.
 #pragma once
 
-#include "etalon/core/error.h"
-
 #include <gtest/gtest.h>
 
 #include <functional>
+
+#include "etalon/core/error.h"
 
 namespace etalon::test {
 

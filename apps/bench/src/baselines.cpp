@@ -1,20 +1,20 @@
-#include "etalon/core/json_interop.h"
 #include "etalon/bench/baselines.h"
 
-#include "etalon/pyramid/image_pyramid.h"
-#include "etalon/pyramid/reference.h"
-#include "etalon/recognition/correlation.h"
-#include "etalon/recognition/photometry.h"
-#include "etalon/recognition/psf.h"
-#include "etalon/core/error.h"
-
-#include <nlohmann/json.hpp>
-#include <opencv2/imgproc.hpp>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "etalon/core/error.h"
+#include "etalon/core/json_interop.h"
+#include "etalon/pyramid/image_pyramid.h"
+#include "etalon/pyramid/reference.h"
+#include "etalon/recognition/correlation.h"
+#include "etalon/recognition/photometry.h"
+#include "etalon/recognition/psf.h"
 
 namespace etalon {
 namespace {
@@ -99,7 +99,8 @@ cv::Mat RotateAbout(const cv::Mat& image, const cv::Mat& mask, double angle_rad,
   const double cx = 0.5 * (side - 1), cy = 0.5 * (side - 1);
   // Affine map source → canvas: rotate about `centre`, then move `centre` to the canvas centre.
   const double c = std::cos(angle_rad), s = std::sin(angle_rad);
-  cv::Mat M = (cv::Mat_<double>(2, 3) << c, -s, cx - (c * centre.x - s * centre.y), s, c, cy - (s * centre.x + c * centre.y));
+  cv::Mat M =
+      (cv::Mat_<double>(2, 3) << c, -s, cx - (c * centre.x - s * centre.y), s, c, cy - (s * centre.x + c * centre.y));
   cv::Mat out, outMask;
   cv::warpAffine(image, out, M, cv::Size(side, side), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
   cv::Rect crop(0, 0, side, side);
@@ -138,7 +139,8 @@ RecognitionResult SearchTemplates(const cv::Mat& linear, const std::vector<BankT
     cv::resize(t, tc, cv::Size(w, h), 0, 0, cv::INTER_AREA);
     const cv::Mat corr = CorrelateNormed(coarse, tc);
     if (corr.empty()) return;
-    for (const Peak& p : FindPeaks(corr, 2, 3)) found[i].push_back({static_cast<int>(i), p.score, Vec2(p.at.x * s, p.at.y * s)});
+    for (const Peak& p : FindPeaks(corr, 2, 3))
+      found[i].push_back({static_cast<int>(i), p.score, Vec2(p.at.x * s, p.at.y * s)});
   });
   std::vector<Placement> pool;
   for (const auto& f : found) pool.insert(pool.end(), f.begin(), f.end());
@@ -205,19 +207,26 @@ FixedBank::FixedBank(const std::vector<LoadedModel>& models, double step_deg) {
   constexpr int kSide = 256;
   constexpr double kHfov_deg = 20;
   const double height = diag_m * kSide / (80.0 * 2.0 * std::tan(Radians(0.5 * kHfov_deg)));
-  const nlohmann::json j = {
-      {"camera", {{"position", {0.0, 0.0, height}}, {"look_at", {0.0, 0.0, 0.0}}, {"up", {0.0, 1.0, 0.0}},
-                  {"width", kSide}, {"height", kSide}, {"hfov_deg", kHfov_deg}}},
-      {"sun", {{"azimuth_deg", 180.0}, {"elevation_deg", 45.0}}},
-      {"sky", {{"diffuse_ratio", 0.25}}},
-      {"atmosphere", {{"tau0", 0.3}}},
-      {"ground", {{"height", 0.0}, {"albedo", 0.35}}}};
+  const nlohmann::json j = {{"camera",
+                             {{"position", {0.0, 0.0, height}},
+                              {"look_at", {0.0, 0.0, 0.0}},
+                              {"up", {0.0, 1.0, 0.0}},
+                              {"width", kSide},
+                              {"height", kSide},
+                              {"hfov_deg", kHfov_deg}}},
+                            {"sun", {{"azimuth_deg", 180.0}, {"elevation_deg", 45.0}}},
+                            {"sky", {{"diffuse_ratio", 0.25}}},
+                            {"atmosphere", {{"tau0", 0.3}}},
+                            {"ground", {{"height", 0.0}, {"albedo", 0.35}}}};
   const Conditions bank = ParseConditions(ReadJson(j, "fixed bank (etalon bench)", ""));
   const Camera camera(bank.scene.camera);
   const Vec3 origin(0.0);
   heading_rad_ = ImageAngleOfAzimuth(camera, origin, 0.0, 0.25 * diag_m);
   bankSense_ = WrapPi(ImageAngleOfAzimuth(camera, origin, 90.0, 0.25 * diag_m) - heading_rad_) >= 0 ? 1.0 : -1.0;
-  struct Job { int model; double azimuth; };
+  struct Job {
+    int model;
+    double azimuth;
+  };
   std::vector<Job> jobs;
   for (size_t m = 0; m < models.size(); ++m) {
     diagPx_.push_back(FootprintDiagonalPx(bank.scene, *models[m].model, origin));
@@ -289,7 +298,10 @@ RecognitionResult RecognizeRotated2D(const cv::Mat& photo, int bitDepth, const C
     refs[m] = RenderReference(rq);
   });
   // … rotated in the image plane by the angle through which the azimuth turns the model's x-axis there.
-  struct Job { int model; double azimuth; };
+  struct Job {
+    int model;
+    double azimuth;
+  };
   std::vector<Job> jobs;
   double maxDiag = 0;
   for (size_t m = 0; m < models.size(); ++m) {

@@ -1,15 +1,15 @@
-#include "etalon/core/json_interop.h"
 #include "etalon/bench/bench_sets.h"
-
-#include "etalon/bench/run_case.h"
-#include "etalon/datasets_synth/synth.h"
-#include "etalon/core/error.h"
-#include "etalon/renderer/scene_io.h"
 
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
 
 #include <memory>
+
+#include "etalon/bench/run_case.h"
+#include "etalon/core/error.h"
+#include "etalon/core/json_interop.h"
+#include "etalon/datasets_synth/synth.h"
+#include "etalon/renderer/scene_io.h"
 
 #ifndef ETALON_BENCH_LANDMARK_MODEL
 #define ETALON_BENCH_LANDMARK_MODEL "models/landmarks/bench_hangar.json"
@@ -82,13 +82,15 @@ BenchSets MakeBenchSets(const BenchSetOptions& o) {
   std::vector<SynthCase> chosen;
   for (int next = 0; static_cast<int>(chosen.size()) < o.landmarkCases;) {
     if (next >= landmark.count)
-      throw InputError("", "landmark", fmt::format("fewer than {} oblique landmark views among {} drawn", o.landmarkCases,
-                                                   landmark.count));
+      throw InputError(
+          "", "landmark",
+          fmt::format("fewer than {} oblique landmark views among {} drawn", o.landmarkCases, landmark.count));
     // Batches of a few candidates generated in parallel; a candidate is kept when oblique enough.
     std::vector<int> batch;
     for (int k = 0; k < 4 && next < landmark.count; ++k) batch.push_back(next++);
     for (SynthCase& c : GenerateIndices(landmarkGen, batch))
-      if (static_cast<int>(chosen.size()) < o.landmarkCases && c.truth["camera_tilt_deg"].get<double>() >= o.landmarkMinTilt_deg)
+      if (static_cast<int>(chosen.size()) < o.landmarkCases &&
+          c.truth["camera_tilt_deg"].get<double>() >= o.landmarkMinTilt_deg)
         chosen.push_back(std::move(c));
   }
   std::vector<int> empty;

@@ -1,32 +1,36 @@
 #include "etalon/bench/report.h"
 
-#include "etalon/bench/run_case.h"
-
-#include "etalon/core/atomic_file.h"
-#include "etalon/core/error.h"
-#include "etalon/core/image_io.h"
-
 #include <fmt/format.h>
-#include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <opencv2/imgproc.hpp>
 #include <system_error>
+
+#include "etalon/bench/run_case.h"
+#include "etalon/core/atomic_file.h"
+#include "etalon/core/error.h"
+#include "etalon/core/image_io.h"
 
 namespace etalon {
 namespace {
 
 const char* MethodName(BenchMethod m) {
   switch (m) {
-    case BenchMethod::kFixedBank: return "fixed_bank";
-    case BenchMethod::kRotated2D: return "rotate_2d";
-    default: return "recognize";
+    case BenchMethod::kFixedBank:
+      return "fixed_bank";
+    case BenchMethod::kRotated2D:
+      return "rotate_2d";
+    default:
+      return "recognize";
   }
 }
 
-double Step(const BenchConfig& c, double conditionsStep) { return c.azimuthStep_deg > 0 ? c.azimuthStep_deg : conditionsStep; }
+double Step(const BenchConfig& c, double conditionsStep) {
+  return c.azimuthStep_deg > 0 ? c.azimuthStep_deg : conditionsStep;
+}
 
 std::string RatioText(double r) { return r < 0 ? "—" : fmt::format("{:.2f}", r); }
 
@@ -47,7 +51,9 @@ ParetoStatus DefaultParetoStatus(const std::vector<BenchRecord>& records, ErrorM
   for (const BenchRecord& r : records)
     if (r.config.name == "default") def = &r;
   if (!def) return s;
-  auto onFront = [&](const BenchRecord& r) { return measure == ErrorMeasure::kWrongAnswers ? r.pareto : r.paretoAzimuth; };
+  auto onFront = [&](const BenchRecord& r) {
+    return measure == ErrorMeasure::kWrongAnswers ? r.pareto : r.paretoAzimuth;
+  };
   s.onFront = onFront(*def);
   const double e0 = ErrorOf(*def, measure);
   double tBest = TimeOf(*def), eBest = e0;
@@ -101,32 +107,34 @@ nlohmann::json RecordJson(const BenchRecord& r, double conditionsStep) {
   auto ratio = [](double v) { return v < 0 ? nlohmann::json(nullptr) : nlohmann::json(v); };
   nlohmann::json j = MetricsJson(m);
   j.update({{"name", r.config.name},
-                      {"baseline", r.config.baseline.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.config.baseline)},
-                      {"knob", r.config.knob},
-                      {"knobs", KnobsJson(r.config, conditionsStep)},
-                      {"error", r.error},
-                      {"conveyor", {{"type_accuracy", r.conveyor.typeAccuracy},
-                                    {"azimuth_median_deg", r.conveyor.azimuthMedian_deg},
-                                    {"position_median_px", r.conveyor.positionMedian_px},
-                                    {"false_alarm_rate", r.conveyor.falseAlarmRate},
-                                    {"latency_median_ms", r.conveyor.latencyMedian_ms}}},
-                      {"landmark", {{"type_accuracy", r.landmark.typeAccuracy},
-                                    {"azimuth_median_deg", r.landmark.azimuthMedian_deg},
-                                    {"position_median_px", r.landmark.positionMedian_px},
-                                    {"false_alarm_rate", r.landmark.falseAlarmRate},
-                                    {"latency_median_ms", r.landmark.latencyMedian_ms}}},
-                      {"cpu_median_ms", r.cpuMedian_ms},
-                      {"cpu_p95_ms", r.cpuP95_ms},
-                      {"time_ratio", r.timeRatio},
-                      {"latency_ratio", r.latencyRatio},
-                      {"error_ratio", ratio(r.errorRatio)},
-                      {"error_delta", r.errorDelta},
-                      {"azimuth_ratio", ratio(r.azimuthRatio)},
-                      {"setup_ms", r.setupMs},
-                      {"pareto", r.pareto},
-                      {"pareto_type_accuracy", r.paretoAccuracy},
-                      {"pareto_azimuth", r.paretoAzimuth},
-                      {"pareto_joint", r.paretoJoint}});
+            {"baseline", r.config.baseline.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.config.baseline)},
+            {"knob", r.config.knob},
+            {"knobs", KnobsJson(r.config, conditionsStep)},
+            {"error", r.error},
+            {"conveyor",
+             {{"type_accuracy", r.conveyor.typeAccuracy},
+              {"azimuth_median_deg", r.conveyor.azimuthMedian_deg},
+              {"position_median_px", r.conveyor.positionMedian_px},
+              {"false_alarm_rate", r.conveyor.falseAlarmRate},
+              {"latency_median_ms", r.conveyor.latencyMedian_ms}}},
+            {"landmark",
+             {{"type_accuracy", r.landmark.typeAccuracy},
+              {"azimuth_median_deg", r.landmark.azimuthMedian_deg},
+              {"position_median_px", r.landmark.positionMedian_px},
+              {"false_alarm_rate", r.landmark.falseAlarmRate},
+              {"latency_median_ms", r.landmark.latencyMedian_ms}}},
+            {"cpu_median_ms", r.cpuMedian_ms},
+            {"cpu_p95_ms", r.cpuP95_ms},
+            {"time_ratio", r.timeRatio},
+            {"latency_ratio", r.latencyRatio},
+            {"error_ratio", ratio(r.errorRatio)},
+            {"error_delta", r.errorDelta},
+            {"azimuth_ratio", ratio(r.azimuthRatio)},
+            {"setup_ms", r.setupMs},
+            {"pareto", r.pareto},
+            {"pareto_type_accuracy", r.paretoAccuracy},
+            {"pareto_azimuth", r.paretoAzimuth},
+            {"pareto_joint", r.paretoJoint}});
   return j;
 }
 
@@ -138,52 +146,69 @@ nlohmann::json ResultsJson(const std::vector<BenchRecord>& records, const BenchR
   const ParetoStatus ps = DefaultParetoStatus(records);
   const ParetoStatus pz = DefaultParetoStatus(records, ErrorMeasure::kAzimuthMedian);
   const ParetoStatus pj = DefaultJointParetoStatus(records);
-  return {{"mode", info.mode},
-          {"command", info.command},
-          {"machine", info.machine},
-          {"seed", info.seed},
-          {"image_size", {info.width, info.height}},
-          {"sets", {{"conveyor_photos", info.conveyorPhotos}, {"conveyor_object_free", info.conveyorEmpty},
-                    {"landmark_photos", info.landmarkPhotos}, {"landmark_object_free", info.landmarkEmpty}}},
-          {"error_definition", fmt::format("fraction of photos answered wrongly: an object photo is right when detected "
-                                           "with the right type, azimuth within {} deg (mod symmetry) and position "
-                                           "within {} px; an object-free photo when nothing is detected",
-                                           kAzimuthTolerance_deg, kPositionTolerance_px)},
-          {"pareto_definition", "pareto: non-dominated in (cpu_median_ms, error); pareto_type_accuracy: in "
-                                "(cpu_median_ms, 1 - type_accuracy); pareto_azimuth: in (cpu_median_ms, "
-                                "azimuth_median_deg, 180 when no photo is typed right); pareto_joint: in (cpu_median_ms, error, "
-                                "1 - type_accuracy, azimuth_median_deg, azimuth_p95_deg, position_median_px, "
-                                "false_alarm_rate, miss_rate) jointly"},
-          {"default_pareto", {{"on_front", ps.onFront}, {"time_gap", ps.timeGap}, {"error_gap", ps.errorGap},
-                              {"within_10_percent", ps.withinTenPercent}}},
-          {"default_pareto_azimuth", {{"on_front", pz.onFront}, {"time_gap", pz.timeGap}, {"error_gap", pz.errorGap},
-                                      {"within_10_percent", pz.withinTenPercent}}},
-          {"default_pareto_joint", {{"on_front", pj.onFront}, {"time_gap", pj.timeGap}, {"within_10_percent", pj.withinTenPercent}}},
-          {"unswept_knobs", unswept},
-          {"sets_ms", info.setsMs},
-          {"total_ms", info.totalMs},
-          {"configurations", configs}};
+  return {
+      {"mode", info.mode},
+      {"command", info.command},
+      {"machine", info.machine},
+      {"seed", info.seed},
+      {"image_size", {info.width, info.height}},
+      {"sets",
+       {{"conveyor_photos", info.conveyorPhotos},
+        {"conveyor_object_free", info.conveyorEmpty},
+        {"landmark_photos", info.landmarkPhotos},
+        {"landmark_object_free", info.landmarkEmpty}}},
+      {"error_definition", fmt::format("fraction of photos answered wrongly: an object photo is right when detected "
+                                       "with the right type, azimuth within {} deg (mod symmetry) and position "
+                                       "within {} px; an object-free photo when nothing is detected",
+                                       kAzimuthTolerance_deg, kPositionTolerance_px)},
+      {"pareto_definition",
+       "pareto: non-dominated in (cpu_median_ms, error); pareto_type_accuracy: in "
+       "(cpu_median_ms, 1 - type_accuracy); pareto_azimuth: in (cpu_median_ms, "
+       "azimuth_median_deg, 180 when no photo is typed right); pareto_joint: in (cpu_median_ms, error, "
+       "1 - type_accuracy, azimuth_median_deg, azimuth_p95_deg, position_median_px, "
+       "false_alarm_rate, miss_rate) jointly"},
+      {"default_pareto",
+       {{"on_front", ps.onFront},
+        {"time_gap", ps.timeGap},
+        {"error_gap", ps.errorGap},
+        {"within_10_percent", ps.withinTenPercent}}},
+      {"default_pareto_azimuth",
+       {{"on_front", pz.onFront},
+        {"time_gap", pz.timeGap},
+        {"error_gap", pz.errorGap},
+        {"within_10_percent", pz.withinTenPercent}}},
+      {"default_pareto_joint",
+       {{"on_front", pj.onFront}, {"time_gap", pj.timeGap}, {"within_10_percent", pj.withinTenPercent}}},
+      {"unswept_knobs", unswept},
+      {"sets_ms", info.setsMs},
+      {"total_ms", info.totalMs},
+      {"configurations", configs}};
 }
 
 std::string ResultsCsv(const std::vector<BenchRecord>& records, const BenchRunInfo& info) {
   std::string s =
       "name,baseline,knob,method,pyramid,coarsest_level,max_level,top_k,per_type,early_stop_score,psf_adaptation,"
-      "final_samples_per_side,refine_azimuth,azimuth_step_deg,localise_step_deg,sweep_step_deg,kernel_precision,photos,latency_median_ms,"
-      "latency_p95_ms,cpu_median_ms,cpu_p95_ms,type_accuracy,azimuth_median_deg,azimuth_p95_deg,position_median_px,position_p95_px,"
-      "false_alarm_rate,miss_rate,error,time_ratio,latency_ratio,error_ratio,error_delta,setup_ms,pareto,pareto_type_accuracy,"
+      "final_samples_per_side,refine_azimuth,azimuth_step_deg,localise_step_deg,sweep_step_deg,kernel_precision,photos,"
+      "latency_median_ms,"
+      "latency_p95_ms,cpu_median_ms,cpu_p95_ms,type_accuracy,azimuth_median_deg,azimuth_p95_deg,position_median_px,"
+      "position_p95_px,"
+      "false_alarm_rate,miss_rate,error,time_ratio,latency_ratio,error_ratio,error_delta,setup_ms,pareto,pareto_type_"
+      "accuracy,"
       "pareto_azimuth,pareto_joint\n";
   for (const BenchRecord& r : records) {
     const RecognizeOptions& o = r.config.options;
     const Metrics& m = r.metrics;
-    s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.3f},{:.3f},{:.3f},{:.3f},{:.4f},{:.3f},{:.3f},{:.3f},{:.3f},"
-                     "{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{},{:.4f},{:.1f},{},{},{},{}\n",
-                     r.config.name, r.config.baseline, r.config.knob, MethodName(r.config.method), o.pyramid,
-                     o.coarsestLevel, o.maxLevel, o.topK, o.perType, o.earlyStopScore, o.psfAdaptation,
-                     o.finalSamplesPerSide, o.refineAzimuth, Step(r.config, info.conditionsAzimuthStep_deg), o.localiseStep_deg, o.sweepStep_deg, "fixed",
-                     m.photos, m.latencyMedian_ms, m.latencyP95_ms, r.cpuMedian_ms, r.cpuP95_ms, m.typeAccuracy, m.azimuthMedian_deg,
-                     m.azimuthP95_deg, m.positionMedian_px, m.positionP95_px, m.falseAlarmRate, m.missRate, r.error,
-                     r.timeRatio, r.latencyRatio, r.errorRatio < 0 ? std::string() : fmt::format("{:.4f}", r.errorRatio), r.errorDelta,
-                     r.setupMs, r.pareto, r.paretoAccuracy, r.paretoAzimuth, r.paretoJoint);
+    s += fmt::format(
+        "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.3f},{:.3f},{:.3f},{:.3f},{:.4f},{:.3f},{:.3f},{:.3f},"
+        "{:.3f},"
+        "{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{},{:.4f},{:.1f},{},{},{},{}\n",
+        r.config.name, r.config.baseline, r.config.knob, MethodName(r.config.method), o.pyramid, o.coarsestLevel,
+        o.maxLevel, o.topK, o.perType, o.earlyStopScore, o.psfAdaptation, o.finalSamplesPerSide, o.refineAzimuth,
+        Step(r.config, info.conditionsAzimuthStep_deg), o.localiseStep_deg, o.sweepStep_deg, "fixed", m.photos,
+        m.latencyMedian_ms, m.latencyP95_ms, r.cpuMedian_ms, r.cpuP95_ms, m.typeAccuracy, m.azimuthMedian_deg,
+        m.azimuthP95_deg, m.positionMedian_px, m.positionP95_px, m.falseAlarmRate, m.missRate, r.error, r.timeRatio,
+        r.latencyRatio, r.errorRatio < 0 ? std::string() : fmt::format("{:.4f}", r.errorRatio), r.errorDelta, r.setupMs,
+        r.pareto, r.paretoAccuracy, r.paretoAzimuth, r.paretoJoint);
   }
   return s;
 }
@@ -191,48 +216,55 @@ std::string ResultsCsv(const std::vector<BenchRecord>& records, const BenchRunIn
 std::string ResultsMarkdown(const std::vector<BenchRecord>& records, const BenchRunInfo& info) {
   std::string s = fmt::format("# etalon bench --{}\n\n", info.mode);
   s += fmt::format("- command: `{}`\n- machine: {}\n", info.command, info.machine);
-  s += fmt::format("- sets (seed {}, {}x{} px): conveyor {} part photos + {} object-free; landmark {} photos + {} "
-                   "object-free; generated in {:.1f} s; whole run {:.1f} s\n",
-                   info.seed, info.width, info.height, info.conveyorPhotos, info.conveyorEmpty, info.landmarkPhotos,
-                   info.landmarkEmpty, info.setsMs / 1000, info.totalMs / 1000);
-  s += fmt::format("- error = wrong-answer rate over all photos (object photo right: detected, right type, azimuth "
-                   "within {} deg mod symmetry, position within {} px; object-free photo right: nothing detected)\n",
-                   kAzimuthTolerance_deg, kPositionTolerance_px);
+  s += fmt::format(
+      "- sets (seed {}, {}x{} px): conveyor {} part photos + {} object-free; landmark {} photos + {} "
+      "object-free; generated in {:.1f} s; whole run {:.1f} s\n",
+      info.seed, info.width, info.height, info.conveyorPhotos, info.conveyorEmpty, info.landmarkPhotos,
+      info.landmarkEmpty, info.setsMs / 1000, info.totalMs / 1000);
+  s += fmt::format(
+      "- error = wrong-answer rate over all photos (object photo right: detected, right type, azimuth "
+      "within {} deg mod symmetry, position within {} px; object-free photo right: nothing detected)\n",
+      kAzimuthTolerance_deg, kPositionTolerance_px);
   s += "- time = process CPU time per photo (with one worker thread: the latency's work without other programs' "
        "load); latency = wall time; ratios are against `default`; Pareto = not dominated in (median CPU time, "
        "error), in (median CPU time, azimuth median), and jointly in (median CPU time, every error measure)\n\n";
-  s += "| configuration | CPU med. ms | CPU p95 ms | latency med. ms | latency p95 ms | time ratio | type acc. | azimuth med. ° | azimuth p95 ° | position med. px "
+  s += "| configuration | CPU med. ms | CPU p95 ms | latency med. ms | latency p95 ms | time ratio | type acc. | "
+       "azimuth med. ° | azimuth p95 ° | position med. px "
        "| false alarms | misses | error | Δerror | Pareto (error) | Pareto (azimuth) | Pareto (joint) |\n";
   s += "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|:-:|:-:|:-:|\n";
   for (const BenchRecord& r : records) {
     const Metrics& m = r.metrics;
     const std::string name = r.config.name == "default" ? "**default**" : r.config.name;
-    s += fmt::format("| {} | {:.0f} | {:.0f} | {:.0f} | {:.0f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | "
-                     "{:+.2f} | {} | {} | {} |\n",
-                     name, r.cpuMedian_ms, r.cpuP95_ms, m.latencyMedian_ms, m.latencyP95_ms, r.timeRatio, m.typeAccuracy, m.azimuthMedian_deg,
-                     m.azimuthP95_deg, m.positionMedian_px, m.falseAlarmRate, m.missRate, r.error, r.errorDelta,
-                     r.pareto ? "yes" : "", r.paretoAzimuth ? "yes" : "", r.paretoJoint ? "yes" : "");
+    s += fmt::format(
+        "| {} | {:.0f} | {:.0f} | {:.0f} | {:.0f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | "
+        "{:.2f} | "
+        "{:+.2f} | {} | {} | {} |\n",
+        name, r.cpuMedian_ms, r.cpuP95_ms, m.latencyMedian_ms, m.latencyP95_ms, r.timeRatio, m.typeAccuracy,
+        m.azimuthMedian_deg, m.azimuthP95_deg, m.positionMedian_px, m.falseAlarmRate, m.missRate, r.error, r.errorDelta,
+        r.pareto ? "yes" : "", r.paretoAzimuth ? "yes" : "", r.paretoJoint ? "yes" : "");
   }
   s += "\n## Baselines against the default\n\n| baseline | time ratio (CPU) | latency ratio | error ratio | Δerror | "
        "azimuth ratio | setup ms |\n|---|---:|---:|---:|---:|---:|---:|\n";
   for (const BenchRecord& r : records)
     if (!r.config.baseline.empty())
-      s += fmt::format("| {} | {:.2f} | {:.2f} | {} | {:+.2f} | {} | {:.0f} |\n", r.config.baseline, r.timeRatio, r.latencyRatio,
-                       RatioText(r.errorRatio), r.errorDelta, RatioText(r.azimuthRatio), r.setupMs);
+      s += fmt::format("| {} | {:.2f} | {:.2f} | {} | {:+.2f} | {} | {:.0f} |\n", r.config.baseline, r.timeRatio,
+                       r.latencyRatio, RatioText(r.errorRatio), r.errorDelta, RatioText(r.azimuthRatio), r.setupMs);
   s += "\n## The default against the Pareto fronts\n\n";
   for (const auto& [measure, label] : {std::pair{ErrorMeasure::kWrongAnswers, "wrong-answer rate"},
                                        std::pair{ErrorMeasure::kAzimuthMedian, "azimuth median error (deg)"}}) {
     const ParetoStatus ps = DefaultParetoStatus(records, measure);
-    s += fmt::format("- CPU time against {}: {} (time gap to the fastest front point at most as wrong: {:+.0f} %; "
-                     "error gap to the least wrong front point at most as slow: {:+.2f}); within 10 %: {}\n",
-                     label, ps.onFront ? "on the front" : "not on the front", 100 * ps.timeGap, ps.errorGap,
-                     ps.withinTenPercent ? "yes" : "no");
+    s += fmt::format(
+        "- CPU time against {}: {} (time gap to the fastest front point at most as wrong: {:+.0f} %; "
+        "error gap to the least wrong front point at most as slow: {:+.2f}); within 10 %: {}\n",
+        label, ps.onFront ? "on the front" : "not on the front", 100 * ps.timeGap, ps.errorGap,
+        ps.withinTenPercent ? "yes" : "no");
   }
   const ParetoStatus pj = DefaultJointParetoStatus(records);
-  s += fmt::format("- CPU time against every error measure jointly (wrong answers, type accuracy, azimuth median and "
-                   "p95, position median, false alarms, misses): {} (time gap to the fastest front point at most as "
-                   "wrong in every measure: {:+.0f} %); within 10 %: {}\n",
-                   pj.onFront ? "on the front" : "not on the front", 100 * pj.timeGap, pj.withinTenPercent ? "yes" : "no");
+  s += fmt::format(
+      "- CPU time against every error measure jointly (wrong answers, type accuracy, azimuth median and "
+      "p95, position median, false alarms, misses): {} (time gap to the fastest front point at most as "
+      "wrong in every measure: {:+.0f} %); within 10 %: {}\n",
+      pj.onFront ? "on the front" : "not on the front", 100 * pj.timeGap, pj.withinTenPercent ? "yes" : "no");
   s += "\n## Knobs that cannot be swept\n\n";
   for (const UnsweptKnob& k : UnsweptKnobs()) s += fmt::format("- {}: {}\n", k.knob, k.reason);
   return s;
@@ -254,7 +286,9 @@ cv::Mat ParetoPlot(const std::vector<BenchRecord>& records, const BenchRunInfo& 
   const double lx0 = std::log10(tMin / 1.4), lx1 = std::log10(tMax * 1.4);
   const double yMax = std::min(1.0, std::max(0.1, eMax * 1.15 + 0.02));
   const int pw = W - left - right, ph = H - top - bottom;
-  auto X = [&](double t) { return left + static_cast<int>(std::lround((std::log10(std::max(1e-3, t)) - lx0) / (lx1 - lx0) * pw)); };
+  auto X = [&](double t) {
+    return left + static_cast<int>(std::lround((std::log10(std::max(1e-3, t)) - lx0) / (lx1 - lx0) * pw));
+  };
   auto Y = [&](double e) { return top + ph - static_cast<int>(std::lround(e / yMax * ph)); };
 
   // Grid, ticks and tick labels: x at 1, 2, 5 × 10^k ms, y at a nice step.
@@ -276,8 +310,8 @@ cv::Mat ParetoPlot(const std::vector<BenchRecord>& records, const BenchRunInfo& 
     cv::putText(img, fmt::format("{:.2f}", e), {left - 48, y + 5}, font, 0.45, black, 1, cv::LINE_AA);
   }
   cv::rectangle(img, {left, top}, {left + pw, top + ph}, black, 1);
-  cv::putText(img, "median CPU time per photo, ms (log scale; 1 worker thread)", {left + pw / 2 - 240, H - 20}, font, 0.55, black, 1,
-              cv::LINE_AA);
+  cv::putText(img, "median CPU time per photo, ms (log scale; 1 worker thread)", {left + pw / 2 - 240, H - 20}, font,
+              0.55, black, 1, cv::LINE_AA);
   {
     cv::Mat label(24, 300, CV_8UC3, cv::Scalar(255, 255, 255));
     cv::putText(label, "error (wrong-answer rate)", {10, 18}, font, 0.55, black, 1, cv::LINE_AA);
@@ -286,8 +320,9 @@ cv::Mat ParetoPlot(const std::vector<BenchRecord>& records, const BenchRunInfo& 
     const int y0 = std::max(0, top + ph / 2 - rotated.rows / 2);
     rotated.copyTo(img(cv::Rect(4, y0, rotated.cols, std::min(rotated.rows, H - y0))));
   }
-  cv::putText(img, fmt::format("etalon bench --{}: run time against error ({} photos)", info.mode,
-                               records.empty() ? 0 : records[0].metrics.photos),
+  cv::putText(img,
+              fmt::format("etalon bench --{}: run time against error ({} photos)", info.mode,
+                          records.empty() ? 0 : records[0].metrics.photos),
               {left, 30}, font, 0.6, black, 1, cv::LINE_AA);
 
   // The Pareto front as a staircase through its points in order of latency.
@@ -330,9 +365,8 @@ cv::Mat ParetoPlot(const std::vector<BenchRecord>& records, const BenchRunInfo& 
   cv::circle(img, {lx + 6, ly}, 10, red, 2, cv::LINE_AA);
   cv::putText(img, "default", {lx + 20, ly + 5}, font, 0.45, black, 1, cv::LINE_AA);
   ly += 34;
-  for (const std::string& line :
-       {fmt::format("error: wrong answer (type, az>{:g}deg,", kAzimuthTolerance_deg),
-        fmt::format("pos>{:g}px, false alarm) per photo", kPositionTolerance_px)}) {
+  for (const std::string& line : {fmt::format("error: wrong answer (type, az>{:g}deg,", kAzimuthTolerance_deg),
+                                  fmt::format("pos>{:g}px, false alarm) per photo", kPositionTolerance_px)}) {
     cv::putText(img, line, {lx - 4, ly}, font, 0.38, black, 1, cv::LINE_AA);
     ly += 16;
   }

@@ -1,8 +1,5 @@
 #include "etalon/bench/sweep.h"
 
-#include "etalon/bench/baselines.h"
-#include "etalon/bench/run_case.h"
-
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -10,6 +7,9 @@
 #include <ctime>
 #include <memory>
 #include <utility>
+
+#include "etalon/bench/baselines.h"
+#include "etalon/bench/run_case.h"
 
 namespace etalon {
 namespace {
@@ -22,7 +22,8 @@ BenchConfig Knob(const std::string& name, const std::string& knob, const std::fu
   return c;
 }
 
-BenchConfig Baseline(const std::string& name, BenchMethod method, const std::function<void(RecognizeOptions&)>& set = {}) {
+BenchConfig Baseline(const std::string& name, BenchMethod method,
+                     const std::function<void(RecognizeOptions&)>& set = {}) {
   BenchConfig c;
   c.name = "baseline_" + name;
   c.baseline = name;
@@ -99,9 +100,10 @@ std::pair<Outcome, double> RunOne(const BenchConfig& config, const BenchCase& c,
     o = RecognizeAndScore(c.photo, c.bitDepth, cond, models, config.options, c.truth).outcome;
   } else {
     const auto t0 = std::chrono::steady_clock::now();
-    const RecognitionResult r = config.method == BenchMethod::kFixedBank
-                                    ? bank->Recognize(c.photo, c.bitDepth, cond, models, config.options.detectThreshold)
-                                    : RecognizeRotated2D(c.photo, c.bitDepth, cond, models, config.options.detectThreshold);
+    const RecognitionResult r =
+        config.method == BenchMethod::kFixedBank
+            ? bank->Recognize(c.photo, c.bitDepth, cond, models, config.options.detectThreshold)
+            : RecognizeRotated2D(c.photo, c.bitDepth, cond, models, config.options.detectThreshold);
     o = Score(r, c.truth, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
   }
   return {o, 1000.0 * static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC};

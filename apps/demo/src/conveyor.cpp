@@ -1,5 +1,3 @@
-#include "etalon/core/atomic_file.h"
-#include "etalon/core/colour.h"
 #include "etalon/demo/conveyor.h"
 
 #include <fmt/format.h>
@@ -11,9 +9,11 @@
 #include <ostream>
 
 #include "demo_common.h"
-#include "etalon/datasets_synth/synth.h"
+#include "etalon/core/atomic_file.h"
+#include "etalon/core/colour.h"
 #include "etalon/core/error.h"
 #include "etalon/core/image_io.h"
+#include "etalon/datasets_synth/synth.h"
 #include "etalon/renderer/render.h"
 
 namespace etalon::demo {

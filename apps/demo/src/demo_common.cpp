@@ -7,10 +7,10 @@
 #include <fstream>
 #include <opencv2/imgproc.hpp>
 
-#include "etalon/pyramid/reference.h"
 #include "etalon/core/error.h"
 #include "etalon/core/image_io.h"
 #include "etalon/core/json_interop.h"
+#include "etalon/pyramid/reference.h"
 #include "etalon/renderer/render.h"
 
 namespace etalon::demo {

@@ -33,8 +33,6 @@ cv::Mat RecognizerInput(const cv::Mat& photo8);
 // Conditions from their JSON form (the same parser as a conditions file), named `file` in messages.
 Conditions ConditionsFromJson(const nlohmann::json& j, const std::string& file);
 
-
-
 // The photo as an OpenCV BGR display image.
 cv::Mat DisplayBgr(const cv::Mat& photo8Rgb);
 

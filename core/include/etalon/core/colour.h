@@ -2,9 +2,9 @@
 // (photos are read through the first; references, photos and textures are compared through the second).
 #pragma once
 
-#include "etalon/core/math.h"
-
 #include <opencv2/core.hpp>
+
+#include "etalon/core/math.h"
 
 namespace etalon {
 

@@ -41,7 +41,7 @@ class InputError : public std::runtime_error {
 }  // namespace etalon
 
 // Invariant check that stays on in Release builds: a violated invariant is a bug, never user input.
-#define ETALON_CHECK(cond, detail)                                       \
-  do {                                                                   \
+#define ETALON_CHECK(cond, detail)                                         \
+  do {                                                                     \
     if (!(cond)) ::etalon::CheckFailed(#cond, __FILE__, __LINE__, detail); \
   } while (0)

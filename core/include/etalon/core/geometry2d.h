@@ -2,9 +2,9 @@
 // shells of §5.3, the framing checks of the synthetic photos).
 #pragma once
 
-#include "etalon/core/math.h"
-
 #include <vector>
+
+#include "etalon/core/math.h"
 
 namespace etalon {
 

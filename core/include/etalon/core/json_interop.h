@@ -2,11 +2,10 @@
 // read through JsonReader, and the strict parser of json_reader.h returning the library's value.
 #pragma once
 
-#include "etalon/core/json_reader.h"
-
 #include <nlohmann/json.hpp>
-
 #include <string>
+
+#include "etalon/core/json_reader.h"
 
 namespace etalon {
 

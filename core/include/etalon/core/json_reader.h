@@ -8,13 +8,13 @@
 // through etalon/core/json_interop.h.
 #pragma once
 
-#include "etalon/core/error.h"
-#include "etalon/core/math.h"
-
 #include <initializer_list>
 #include <memory>
 #include <string>
 #include <vector>
+
+#include "etalon/core/error.h"
+#include "etalon/core/math.h"
 
 namespace etalon {
 
@@ -32,10 +32,11 @@ class JsonReader {
   bool IsString() const;
   bool IsNumber() const;
   bool IsBool() const;
-  JsonReader operator[](const std::string& key) const;  // the member (must exist: "<path>.key: required key is missing")
-  JsonReader At(size_t i) const;                       // the array element
-  size_t Size() const;                                 // array length (must be an array)
-  std::vector<std::string> Keys() const;               // an object's member names, in the library's (sorted) order
+  JsonReader operator[](
+      const std::string& key) const;      // the member (must exist: "<path>.key: required key is missing")
+  JsonReader At(size_t i) const;          // the array element
+  size_t Size() const;                    // array length (must be an array)
+  std::vector<std::string> Keys() const;  // an object's member names, in the library's (sorted) order
 
   void ExpectObject() const;
   void ExpectArray() const;

@@ -4,9 +4,8 @@
 // and the ray kernels were measured to cost only ~15% more in double than in float (docs/benchmarks.md).
 #pragma once
 
-#include <glm/glm.hpp>
-
 #include <cmath>
+#include <glm/glm.hpp>
 #include <limits>
 
 namespace etalon {

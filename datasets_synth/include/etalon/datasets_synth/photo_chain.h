@@ -4,12 +4,11 @@
 // and the result is quantised to 8 bits.
 #pragma once
 
-#include "etalon/core/rng.h"
-#include "etalon/renderer/camera_physics.h"
-
+#include <cstdint>
 #include <opencv2/core.hpp>
 
-#include <cstdint>
+#include "etalon/core/rng.h"
+#include "etalon/renderer/camera_physics.h"
 
 namespace etalon {
 
@@ -34,7 +33,6 @@ struct SensorParams {
 // radiance: CV_32FC3 linear. Returns CV_8UC3: round(clamp(255·response(min(1, exposure·L)) + noise, 0, 255)).
 // The noise is i.i.d. normal per pixel and channel, drawn in row-major (y, x, channel) order from `rng`.
 // clean (optional): CV_32FC3, the 255·sRGB(...) values before noise and quantisation.
-cv::Mat ExposeEncodeQuantise(const cv::Mat& radiance, const SensorParams& sensor, Rng& rng,
-                             cv::Mat* clean = nullptr);
+cv::Mat ExposeEncodeQuantise(const cv::Mat& radiance, const SensorParams& sensor, Rng& rng, cv::Mat* clean = nullptr);
 
 }  // namespace etalon

@@ -13,11 +13,10 @@
 // left-handedness plays no part.
 #pragma once
 
-#include "etalon/renderer/scene.h"
-
 #include <opencv2/core.hpp>
-
 #include <string>
+
+#include "etalon/renderer/scene.h"
 
 namespace etalon::pov {
 

@@ -2,12 +2,11 @@
 // hypothesised pose, cropped to the object and its shadow, at one pyramid level.
 #pragma once
 
-#include "etalon/renderer/render.h"
-#include "etalon/renderer/scene_io.h"
-
+#include <memory>
 #include <opencv2/core.hpp>
 
-#include <memory>
+#include "etalon/renderer/render.h"
+#include "etalon/renderer/scene_io.h"
 
 namespace etalon {
 
@@ -20,20 +19,20 @@ struct ReferenceRequest {
   const SceneDescription* conditions = nullptr;  // camera, sun, sky, ground (objects ignored)
   const Model* model = nullptr;
   Pose pose;
-  int level = 0;            // pyramid level: receptors sampled every 2^level
-  int samplesPerSide = 1;   // n×n sensor-area samples per output pixel
-  double psfSigma_px = 0;   // the photo's PSF (full-resolution pixels), in addition to the pixel aperture
-  int margin_px = 4;        // margin around object ∪ shadow, full-resolution pixels
+  int level = 0;           // pyramid level: receptors sampled every 2^level
+  int samplesPerSide = 1;  // n×n sensor-area samples per output pixel
+  double psfSigma_px = 0;  // the photo's PSF (full-resolution pixels), in addition to the pixel aperture
+  int margin_px = 4;       // margin around object ∪ shadow, full-resolution pixels
   bool includeShadow = true;
 };
 
 struct Reference {
-  cv::Mat image;        // CV_32F linear luminance, PSF-adapted (blurred, never noised: §6.2.4)
-  cv::Mat mask;         // CV_8U: 255 where the object or its shadow is seen
-  cv::Mat objectMask;   // CV_8U: 255 where the object itself is seen (id ≥ 2), without its shadow
-  cv::Rect rect;        // the window in full-resolution receptors; rect.x, rect.y are multiples of 2^level
-  Vec2 origin_px{0.0};  // full-resolution image position of the model origin
-  bool visible = false; // the object projects into the image
+  cv::Mat image;         // CV_32F linear luminance, PSF-adapted (blurred, never noised: §6.2.4)
+  cv::Mat mask;          // CV_8U: 255 where the object or its shadow is seen
+  cv::Mat objectMask;    // CV_8U: 255 where the object itself is seen (id ≥ 2), without its shadow
+  cv::Rect rect;         // the window in full-resolution receptors; rect.x, rect.y are multiples of 2^level
+  Vec2 origin_px{0.0};   // full-resolution image position of the model origin
+  bool visible = false;  // the object projects into the image
   RenderStats stats;
 };
 

@@ -16,18 +16,19 @@
 // (NodeLevelSigma).
 #pragma once
 
-#include "etalon/pyramid/reference.h"
-
 #include <cstdint>
 #include <memory>
 #include <vector>
 
+#include "etalon/pyramid/reference.h"
+
 namespace etalon {
 
 struct SynthesisOptions {
-  bool reuse = true;         // false: every level traced from scratch (the baseline the savings are measured against)
-  bool adaptive = true;      // the four-corner rule (only with reuse)
-  double tolerance = 0.02;   // four-corner agreement: (max − min) ≤ tolerance · max(mean, 1e-3·scale) of the corner luminances
+  bool reuse = true;     // false: every level traced from scratch (the baseline the savings are measured against)
+  bool adaptive = true;  // the four-corner rule (only with reuse)
+  double tolerance =
+      0.02;  // four-corner agreement: (max − min) ≤ tolerance · max(mean, 1e-3·scale) of the corner luminances
 };
 
 // The Gaussian sigma (level-k pixels) that adapts a node-cubature reference of level k to the photo's level k.
@@ -48,8 +49,8 @@ class ReferenceSynthesizer {
 
   std::int64_t raysTraced() const { return raysTraced_; }  // primary + shadow rays traced so far
   std::int64_t nodesTraced() const { return nodesTraced_; }
-  std::int64_t nodesReused() const { return nodesReused_; }            // taken from a coarser level
-  std::int64_t nodesInterpolated() const { return nodesInterpolated_; } // four-corner rule
+  std::int64_t nodesReused() const { return nodesReused_; }              // taken from a coarser level
+  std::int64_t nodesInterpolated() const { return nodesInterpolated_; }  // four-corner rule
   // Rays a from-scratch synthesis of the same levels would have traced beyond raysTraced() (estimated from
   // this synthesis's own rays per traced node).
   std::int64_t raysSaved() const;

@@ -2,12 +2,11 @@
 // optical quality (../shared/contract.md, `etalon recognize`).
 #pragma once
 
-#include "etalon/renderer/scene_io.h"
-
 #include <opencv2/core.hpp>
-
 #include <optional>
 #include <string>
+
+#include "etalon/renderer/scene_io.h"
 
 namespace etalon {
 

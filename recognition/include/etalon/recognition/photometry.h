@@ -1,9 +1,9 @@
 // The photo's photometry: from its stored values back to linear luminance, the domain references live in.
 #pragma once
 
-#include "etalon/recognition/conditions.h"
-
 #include <opencv2/core.hpp>
+
+#include "etalon/recognition/conditions.h"
 
 namespace etalon {
 

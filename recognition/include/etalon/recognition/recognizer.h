@@ -3,20 +3,19 @@
 // pyramid coarse-to-fine, and take the global maximum over types × azimuths × positions.
 #pragma once
 
-#include "etalon/recognition/conditions.h"
-#include "etalon/renderer/scene.h"
-
-#include <opencv2/core.hpp>
-
 #include <memory>
+#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
+
+#include "etalon/recognition/conditions.h"
+#include "etalon/renderer/scene.h"
 
 namespace etalon {
 
 struct RecognizeOptions {
-  bool pyramid = true;            // false: a flat full-resolution search (the baseline of §6.2.3)
-  int coarsestLevel = -1;         // −1: chosen so the object spans ≥ minObjectPx at the coarsest level
+  bool pyramid = true;     // false: a flat full-resolution search (the baseline of §6.2.3)
+  int coarsestLevel = -1;  // −1: chosen so the object spans ≥ minObjectPx at the coarsest level
   int minObjectPx = 16;
   int maxLevel = 3;
   int topK = 6;                   // candidates kept after the coarse sweep besides each type's best (never only one)
@@ -25,11 +24,13 @@ struct RecognizeOptions {
   double earlyStopScore = 0.97;   // a coarse maximum this high, clearly ahead of other types, keeps 2 candidates
   double detectThreshold = 0.55;  // below: detected = false (calibrated on object-free photos, docs/recognition.md)
   bool psfAdaptation = true;      // false: references are not blurred (the §6.2.4 baseline)
-  int finalSamplesPerSide = 1;    // sensor-area samples of the full-resolution references (n×n; 2 costs 4× the rays for no measured gain)
+  int finalSamplesPerSide =
+      1;  // sensor-area samples of the full-resolution references (n×n; 2 costs 4× the rays for no measured gain)
   bool refineAzimuth = true;
-  bool reuseSamples = true;       // full-resolution confirmation synthesised coarse to fine with sample reuse (fig. 6.2.4a;
-                                  // its node cubature replaces finalSamplesPerSide); false: a plain level-0 render
-  double reSweepAngle_deg = 4;    // the sweep is repeated at the found place when it is seen this much off the first hypothesis
+  bool reuseSamples = true;  // full-resolution confirmation synthesised coarse to fine with sample reuse (fig. 6.2.4a;
+                             // its node cubature replaces finalSamplesPerSide); false: a plain level-0 render
+  double reSweepAngle_deg =
+      4;  // the sweep is repeated at the found place when it is seen this much off the first hypothesis
   // The coarse passes sweep coarser than the azimuth step: at the coarsest level the part spans only
   // minObjectPx…2·minObjectPx pixels, where a few degrees move its outline by less than a pixel. The first
   // (localising) pass sweeps every hypothesis cell in localiseStep_deg, the second (at the places found) in
@@ -37,19 +38,20 @@ struct RecognizeOptions {
   // level 1 then walks the azimuth step's own grid. 0: the azimuth step itself.
   double localiseStep_deg = 90;
   double sweepStep_deg = 15;
-  double secondPlaceMargin = 0.1; // a second place gets the full sweep when its first-pass score is this close to the best
-  double maxScaleChange = 0.25;   // hypothesis cells are split until the object's scale varies less than this
-  std::string dumpDir;            // when set, correlation maps of the coarse sweep are written there (EXR)
+  double secondPlaceMargin =
+      0.1;  // a second place gets the full sweep when its first-pass score is this close to the best
+  double maxScaleChange = 0.25;  // hypothesis cells are split until the object's scale varies less than this
+  std::string dumpDir;           // when set, correlation maps of the coarse sweep are written there (EXR)
 };
 
 struct Candidate {
   int model = -1;
   std::string type;
   double azimuth_deg = 0;
-  Vec2 position_px{0.0};   // image projection of the model origin
-  Vec3 ground{0.0};        // the origin on the ground plane
-  double score = 0;        // correlation at the finest level reached
-  double jointScore = 0;   // all levels' scores combined (finer levels weigh more)
+  Vec2 position_px{0.0};            // image projection of the model origin
+  Vec3 ground{0.0};                 // the origin on the ground plane
+  double score = 0;                 // correlation at the finest level reached
+  double jointScore = 0;            // all levels' scores combined (finer levels weigh more)
   std::vector<double> levelScores;  // coarsest first
 };
 
@@ -57,8 +59,8 @@ struct RecognitionTiming {
   double total_ms = 0, psf_ms = 0, render_ms = 0, correlate_ms = 0;  // render/correlate: summed over threads
   double sweep_ms = 0, refine_ms = 0, azimuth_ms = 0;                // wall time of the phases
   std::int64_t references = 0;
-  std::int64_t rays = 0;               // primary + shadow rays traced for references
-  std::int64_t raysSavedByReuse = 0;   // rays a finer level did not trace thanks to the coarser level's samples
+  std::int64_t rays = 0;              // primary + shadow rays traced for references
+  std::int64_t raysSavedByReuse = 0;  // rays a finer level did not trace thanks to the coarser level's samples
 };
 
 struct RecognitionResult {

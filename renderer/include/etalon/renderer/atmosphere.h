@@ -34,9 +34,9 @@ Rgb PlanckBandWeights(double temperature_k);
 struct ClearSkyOptions {
   double pressure_hpa = 1013.25;
   double ozone_cm = 0.3;
-  double water_cm = 1.5;        // precipitable water
-  double groundAlbedo = 0.2;    // multiple ground–sky reflection
-  double forwardScatter = 0.84; // B_a, aerosol forward-scattering ratio
+  double water_cm = 1.5;         // precipitable water
+  double groundAlbedo = 0.2;     // multiple ground–sky reflection
+  double forwardScatter = 0.84;  // B_a, aerosol forward-scattering ratio
 };
 struct ClearSkyIrradiance {
   double directNormal = 0;       // beam irradiance on a surface facing the sun

@@ -1,9 +1,9 @@
 // Axis-aligned bounding box, the cheapest shell of §5.3 (faces found analytically per primitive).
 #pragma once
 
-#include "etalon/core/math.h"
-
 #include <algorithm>
+
+#include "etalon/core/math.h"
 
 namespace etalon {
 
@@ -14,8 +14,14 @@ struct Bounds3 {
   static Bounds3 Infinite() { return {Vec3(-kInf), Vec3(kInf)}; }
   bool IsEmpty() const { return lo.x > hi.x || lo.y > hi.y || lo.z > hi.z; }
   bool IsBounded() const { return IsFinite(lo) && IsFinite(hi); }
-  void Extend(const Vec3& p) { lo = glm::min(lo, p); hi = glm::max(hi, p); }
-  void Extend(const Bounds3& b) { lo = glm::min(lo, b.lo); hi = glm::max(hi, b.hi); }
+  void Extend(const Vec3& p) {
+    lo = glm::min(lo, p);
+    hi = glm::max(hi, p);
+  }
+  void Extend(const Bounds3& b) {
+    lo = glm::min(lo, b.lo);
+    hi = glm::max(hi, b.hi);
+  }
   Vec3 Center() const { return 0.5 * (lo + hi); }
   Vec3 Diagonal() const { return hi - lo; }
   bool Contains(const Vec3& p) const {

@@ -2,12 +2,12 @@
 // ray must visit only the parts whose shells it crosses, nearest first.
 #pragma once
 
-#include "etalon/renderer/bounds.h"
-
 #include <cstdint>
 #include <limits>
 #include <type_traits>
 #include <vector>
+
+#include "etalon/renderer/bounds.h"
 
 namespace etalon {
 
@@ -17,9 +17,12 @@ namespace etalon {
 inline bool ClipToBox(const Bounds3& b, const RayInv& r, double& t0, double& t1) {
   constexpr double kWiden = 1.0 + 4.0 * std::numeric_limits<double>::epsilon();
   const bool nx = r.invD.x < 0.0, ny = r.invD.y < 0.0, nz = r.invD.z < 0.0;
-  const double xn = ((nx ? b.hi.x : b.lo.x) - r.o.x) * r.invD.x, xf = ((nx ? b.lo.x : b.hi.x) - r.o.x) * r.invD.x * kWiden;
-  const double yn = ((ny ? b.hi.y : b.lo.y) - r.o.y) * r.invD.y, yf = ((ny ? b.lo.y : b.hi.y) - r.o.y) * r.invD.y * kWiden;
-  const double zn = ((nz ? b.hi.z : b.lo.z) - r.o.z) * r.invD.z, zf = ((nz ? b.lo.z : b.hi.z) - r.o.z) * r.invD.z * kWiden;
+  const double xn = ((nx ? b.hi.x : b.lo.x) - r.o.x) * r.invD.x,
+               xf = ((nx ? b.lo.x : b.hi.x) - r.o.x) * r.invD.x * kWiden;
+  const double yn = ((ny ? b.hi.y : b.lo.y) - r.o.y) * r.invD.y,
+               yf = ((ny ? b.lo.y : b.hi.y) - r.o.y) * r.invD.y * kWiden;
+  const double zn = ((nz ? b.hi.z : b.lo.z) - r.o.z) * r.invD.z,
+               zf = ((nz ? b.lo.z : b.hi.z) - r.o.z) * r.invD.z * kWiden;
   double lo = t0, hi = t1;
   lo = xn > lo ? xn : lo;
   lo = yn > lo ? yn : lo;
@@ -88,8 +91,13 @@ class Bvh {
       };
       if (hl && hr) {
         // Push the farther first so the nearer is visited first.
-        if (la <= ra) { push(rr, ra); push(l, la); }
-        else { push(l, la); push(rr, ra); }
+        if (la <= ra) {
+          push(rr, ra);
+          push(l, la);
+        } else {
+          push(l, la);
+          push(rr, ra);
+        }
       } else if (hl) {
         push(l, la);
       } else if (hr) {

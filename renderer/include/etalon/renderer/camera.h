@@ -10,12 +10,12 @@
 // axis (a cylindrical image surface).
 #pragma once
 
-#include "etalon/renderer/bounds.h"
-#include "etalon/core/math.h"
-
 #include <cmath>
 #include <cstdint>
 #include <optional>
+
+#include "etalon/core/math.h"
+#include "etalon/renderer/bounds.h"
 
 namespace etalon {
 
@@ -66,14 +66,17 @@ class Camera {
   }
   Ray PrimaryRay(double x, double y) const {
     switch (spec_.model) {
-      case CameraModel::kPerspective: break;
+      case CameraModel::kPerspective:
+        break;
       case CameraModel::kOrthographic:
         return Ray{position_ + ((x - cx_) * right_ - (y - cy_) * up_) * pixel_m_, forward_};
       case CameraModel::kPushbroom:
-        return Ray{position_ - (y - cy_) * spec_.lineSpacing_m * up_, glm::normalize(focal_px_ * forward_ + (x - cx_) * right_)};
+        return Ray{position_ - (y - cy_) * spec_.lineSpacing_m * up_,
+                   glm::normalize(focal_px_ * forward_ + (x - cx_) * right_)};
       case CameraModel::kPanoramic: {
         const double phi = (x - cx_) / focal_px_;
-        return Ray{position_, glm::normalize(focal_px_ * (std::cos(phi) * forward_ + std::sin(phi) * right_) - (y - cy_) * up_)};
+        return Ray{position_,
+                   glm::normalize(focal_px_ * (std::cos(phi) * forward_ + std::sin(phi) * right_) - (y - cy_) * up_)};
       }
     }
     return Ray{position_, glm::normalize(focal_px_ * forward_ + (x - cx_) * right_ - (y - cy_) * up_)};

@@ -3,11 +3,10 @@
 // blur of a chain of Gaussian PSFs (1.8.3).
 #pragma once
 
-#include "etalon/core/math.h"
-
 #include <opencv2/core.hpp>
-
 #include <optional>
+
+#include "etalon/core/math.h"
 
 namespace etalon {
 

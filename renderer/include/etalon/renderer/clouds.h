@@ -3,11 +3,11 @@
 // blended over whatever a ray sees behind them and they attenuate the sun's rays (soft cast shadows).
 #pragma once
 
-#include "etalon/renderer/lighting.h"
-#include "etalon/core/math.h"
-
 #include <optional>
 #include <vector>
+
+#include "etalon/core/math.h"
+#include "etalon/renderer/lighting.h"
 
 namespace etalon {
 
@@ -25,9 +25,9 @@ struct Cloud {
   double textureShare = 0.3;  // t: the share of the textured term t·T in the cloud's radiance
   // Gardner's texture T(X, Y, Z) = k Σᵢ [Cᵢ sin(f_Xᵢ X + φ_Xᵢ) + T₀] · Σᵢ [Cᵢ sin(f_Yᵢ Y + φ_Yᵢ) + T₀],
   // f_{i+1} = 2 fᵢ, C_{i+1} = Cᵢ/√2, C₁ = 1, k so that max T = 1.
-  int terms = 4;             // n
-  double frequency = 0.5;    // f₁ (radians per scene length unit) for X and Y
-  double contrast = 0.8;     // T₀ (must be ≥ Σ Cᵢ / n so that T ≥ 0)
+  int terms = 4;                 // n
+  double frequency = 0.5;        // f₁ (radians per scene length unit) for X and Y
+  double contrast = 0.8;         // T₀ (must be ≥ Σ Cᵢ / n so that T ≥ 0)
   double thresholdCentre = 0.0;  // T₁
   double thresholdEdge = 0.5;    // T₂
   double range = 0.3;            // D

@@ -2,12 +2,12 @@
 // complement (¬), evaluated along a ray as span lists and at a point by the membership table 3.2.1.
 #pragma once
 
+#include <optional>
+#include <vector>
+
 #include "etalon/renderer/bvh.h"
 #include "etalon/renderer/primitive.h"
 #include "etalon/renderer/span.h"
-
-#include <optional>
-#include <vector>
 
 namespace etalon {
 
@@ -49,8 +49,8 @@ class CsgTree {
   // The first point in (t0, t1] where the ray crosses the solid's surface (entering it, or leaving it when
   // the origin is inside). Unions are searched nearest-first with a shrinking window. `boxTested`: the
   // caller has already clipped [t0, t1] to bounds() (the test is not repeated).
-  std::optional<SpanEnd> FirstHit(const std::vector<Primitive>& prims, const Ray& ray, const RayInv& rinv,
-                                  double t0, double t1, double joinGap, bool boxTested = false) const;
+  std::optional<SpanEnd> FirstHit(const std::vector<Primitive>& prims, const Ray& ray, const RayInv& rinv, double t0,
+                                  double t1, double joinGap, bool boxTested = false) const;
 
   // FirstHit of the solid of one node of the tree (nodes() index), e.g. a part of a top-level union.
   std::optional<SpanEnd> SubtreeFirstHit(const std::vector<Primitive>& prims, std::int32_t node, const Ray& ray,
@@ -68,13 +68,13 @@ class CsgTree {
   int Classify(const std::vector<Primitive>& prims, const Vec3& p, double tol) const;
 
  private:
-  void NodeSpans(const std::vector<Primitive>& prims, std::int32_t node, const Ray& ray, const RayInv& rinv,
-                 double t0, double t1, double joinGap, SpanList& out, bool boxTested) const;
+  void NodeSpans(const std::vector<Primitive>& prims, std::int32_t node, const Ray& ray, const RayInv& rinv, double t0,
+                 double t1, double joinGap, SpanList& out, bool boxTested) const;
   std::optional<SpanEnd> NodeFirstHit(const std::vector<Primitive>& prims, std::int32_t node, const Ray& ray,
                                       const RayInv& rinv, double t0, double t1, double joinGap, bool& originInside,
                                       bool boxTested) const;
-  bool NodeAnyHit(const std::vector<Primitive>& prims, std::int32_t node, const Ray& ray, const RayInv& rinv,
-                  double t0, double t1, double joinGap, bool boxTested) const;
+  bool NodeAnyHit(const std::vector<Primitive>& prims, std::int32_t node, const Ray& ray, const RayInv& rinv, double t0,
+                  double t1, double joinGap, bool boxTested) const;
   int NodeClassify(const std::vector<Primitive>& prims, std::int32_t node, const Vec3& p, double tol) const;
   void FinalizeNode(const std::vector<Primitive>& prims, std::int32_t node);
 

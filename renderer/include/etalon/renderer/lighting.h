@@ -1,15 +1,15 @@
 // Light sources of a scene (§1.2, §1.3) and the brightness model (1.4.9).
 #pragma once
 
-#include "etalon/renderer/atmosphere.h"
-#include "etalon/renderer/material.h"
-#include "etalon/core/math.h"
-
 #include <algorithm>
 #include <cmath>
 #include <memory>
 #include <optional>
 #include <vector>
+
+#include "etalon/core/math.h"
+#include "etalon/renderer/atmosphere.h"
+#include "etalon/renderer/material.h"
 
 namespace etalon {
 
@@ -105,7 +105,8 @@ inline Rgb DirectRadiance(const Material& m, const Vec3& n, const Vec3& v, const
       } else {
         // (1.4.13): r_s = ½ (n + 1) ρ_s(θ) / cos θ, so the lobe's share of the bracket times cos θ is
         // ½ (n + 1) ρ_s(θ) (V·S)^n; `lobe` is multiplied by cos θ below.
-        const double rho = m.fresnel == Fresnel::kDielectric ? FresnelDielectric(cosI, m.ior) : FresnelSchlick(cosI, m.ior);
+        const double rho =
+            m.fresnel == Fresnel::kDielectric ? FresnelDielectric(cosI, m.ior) : FresnelSchlick(cosI, m.ior);
         lobe += m.specular * 0.5 * (m.shininess + 1.0) * rho * std::pow(cs, m.shininess) / cosI;
       }
     }

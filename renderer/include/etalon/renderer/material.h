@@ -1,9 +1,9 @@
 // Optical properties of a surface (§1.4): the brightness coefficients of (1.4.9).
 #pragma once
 
-#include "etalon/core/math.h"
-
 #include <cstdint>
+
+#include "etalon/core/math.h"
 
 namespace etalon {
 
@@ -13,15 +13,15 @@ namespace etalon {
 enum class Fresnel : std::uint8_t { kNone, kSchlick, kDielectric };
 
 struct Material {
-  Rgb albedo{0.7};            // r_d, diffuse brightness coefficient (also r_a for sky light)
-  double specular = 0.0;      // r_s, peak specular brightness coefficient (0: matte, the lobe is skipped)
-  double shininess = 40.0;    // n of cos^n β, the specular lobe's sharpness (book: 10…200)
-  double retro = 0.0;         // r_retro, peak retro-reflection coefficient
-  double retroExponent = 10;  // p of the retro lobe
-  double mirror = 0.0;        // ρ_m, reflectance of an ideal mirror component (§3.5; docs/optics.md)
-  double transparency = 0.0;  // τ, the fraction of the surface that is a clear dielectric (§3.5)
-  double ior = 1.5;           // index of refraction of the body's medium
-  Rgb absorption{0.0};        // Bouguer–Lambert coefficient α per channel, 1/(scene length unit) (§3.6)
+  Rgb albedo{0.7};                   // r_d, diffuse brightness coefficient (also r_a for sky light)
+  double specular = 0.0;             // r_s, peak specular brightness coefficient (0: matte, the lobe is skipped)
+  double shininess = 40.0;           // n of cos^n β, the specular lobe's sharpness (book: 10…200)
+  double retro = 0.0;                // r_retro, peak retro-reflection coefficient
+  double retroExponent = 10;         // p of the retro lobe
+  double mirror = 0.0;               // ρ_m, reflectance of an ideal mirror component (§3.5; docs/optics.md)
+  double transparency = 0.0;         // τ, the fraction of the surface that is a clear dielectric (§3.5)
+  double ior = 1.5;                  // index of refraction of the body's medium
+  Rgb absorption{0.0};               // Bouguer–Lambert coefficient α per channel, 1/(scene length unit) (§3.6)
   Fresnel fresnel = Fresnel::kNone;  // with Fresnel, `specular` scales ρ_s(θ) (1 = a smooth surface)
 
   bool HasSpecular() const { return specular > 0.0; }

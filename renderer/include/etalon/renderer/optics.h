@@ -2,11 +2,11 @@
 // refracted directions, the Fresnel split of a dielectric interface, and Bouguer–Lambert absorption.
 #pragma once
 
-#include "etalon/renderer/lighting.h"
-#include "etalon/core/math.h"
-
 #include <cmath>
 #include <optional>
+
+#include "etalon/core/math.h"
+#include "etalon/renderer/lighting.h"
 
 namespace etalon {
 

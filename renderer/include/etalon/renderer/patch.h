@@ -7,14 +7,14 @@
 // the ray pair up into inside-spans), usable in CSG like any other primitive.
 #pragma once
 
-#include "etalon/renderer/bounds.h"
-#include "etalon/renderer/bvh.h"
-#include "etalon/core/math.h"
-#include "etalon/renderer/span.h"
-
 #include <array>
 #include <cstdint>
 #include <vector>
+
+#include "etalon/core/math.h"
+#include "etalon/renderer/bounds.h"
+#include "etalon/renderer/bvh.h"
+#include "etalon/renderer/span.h"
 
 namespace etalon {
 
@@ -40,16 +40,16 @@ PatchPoint EvalBezier(const PatchGrid& b, double s, double t);
 PatchGrid SubPatch(const PatchGrid& b, double s0, double s1, double t0, double t1);
 
 struct PatchHit {
-  double t;   // ray parameter γ
-  int patch;  // patch index in the surface
+  double t;     // ray parameter γ
+  int patch;    // patch index in the surface
   double s, u;  // patch parameters (s, t) of the hit
 };
 
 // Counters of the Newton search (per thread; the stress test reads them).
 struct PatchStats {
-  std::int64_t seeds = 0;       // Newton starts
-  std::int64_t converged = 0;   // roots found inside their sub-patch
-  std::int64_t failed = 0;      // starts that did not converge (divergence, singular Jacobian, iteration cap)
+  std::int64_t seeds = 0;      // Newton starts
+  std::int64_t converged = 0;  // roots found inside their sub-patch
+  std::int64_t failed = 0;     // starts that did not converge (divergence, singular Jacobian, iteration cap)
 };
 PatchStats& ThreadPatchStats();
 

@@ -11,15 +11,14 @@
 // (see Quadric) so that scenes far from the world origin and rotated thin shapes lose no precision in f.
 #pragma once
 
-#include "etalon/renderer/bounds.h"
-#include "etalon/core/math.h"
-#include "etalon/renderer/patch.h"
-#include "etalon/renderer/span.h"
-
 #include <memory>
-
 #include <optional>
 #include <vector>
+
+#include "etalon/core/math.h"
+#include "etalon/renderer/bounds.h"
+#include "etalon/renderer/patch.h"
+#include "etalon/renderer/span.h"
 
 namespace etalon {
 
@@ -73,13 +72,13 @@ enum class PrimitiveKind : std::uint8_t { kPolyhedron, kQuadric, kPolygon, kPatc
 
 struct Primitive {
   PrimitiveKind kind = PrimitiveKind::kPolyhedron;
-  std::vector<Plane> planes;  // bounding planes; for a polygon: the in-plane edge planes
-  Quadric quadric;            // kQuadric only; its surface index is planes.size()
-  Plane support{};            // kPolygon only: the polygon's plane (surface index 0)
+  std::vector<Plane> planes;                  // bounding planes; for a polygon: the in-plane edge planes
+  Quadric quadric;                            // kQuadric only; its surface index is planes.size()
+  Plane support{};                            // kPolygon only: the polygon's plane (surface index 0)
   std::shared_ptr<const PatchSurface> patch;  // kPatch only (surface index: the patch); shared by copies
-  Bounds3 bounds;             // world-space box around the primitive (may be infinite)
-  std::int32_t index = 0;     // scene-wide id, stored in span ends
-  std::int32_t material = 0;  // index into the scene's material table
+  Bounds3 bounds;                             // world-space box around the primitive (may be infinite)
+  std::int32_t index = 0;                     // scene-wide id, stored in span ends
+  std::int32_t material = 0;                  // index into the scene's material table
 
   int QuadricSurface() const { return static_cast<int>(planes.size()); }
 

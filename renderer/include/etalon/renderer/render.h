@@ -6,12 +6,11 @@
 // a reference costs only what the correlation needs (pyramid level k uses step 2^k).
 #pragma once
 
-#include "etalon/renderer/scene.h"
-
-#include <opencv2/core.hpp>
-
 #include <cstdint>
+#include <opencv2/core.hpp>
 #include <vector>
+
+#include "etalon/renderer/scene.h"
 
 namespace etalon {
 
@@ -26,9 +25,7 @@ struct RenderWindow {
   static RenderWindow Full(const Camera& c) { return {0, 0, c.width(), c.height(), 1}; }
   int OutWidth() const { return (width + step - 1) / step; }
   int OutHeight() const { return (height + step - 1) / step; }
-  Vec2 Receptor(int i, int j) const {
-    return {x0 + j * step + 0.5 * (step - 1), y0 + i * step + 0.5 * (step - 1)};
-  }
+  Vec2 Receptor(int i, int j) const { return {x0 + j * step + 0.5 * (step - 1), y0 + i * step + 0.5 * (step - 1)}; }
 };
 
 struct RenderOptions {
@@ -37,12 +34,12 @@ struct RenderOptions {
 
 // What one sample ray sees.
 struct SurfaceSample {
-  Vec3 p{0.0};            // visible point (world); for a miss (id 0) the ray direction
-  glm::vec3 n{0.f};       // unit normal facing the viewer
-  std::int32_t prim = -1; // primitive index (−1: ground or nothing)
-  std::uint16_t id = 0;   // 0 nothing, 1 ground, 2 + i objects[i]
+  Vec3 p{0.0};               // visible point (world); for a miss (id 0) the ray direction
+  glm::vec3 n{0.f};          // unit normal facing the viewer
+  std::int32_t prim = -1;    // primitive index (−1: ground or nothing)
+  std::uint16_t id = 0;      // 0 nothing, 1 ground, 2 + i objects[i]
   std::uint8_t outward = 0;  // 1: n is prim's own outward normal (seen from outside it), or prim is a polygon
-  float depth = 0;        // distance along the ray (inf when nothing is hit)
+  float depth = 0;           // distance along the ray (inf when nothing is hit)
 };
 
 struct RenderStats {
@@ -54,8 +51,8 @@ struct RenderStats {
 
 struct VisibleSurfaces {
   RenderWindow window;
-  int width = 0, height = 0;  // output size
-  int samplesPerSide = 1;     // n×n stratified samples per output pixel
+  int width = 0, height = 0;           // output size
+  int samplesPerSide = 1;              // n×n stratified samples per output pixel
   std::vector<SurfaceSample> samples;  // (row, col, sample) order
   RenderStats stats;
   int AovSample() const { return (samplesPerSide * samplesPerSide) / 2; }  // the centre sample (odd n)
@@ -66,7 +63,7 @@ struct VisibleSurfaces {
 
 struct ShadedImage {
   cv::Mat radiance;  // CV_32FC3, linear radiance, channels in R, G, B order
-  cv::Mat shadow;    // CV_8U: 255 where the visible point receives no direct sunlight, 0 where it does or nothing is hit
+  cv::Mat shadow;  // CV_8U: 255 where the visible point receives no direct sunlight, 0 where it does or nothing is hit
   RenderStats stats;
 };
 

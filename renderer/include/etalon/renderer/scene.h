@@ -1,16 +1,16 @@
 // A scene: camera, lights, ground and placed objects, with the primitives baked into the world frame.
 #pragma once
 
+#include <memory>
+#include <string>
+#include <vector>
+
 #include "etalon/renderer/camera.h"
 #include "etalon/renderer/camera_physics.h"
 #include "etalon/renderer/clouds.h"
 #include "etalon/renderer/csg.h"
 #include "etalon/renderer/lighting.h"
 #include "etalon/renderer/material.h"
-
-#include <memory>
-#include <string>
-#include <vector>
 
 namespace etalon {
 
@@ -19,18 +19,18 @@ struct Texture;  // texture.h
 // One candidate object type: its CSG solid in model coordinates (origin = placement point on the ground).
 struct Model {
   std::string name;
-  double symmetry_deg = 360;          // azimuth period (360: none, 0: a body of revolution)
-  std::vector<Primitive> primitives;  // model frame; Primitive::index and ::material are local
-  std::vector<Material> materials;    // materials[0] is the model's default
+  double symmetry_deg = 360;                             // azimuth period (360: none, 0: a body of revolution)
+  std::vector<Primitive> primitives;                     // model frame; Primitive::index and ::material are local
+  std::vector<Material> materials;                       // materials[0] is the model's default
   std::vector<std::shared_ptr<const Texture>> textures;  // per material (null or absent: untextured)
   std::vector<CsgNode> nodes;
   std::int32_t root = -1;
-  Bounds3 bounds;                     // model-frame box of the solid
+  Bounds3 bounds;  // model-frame box of the solid
 };
 
 struct Ground {
   double height = 0.0;
-  Material material;  // albedo of the ground plane
+  Material material;                       // albedo of the ground plane
   std::shared_ptr<const Texture> texture;  // ground.texture (world X/Y), replaces the albedo where set
 };
 
@@ -83,7 +83,8 @@ class Scene {
 
   // The texture of material i (nullptr: none; see texture.h ApplyTexture), and whether any material has one.
   const Texture* MaterialTexture(int i) const {
-    return static_cast<size_t>(i) < materialTextures_.size() ? materialTextures_[static_cast<size_t>(i)].get() : nullptr;
+    return static_cast<size_t>(i) < materialTextures_.size() ? materialTextures_[static_cast<size_t>(i)].get()
+                                                             : nullptr;
   }
   bool HasTextures() const { return hasTextures_; }
 

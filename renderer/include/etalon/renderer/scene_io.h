@@ -1,14 +1,14 @@
 // Model and scene files (../shared/contract.md, docs/file-formats.md): JSON → Model / Scene.
 #pragma once
 
-#include "etalon/renderer/atmosphere.h"
-#include "etalon/renderer/camera_physics.h"
-#include "etalon/core/json_reader.h"
-#include "etalon/renderer/scene.h"
-
 #include <memory>
 #include <string>
 #include <vector>
+
+#include "etalon/core/json_reader.h"
+#include "etalon/renderer/atmosphere.h"
+#include "etalon/renderer/camera_physics.h"
+#include "etalon/renderer/scene.h"
 
 namespace etalon {
 
@@ -47,21 +47,21 @@ struct SceneDescription {
   std::optional<double> diffuseRatio;  // sky.diffuse_ratio; absent: computed from atmosphere + sun
   double tau0 = 0.3;                   // atmosphere.tau0
   // Physics extensions (docs/physics.md, docs/file-formats.md); each is off when its key is absent.
-  std::optional<int> cieSkyType;        // sky.distribution: a CIE standard general sky type 1…15; absent: uniform
+  std::optional<int> cieSkyType;          // sky.distribution: a CIE standard general sky type 1…15; absent: uniform
   std::optional<double> skyTemperatureK;  // sky.color_temperature_k (spectral: 12000 K by default)
-  double cloudCover = 0;                // sky.cloud_cover, 0…1
-  bool spectral = false;                // atmosphere.spectral: Planck colours and τ(λ) attenuation of the sun
+  double cloudCover = 0;                  // sky.cloud_cover, 0…1
+  bool spectral = false;                  // atmosphere.spectral: Planck colours and τ(λ) attenuation of the sun
   double sunTemperatureK = kSunTemperatureK;  // atmosphere.sun_temperature_k
-  ClearSkyOptions clearSky;             // atmosphere.pressure_hpa, ozone_cm, water_cm
-  std::optional<Rgb> extinctionPerKm;   // atmosphere.extinction_per_km (or 3.912 / visibility_km)
-  std::optional<Rgb> airlight;          // atmosphere.airlight; absent: the horizon sky radiance
-  double lengthUnit_m = 1;              // atmosphere.length_unit_m: metres per scene unit
-  bool groundReflection = false;        // ground.reflected_light
-  std::optional<CameraOptics> optics;   // camera.optics
+  ClearSkyOptions clearSky;                   // atmosphere.pressure_hpa, ozone_cm, water_cm
+  std::optional<Rgb> extinctionPerKm;         // atmosphere.extinction_per_km (or 3.912 / visibility_km)
+  std::optional<Rgb> airlight;                // atmosphere.airlight; absent: the horizon sky radiance
+  double lengthUnit_m = 1;                    // atmosphere.length_unit_m: metres per scene unit
+  bool groundReflection = false;              // ground.reflected_light
+  std::optional<CameraOptics> optics;         // camera.optics
   std::optional<Ground> ground = Ground{};
   std::vector<PointLight> lights;
   RenderSettings settings;
-  std::vector<Cloud> clouds;            // "clouds" (§6.5.2)
+  std::vector<Cloud> clouds;  // "clouds" (§6.5.2)
   std::vector<PlacedModel> objects;
 };
 

@@ -2,10 +2,10 @@
 // and throws InputError("", "", problem) for degenerate geometry; callers add the file and JSON path.
 #pragma once
 
-#include "etalon/renderer/primitive.h"
-
 #include <array>
 #include <vector>
+
+#include "etalon/renderer/primitive.h"
 
 namespace etalon {
 

@@ -7,14 +7,13 @@
 // reference that solar-energy tools are validated against. docs/sun.md gives the measured accuracy.
 #pragma once
 
-#include "etalon/core/datetime.h"
-
 #include <glm/vec3.hpp>
-
 #include <limits>
 #include <optional>
 #include <string>
 #include <string_view>
+
+#include "etalon/core/datetime.h"
 
 namespace etalon {
 

@@ -10,16 +10,15 @@
 // Everything is a pure function of the point: deterministic whatever the thread count, loaded once per scene.
 #pragma once
 
-#include "etalon/renderer/material.h"
-#include "etalon/core/math.h"
-#include "etalon/renderer/primitive.h"
-
-#include <opencv2/core.hpp>
-
 #include <cstdint>
 #include <memory>
+#include <opencv2/core.hpp>
 #include <optional>
 #include <string>
+
+#include "etalon/core/math.h"
+#include "etalon/renderer/material.h"
+#include "etalon/renderer/primitive.h"
 
 namespace etalon {
 
@@ -76,11 +75,11 @@ struct TextureField {
 
 struct Texture {
   TextureMapping mapping = TextureMapping::kPlanar;
-  Affine toTexture;  // model frame (world for the ground) → texture frame
-  Mat3 normalToTexture{1.0};    // (L⁻¹)ᵀ of toTexture.L: normals model → texture frame (then normalised)
-  Mat3 normalFromTexture{1.0};  // Lᵀ: normals texture → model frame
-  double radius = 1;  // cylindrical, spherical
-  double sinHalfAngle = 0.5;  // conical: sin α
+  Affine toTexture;                    // model frame (world for the ground) → texture frame
+  Mat3 normalToTexture{1.0};           // (L⁻¹)ᵀ of toTexture.L: normals model → texture frame (then normalised)
+  Mat3 normalFromTexture{1.0};         // Lᵀ: normals texture → model frame
+  double radius = 1;                   // cylindrical, spherical
+  double sinHalfAngle = 0.5;           // conical: sin α
   std::optional<TextureField> albedo;  // the diffuse albedo r_d (replaces the material's)
   std::optional<TextureField> bump;    // relief F(u, w) = bumpHeight · (Scalar − ½), metres along the normal
   double bumpHeight = 0;

@@ -7,11 +7,10 @@
 // Both search the photo with the same coarse-to-fine template search (SearchTemplates).
 #pragma once
 
-#include "etalon/recognition/recognizer.h"
-
 #include <opencv2/core.hpp>
-
 #include <vector>
+
+#include "etalon/recognition/recognizer.h"
 
 namespace etalon {
 
@@ -23,8 +22,8 @@ struct BankTemplate {
 };
 
 struct TemplateSearchOptions {
-  int coarseLevel = 2;          // every template is correlated with this pyramid level of the whole photo
-  int keep = 8;                 // placements re-matched at full resolution (each type's best among them)
+  int coarseLevel = 2;  // every template is correlated with this pyramid level of the whole photo
+  int keep = 8;         // placements re-matched at full resolution (each type's best among them)
   double detectThreshold = 0.55;
 };
 

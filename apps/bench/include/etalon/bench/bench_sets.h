@@ -4,13 +4,12 @@
 // the false-alarm rate.
 #pragma once
 
-#include "etalon/recognition/evaluation.h"
-
-#include <opencv2/core.hpp>
-
 #include <cstdint>
+#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
+
+#include "etalon/recognition/evaluation.h"
 
 namespace etalon {
 
@@ -24,18 +23,18 @@ struct BenchSetOptions {
 };
 
 struct BenchCase {
-  std::string set;       // "conveyor" or "landmark"
-  std::string id;        // the generator's case id
-  int bank = 0;          // index into BenchSets::banks
-  cv::Mat photo;         // CV_32FC3, R, G, B in 0–255: what ReadImage returns for the 8-bit PNG
+  std::string set;  // "conveyor" or "landmark"
+  std::string id;   // the generator's case id
+  int bank = 0;     // index into BenchSets::banks
+  cv::Mat photo;    // CV_32FC3, R, G, B in 0–255: what ReadImage returns for the 8-bit PNG
   int bitDepth = 8;
   Conditions conditions;
   Truth truth;
 };
 
 struct BenchSets {
-  std::vector<BenchCase> cases;                       // conveyor first, then landmark
-  std::vector<std::vector<LoadedModel>> banks;        // [0] conveyor parts, [1] the landmark
+  std::vector<BenchCase> cases;                 // conveyor first, then landmark
+  std::vector<std::vector<LoadedModel>> banks;  // [0] conveyor parts, [1] the landmark
 };
 
 // models/landmarks/bench_hangar.json of the source tree (set at build time).

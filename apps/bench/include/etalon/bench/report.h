@@ -2,20 +2,19 @@
 // pareto.png, each written to a temporary beside its path and renamed.
 #pragma once
 
-#include "etalon/bench/sweep.h"
-
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
-
 #include <string>
 #include <vector>
+
+#include "etalon/bench/sweep.h"
 
 namespace etalon {
 
 struct BenchRunInfo {
-  std::string mode;      // "quick" or "full"
-  std::string command;   // the command line
-  std::string machine;   // CPU, cores, load
+  std::string mode;                      // "quick" or "full"
+  std::string command;                   // the command line
+  std::string machine;                   // CPU, cores, load
   double conditionsAzimuthStep_deg = 5;  // the sets' own search step (configurations with azimuthStep_deg 0)
   int conveyorPhotos = 0, conveyorEmpty = 0, landmarkPhotos = 0, landmarkEmpty = 0;
   int width = 0, height = 0;
@@ -26,11 +25,12 @@ struct BenchRunInfo {
 // Where the default stands against a Pareto front (latency median against one error measure).
 struct ParetoStatus {
   bool onFront = false;
-  double timeGap = 0;   // latency / that of the fastest front point at most as wrong, − 1
-  double errorGap = 0;  // error − that of the least wrong front point at most as slow
+  double timeGap = 0;             // latency / that of the fastest front point at most as wrong, − 1
+  double errorGap = 0;            // error − that of the least wrong front point at most as slow
   bool withinTenPercent = false;  // on the front, or timeGap ≤ 10 % (relative tolerance 1e-9)
 };
-ParetoStatus DefaultParetoStatus(const std::vector<BenchRecord>& records, ErrorMeasure measure = ErrorMeasure::kWrongAnswers);
+ParetoStatus DefaultParetoStatus(const std::vector<BenchRecord>& records,
+                                 ErrorMeasure measure = ErrorMeasure::kWrongAnswers);
 // Against the joint front (JointErrors): timeGap against the fastest front point at most as wrong in every
 // measure; errorGap is not defined there (0).
 ParetoStatus DefaultJointParetoStatus(const std::vector<BenchRecord>& records);

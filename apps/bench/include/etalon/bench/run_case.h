@@ -2,13 +2,12 @@
 // `etalon evaluate` (a set on disk) and `etalon bench` (sets generated in memory) share.
 #pragma once
 
-#include "etalon/recognition/evaluation.h"
-#include "etalon/core/json_reader.h"
-
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
-
 #include <vector>
+
+#include "etalon/core/json_reader.h"
+#include "etalon/recognition/evaluation.h"
 
 namespace etalon {
 

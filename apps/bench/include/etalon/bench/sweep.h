@@ -1,19 +1,19 @@
 // The configurations `etalon bench` measures and the per-configuration record (docs/benchmarks.md).
 #pragma once
 
-#include "etalon/bench/bench_sets.h"
-#include "etalon/recognition/recognizer.h"
-
 #include <functional>
 #include <string>
 #include <vector>
 
+#include "etalon/bench/bench_sets.h"
+#include "etalon/recognition/recognizer.h"
+
 namespace etalon {
 
 enum class BenchMethod {
-  kRecognize,   // Recognize() with the configuration's options (default, knob variations, baselines a, d)
-  kFixedBank,   // baseline (b): non-adaptive references (FixedBank)
-  kRotated2D,   // baseline (c): one reference per type rotated in 2-D (RecognizeRotated2D)
+  kRecognize,  // Recognize() with the configuration's options (default, knob variations, baselines a, d)
+  kFixedBank,  // baseline (b): non-adaptive references (FixedBank)
+  kRotated2D,  // baseline (c): one reference per type rotated in 2-D (RecognizeRotated2D)
 };
 
 struct BenchConfig {
@@ -36,22 +36,22 @@ std::vector<UnsweptKnob> UnsweptKnobs();
 
 struct BenchRecord {
   BenchConfig config;
-  Metrics metrics;                  // over every photo of both sets
-  Metrics conveyor, landmark;       // per set
-  double error = 0;                 // wrong-answer rate over all photos (see CorrectAnswer)
+  Metrics metrics;             // over every photo of both sets
+  Metrics conveyor, landmark;  // per set
+  double error = 0;            // wrong-answer rate over all photos (see CorrectAnswer)
   // Process CPU time per photo: with one worker thread it is the work behind the latency without the
   // waiting that other programs' load adds, so it is what the Pareto fronts and time ratios use.
   double cpuMedian_ms = 0, cpuP95_ms = 0;
-  double timeRatio = 0;             // CPU median / the default's
-  double latencyRatio = 0;          // latency (wall) median / the default's
-  double errorRatio = -1;           // error / the default's error (−1 when the default's error is 0)
-  double errorDelta = 0;            // error − the default's error
-  double azimuthRatio = -1;         // azimuth median / the default's (−1 when that is 0)
-  double setupMs = 0;               // one-off work not counted per photo (the fixed bank's rendering)
-  bool pareto = false;              // non-dominated in (latency median, error)
-  bool paretoAccuracy = false;      // non-dominated in (latency median, 1 − type accuracy)
-  bool paretoAzimuth = false;       // non-dominated in (latency median, azimuth median error)
-  bool paretoJoint = false;         // non-dominated in (latency median, every error measure of JointErrors)
+  double timeRatio = 0;         // CPU median / the default's
+  double latencyRatio = 0;      // latency (wall) median / the default's
+  double errorRatio = -1;       // error / the default's error (−1 when the default's error is 0)
+  double errorDelta = 0;        // error − the default's error
+  double azimuthRatio = -1;     // azimuth median / the default's (−1 when that is 0)
+  double setupMs = 0;           // one-off work not counted per photo (the fixed bank's rendering)
+  bool pareto = false;          // non-dominated in (latency median, error)
+  bool paretoAccuracy = false;  // non-dominated in (latency median, 1 − type accuracy)
+  bool paretoAzimuth = false;   // non-dominated in (latency median, azimuth median error)
+  bool paretoJoint = false;     // non-dominated in (latency median, every error measure of JointErrors)
   std::vector<Outcome> outcomes;
 };
 
