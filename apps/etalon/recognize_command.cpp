@@ -13,6 +13,7 @@
 #include "etalon/core/image_io.h"
 #include "etalon/pyramid/reference.h"
 #include "etalon/recognition/recognizer.h"
+#include "etalon/renderer/stage.h"
 #include "photo_input.h"
 
 namespace etalon::app {
@@ -53,8 +54,9 @@ void WriteOverlay(const std::string& path, const cv::Mat& photo, int bits, const
   std::string caption = "no credible object";
   if (r.detected || !r.candidates.empty()) {
     const Candidate& b = r.best;
+    const Stage stage = BuildStage(cond.scene);
     ReferenceRequest rq;
-    rq.conditions = &cond.scene;
+    rq.stage = &stage;
     rq.model = models[static_cast<size_t>(b.model)].model.get();
     rq.pose = Pose{b.ground, b.azimuth_deg};
     rq.includeShadow = false;

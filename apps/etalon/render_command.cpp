@@ -18,6 +18,7 @@
 #include "etalon/core/image_io.h"
 #include "etalon/renderer/render.h"
 #include "etalon/renderer/scene_io.h"
+#include "etalon/renderer/stage.h"
 
 namespace etalon::app {
 namespace {

@@ -24,6 +24,7 @@
 #include "etalon/datasets_synth/povray_export.h"
 #include "etalon/renderer/render.h"
 #include "etalon/renderer/scene_io.h"
+#include "etalon/renderer/stage.h"
 #include "sun_sampling.h"
 
 #ifndef ETALON_DEFAULT_MODELS_DIR

@@ -5,6 +5,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "etalon/core/colour.h"
+#include "etalon/renderer/stage.h"
 
 namespace etalon {
 
@@ -73,12 +74,9 @@ cv::Rect ProjectedFootprint(const Scene& scene, int objectIndex, bool includeSha
 
 Reference RenderReference(const ReferenceRequest& req) {
   Reference ref;
-  SceneDescription d = *req.conditions;
-  d.objects.clear();
-  d.settings.samplesPerPixel = req.samplesPerSide * req.samplesPerSide;
-  Scene scene = BuildScene(d);
-  scene.AddObject(*req.model, req.pose.ground, req.pose.azimuth_deg);
-  scene.Finalize();
+  const Placement candidate{req.model, req.pose.ground, req.pose.azimuth_deg};
+  Scene scene = PlaceOnStage(*req.stage, {&candidate, 1});
+  scene.settings.samplesPerPixel = req.samplesPerSide * req.samplesPerSide;
   auto o = scene.camera.Project(req.pose.ground);
   if (o) ref.origin_px = *o;
   cv::Rect r = ProjectedFootprint(scene, 0, req.includeShadow, req.margin_px);

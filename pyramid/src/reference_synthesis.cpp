@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "etalon/core/colour.h"
+#include "etalon/renderer/stage.h"
 
 namespace etalon {
 
@@ -37,12 +38,9 @@ ReferenceSynthesizer::ReferenceSynthesizer(const ReferenceRequest& req, Synthesi
   Impl& m = *impl_;
   m.req = req;
   m.opt = options;
-  SceneDescription d = *req.conditions;
-  d.objects.clear();
-  d.settings.samplesPerPixel = 1;
-  m.scene = BuildScene(d);
-  m.scene.AddObject(*req.model, req.pose.ground, req.pose.azimuth_deg);
-  m.scene.Finalize();
+  const Placement candidate{req.model, req.pose.ground, req.pose.azimuth_deg};
+  m.scene = PlaceOnStage(*req.stage, {&candidate, 1});
+  m.scene.settings.samplesPerPixel = 1;
   if (auto o = m.scene.camera.Project(req.pose.ground)) {
     m.origin = *o;
     m.originSeen = true;

@@ -20,6 +20,7 @@
 #include "etalon/recognition/correlation.h"
 #include "etalon/recognition/photometry.h"
 #include "etalon/recognition/psf.h"
+#include "etalon/renderer/stage.h"
 
 namespace etalon {
 namespace {
@@ -191,7 +192,10 @@ RecognitionResult Recognize(const cv::Mat& photo, int bitDepth, const Conditions
                      fmt::format("the photo is {}x{} but the camera is {}x{}", photo.cols, photo.rows, sd.camera.width,
                                  sd.camera.height));
   if (!sd.ground) throw InputError(sd.file, "ground", "recognition needs a ground plane: objects stand on it");
-  const Camera camera(sd.camera);
+  // The photo's stage — camera, lighting with its sky table, ground, settings — built once and shared by
+  // every reference (placing a candidate on it is the per-reference step).
+  const Stage stage = BuildStage(sd);
+  const Camera& camera = stage.camera;
   const double groundZ = sd.ground->height;
 
   // 1. Photometry: linear luminance, the domain the references are rendered in.
@@ -260,11 +264,8 @@ RecognitionResult Recognize(const cv::Mat& photo, int bitDepth, const Conditions
   // 5. The coarsest level: the largest candidate still spans minObjectPx there.
   double maxDiamPx = 0;  // the largest candidate's image diagonal at the first hypothesis
   for (const LoadedModel& m : models) {
-    SceneDescription d = sd;
-    d.objects.clear();
-    Scene sc = BuildScene(d);
-    sc.AddObject(*m.model, *p0, 0);
-    sc.Finalize();
+    const Placement candidate{m.model.get(), *p0, 0.0};
+    const Scene sc = PlaceOnStage(stage, {&candidate, 1});
     const cv::Rect fp = ProjectedFootprint(sc, 0, false, 0);
     maxDiamPx = std::max(maxDiamPx, std::hypot(fp.width, fp.height));
   }
@@ -282,7 +283,7 @@ RecognitionResult Recognize(const cv::Mat& photo, int bitDepth, const Conditions
   auto render = [&](int model, const Pose& pose, int level, int spp) {
     const auto t0 = Clock::now();
     ReferenceRequest rq;
-    rq.conditions = &sd;
+    rq.stage = &stage;
     rq.model = models[static_cast<size_t>(model)].model.get();
     rq.pose = pose;
     rq.level = level;
@@ -453,7 +454,7 @@ RecognitionResult Recognize(const cv::Mat& photo, int bitDepth, const Conditions
     }
     const auto t0 = Clock::now();
     ReferenceRequest rq;
-    rq.conditions = &sd;
+    rq.stage = &stage;
     rq.model = models[static_cast<size_t>(c.model)].model.get();
     rq.pose = Pose{*g, c.azimuth_deg};
     rq.psfSigma_px = psfSigma;

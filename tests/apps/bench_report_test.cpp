@@ -14,6 +14,7 @@
 #include "etalon/pyramid/reference.h"
 #include "etalon/recognition/correlation.h"
 #include "etalon/renderer/scene_io.h"
+#include "etalon/renderer/stage.h"
 
 namespace etalon {
 namespace {
@@ -227,9 +228,10 @@ TEST(BenchRotate2D, NadirHighSunRotationMatchesTheRenderedAzimuth) {
                             {"ground", {{"height", 0.0}, {"albedo", 0.3}}}};
   const Conditions cond = ParseConditions(ReadJson(j, "test", ""));
   const Model model = LoadModel(std::string(ETALON_SOURCE_DIR) + "/models/parts/bracket.json");
+  const Stage stage = BuildStage(cond.scene);
   auto render = [&](double az) {
     ReferenceRequest rq;
-    rq.conditions = &cond.scene;
+    rq.stage = &stage;
     rq.model = &model;
     rq.pose = Pose{Vec3(0.0), az};
     rq.psfSigma_px = 1.0;

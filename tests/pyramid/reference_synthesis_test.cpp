@@ -7,6 +7,8 @@
 
 #include "etalon/core/json_interop.h"
 #include "etalon/pyramid/image_pyramid.h"
+#include "etalon/renderer/scene_io.h"
+#include "etalon/renderer/stage.h"
 
 namespace etalon {
 namespace {
@@ -19,9 +21,9 @@ SceneDescription Conditions() {
   return ParseSceneDescription(ReadJson(j, "c.json", ""));
 }
 
-ReferenceRequest Request(const SceneDescription& d, const Model& m) {
+ReferenceRequest Request(const Stage& stage, const Model& m) {
   ReferenceRequest rq;
-  rq.conditions = &d;
+  rq.stage = &stage;
   rq.model = &m;
   rq.pose = Pose{Vec3(0.01, 0.02, 0), 30};
   rq.psfSigma_px = 1.2;
@@ -44,7 +46,7 @@ TEST(NodeLevelSigma, ShrinksThePsfAndRemovesTheCubatureVariance) {
 // Reuse without the four-corner rule traces a strict subset of the rays and gives the very same images;
 // the four-corner rule saves more rays and stays within a stated tolerance of the fully traced reference.
 TEST(ReferenceSynthesizer, ReuseMatchesTheFullyTracedReferenceWithFewerRays) {
-  const SceneDescription d = Conditions();
+  const Stage d = BuildStage(Conditions());
   for (const char* part : {"bracket", "cube"}) {
     const Model m = LoadModel(std::string(ETALON_SOURCE_DIR "/models/parts/") + part + ".json");
     ReferenceSynthesizer full(Request(d, m), SynthesisOptions{false, false, 0.02});
@@ -84,7 +86,7 @@ TEST(ReferenceSynthesizer, ReuseMatchesTheFullyTracedReferenceWithFewerRays) {
 // The node-cubature reference matches the photo's pyramid level as well as the block-centre reference of
 // RenderReference does: both against a supersampled full-resolution render averaged down.
 TEST(ReferenceSynthesizer, LevelMatchesTheAveragedFullResolutionRender) {
-  const SceneDescription d = Conditions();
+  const Stage d = BuildStage(Conditions());
   const Model m = LoadModel(ETALON_SOURCE_DIR "/models/parts/bracket.json");
   ReferenceRequest rq = Request(d, m);
   rq.psfSigma_px = 0;

@@ -5,6 +5,8 @@
 #include "etalon/core/colour.h"
 #include "etalon/core/json_interop.h"
 #include "etalon/pyramid/image_pyramid.h"
+#include "etalon/renderer/scene_io.h"
+#include "etalon/renderer/stage.h"
 
 namespace etalon {
 namespace {
@@ -23,11 +25,11 @@ TEST(LevelSigma, CombinesPsfAndBlockAperture) {
 }
 
 TEST(RenderReference, WindowIsAlignedToTheLevelGridAndCoversObjectAndShadow) {
-  const SceneDescription d = Conditions();
+  const Stage stage = BuildStage(Conditions());
   const Model m = LoadModel(ETALON_SOURCE_DIR "/models/parts/cube.json");
   for (int level = 0; level < 3; ++level) {
     ReferenceRequest rq;
-    rq.conditions = &d;
+    rq.stage = &stage;
     rq.model = &m;
     rq.pose = Pose{Vec3(0.01, 0.02, 0), 30};
     rq.level = level;

@@ -9,6 +9,7 @@
 #include "etalon/core/json_interop.h"
 #include "etalon/recognition/evaluation.h"
 #include "etalon/renderer/render.h"
+#include "etalon/renderer/stage.h"
 
 namespace etalon {
 namespace {

@@ -11,6 +11,7 @@
 #include "etalon/core/json_interop.h"
 #include "etalon/renderer/render.h"
 #include "etalon/renderer/scene_io.h"
+#include "etalon/renderer/stage.h"
 
 namespace etalon {
 namespace {

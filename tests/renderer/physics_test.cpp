@@ -10,6 +10,7 @@
 #include "etalon/renderer/lighting.h"
 #include "etalon/renderer/render.h"
 #include "etalon/renderer/scene_io.h"
+#include "etalon/renderer/stage.h"
 
 namespace etalon {
 namespace {

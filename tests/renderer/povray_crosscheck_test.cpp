@@ -17,6 +17,7 @@
 #include "etalon/datasets_synth/povray_export.h"
 #include "etalon/renderer/render.h"
 #include "etalon/renderer/scene_io.h"
+#include "etalon/renderer/stage.h"
 
 namespace etalon {
 namespace {

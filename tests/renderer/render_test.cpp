@@ -4,6 +4,7 @@
 
 #include "etalon/renderer/scene_io.h"
 #include "etalon/renderer/shapes.h"
+#include "etalon/renderer/stage.h"
 
 namespace etalon {
 namespace {

@@ -15,6 +15,7 @@
 
 #include "etalon/core/datetime.h"
 #include "etalon/core/json_interop.h"
+#include "etalon/renderer/stage.h"
 #include "etalon/renderer/sun_position.h"
 #include "etalon/renderer/texture.h"
 #include "support/input_error.h"

@@ -15,6 +15,7 @@
 #include "etalon/recognition/correlation.h"
 #include "etalon/recognition/photometry.h"
 #include "etalon/recognition/psf.h"
+#include "etalon/renderer/stage.h"
 
 namespace etalon {
 namespace {
@@ -46,7 +47,7 @@ BankTemplate Scaled(const BankTemplate& t, double scale) {
   return s;
 }
 
-struct Placement {
+struct TemplateMatch {
   int templ = -1;
   double score = -1;
   Vec2 topLeft{0.0};  // full-resolution pixels
@@ -61,12 +62,9 @@ int CoarseLevelFor(double diag_px, int imageWidth, int maxLevel, int minObjectPx
   return L;
 }
 
-double FootprintDiagonalPx(const SceneDescription& scene, const Model& model, const Vec3& ground) {
-  SceneDescription d = scene;
-  d.objects.clear();
-  Scene sc = BuildScene(d);
-  sc.AddObject(model, ground, 0);
-  sc.Finalize();
+double FootprintDiagonalPx(const Stage& stage, const Model& model, const Vec3& ground) {
+  const Placement candidate{&model, ground, 0.0};
+  const Scene sc = PlaceOnStage(stage, {&candidate, 1});
   const cv::Rect fp = ProjectedFootprint(sc, 0, false, 0);
   return std::hypot(fp.width, fp.height);
 }
@@ -130,7 +128,7 @@ RecognitionResult SearchTemplates(const cv::Mat& linear, const std::vector<BankT
   const cv::Mat& coarse = pyr[static_cast<size_t>(L)];
 
   // 1. Every template over the whole coarse level: its two best placements.
-  std::vector<std::vector<Placement>> found(templates.size());
+  std::vector<std::vector<TemplateMatch>> found(templates.size());
   tbb::parallel_for(size_t(0), templates.size(), [&](size_t i) {
     const cv::Mat& t = templates[i].image;
     const int w = static_cast<int>(std::lround(t.cols / s)), h = static_cast<int>(std::lround(t.rows / s));
@@ -142,28 +140,29 @@ RecognitionResult SearchTemplates(const cv::Mat& linear, const std::vector<BankT
     for (const Peak& p : FindPeaks(corr, 2, 3))
       found[i].push_back({static_cast<int>(i), p.score, Vec2(p.at.x * s, p.at.y * s)});
   });
-  std::vector<Placement> pool;
+  std::vector<TemplateMatch> pool;
   for (const auto& f : found) pool.insert(pool.end(), f.begin(), f.end());
-  std::stable_sort(pool.begin(), pool.end(), [](const Placement& a, const Placement& b) { return a.score > b.score; });
+  std::stable_sort(pool.begin(), pool.end(),
+                   [](const TemplateMatch& a, const TemplateMatch& b) { return a.score > b.score; });
 
   // 2. Each type's best placement, then the next best up to `keep`.
-  std::vector<Placement> keep;
+  std::vector<TemplateMatch> keep;
   for (size_t m = 0; m < models.size(); ++m)
-    for (const Placement& p : pool)
+    for (const TemplateMatch& p : pool)
       if (templates[static_cast<size_t>(p.templ)].model == static_cast<int>(m)) {
         keep.push_back(p);
         break;
       }
-  for (const Placement& p : pool) {
+  for (const TemplateMatch& p : pool) {
     if (static_cast<int>(keep.size()) >= std::max(opt.keep, static_cast<int>(models.size()))) break;
     bool dup = false;
-    for (const Placement& k : keep) dup = dup || (k.templ == p.templ && glm::length(k.topLeft - p.topLeft) < 2 * s);
+    for (const TemplateMatch& k : keep) dup = dup || (k.templ == p.templ && glm::length(k.topLeft - p.topLeft) < 2 * s);
     if (!dup) keep.push_back(p);
   }
 
   // 3. Full resolution, around the coarse position.
   tbb::parallel_for(size_t(0), keep.size(), [&](size_t i) {
-    Placement& p = keep[i];
+    TemplateMatch& p = keep[i];
     const cv::Mat& t = templates[static_cast<size_t>(p.templ)].image;
     const int r = static_cast<int>(std::ceil(2 * s)) + 2;
     const cv::Rect want(static_cast<int>(std::floor(p.topLeft.x)) - r, static_cast<int>(std::floor(p.topLeft.y)) - r,
@@ -177,11 +176,12 @@ RecognitionResult SearchTemplates(const cv::Mat& linear, const std::vector<BankT
     p.score = pk[0].score;
     p.topLeft = Vec2(win.x + pk[0].at.x, win.y + pk[0].at.y);
   });
-  std::stable_sort(keep.begin(), keep.end(), [](const Placement& a, const Placement& b) { return a.score > b.score; });
+  std::stable_sort(keep.begin(), keep.end(),
+                   [](const TemplateMatch& a, const TemplateMatch& b) { return a.score > b.score; });
 
   RecognitionResult res;
   res.coarsestLevel = L;
-  for (const Placement& p : keep) {
+  for (const TemplateMatch& p : keep) {
     const BankTemplate& t = templates[static_cast<size_t>(p.templ)];
     Candidate c;
     c.model = t.model;
@@ -219,7 +219,8 @@ FixedBank::FixedBank(const std::vector<LoadedModel>& models, double step_deg) {
                             {"atmosphere", {{"tau0", 0.3}}},
                             {"ground", {{"height", 0.0}, {"albedo", 0.35}}}};
   const Conditions bank = ParseConditions(ReadJson(j, "fixed bank (etalon bench)", ""));
-  const Camera camera(bank.scene.camera);
+  const Stage bankStage = BuildStage(bank.scene);
+  const Camera& camera = bankStage.camera;
   const Vec3 origin(0.0);
   heading_rad_ = ImageAngleOfAzimuth(camera, origin, 0.0, 0.25 * diag_m);
   bankSense_ = WrapPi(ImageAngleOfAzimuth(camera, origin, 90.0, 0.25 * diag_m) - heading_rad_) >= 0 ? 1.0 : -1.0;
@@ -229,13 +230,13 @@ FixedBank::FixedBank(const std::vector<LoadedModel>& models, double step_deg) {
   };
   std::vector<Job> jobs;
   for (size_t m = 0; m < models.size(); ++m) {
-    diagPx_.push_back(FootprintDiagonalPx(bank.scene, *models[m].model, origin));
+    diagPx_.push_back(FootprintDiagonalPx(bankStage, *models[m].model, origin));
     for (double a : SweepAzimuths(models[m].model->symmetry_deg, step_deg)) jobs.push_back({static_cast<int>(m), a});
   }
   entries_.resize(jobs.size());
   tbb::parallel_for(size_t(0), jobs.size(), [&](size_t i) {
     ReferenceRequest rq;
-    rq.conditions = &bank.scene;
+    rq.stage = &bankStage;
     rq.model = models[static_cast<size_t>(jobs[i].model)].model.get();
     rq.pose = Pose{origin, jobs[i].azimuth};
     rq.samplesPerSide = 2;
@@ -249,7 +250,8 @@ FixedBank::FixedBank(const std::vector<LoadedModel>& models, double step_deg) {
 RecognitionResult FixedBank::Recognize(const cv::Mat& photo, int bitDepth, const Conditions& cond,
                                        const std::vector<LoadedModel>& models, double detectThreshold) const {
   const cv::Mat linear = LinearLuminance(photo, bitDepth, cond.response);
-  const Camera camera(cond.scene.camera);
+  const Stage stage = BuildStage(cond.scene);
+  const Camera& camera = stage.camera;
   const Vec3 g = SearchCentreGround(cond);
   // Only the geometry the stored-image approach can use: the expected size at the search centre and the
   // camera's heading (a bank template of azimuth a_b stands for the world azimuth that shows the same
@@ -257,7 +259,7 @@ RecognitionResult FixedBank::Recognize(const cv::Mat& photo, int bitDepth, const
   std::vector<double> scale(models.size());
   double maxDiag = 0;
   for (size_t m = 0; m < models.size(); ++m) {
-    const double d = FootprintDiagonalPx(cond.scene, *models[m].model, g);
+    const double d = FootprintDiagonalPx(stage, *models[m].model, g);
     scale[m] = diagPx_[m] > 0 ? d / diagPx_[m] : 1.0;
     maxDiag = std::max(maxDiag, d);
   }
@@ -285,13 +287,14 @@ RecognitionResult RecognizeRotated2D(const cv::Mat& photo, int bitDepth, const C
                                      const std::vector<LoadedModel>& models, double detectThreshold) {
   const cv::Mat linear = LinearLuminance(photo, bitDepth, cond.response);
   const double psf = PhotoPsfSigma(photo, cond);
-  const Camera camera(cond.scene.camera);
+  const Stage stage = BuildStage(cond.scene);
+  const Camera& camera = stage.camera;
   const Vec3 g = SearchCentreGround(cond);
   // One adaptive reference per type at azimuth 0 (the photo's sun, sky, camera and PSF) …
   std::vector<Reference> refs(models.size());
   tbb::parallel_for(size_t(0), models.size(), [&](size_t m) {
     ReferenceRequest rq;
-    rq.conditions = &cond.scene;
+    rq.stage = &stage;
     rq.model = models[m].model.get();
     rq.pose = Pose{g, 0.0};
     rq.psfSigma_px = psf;

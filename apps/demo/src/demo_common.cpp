@@ -12,6 +12,7 @@
 #include "etalon/core/json_interop.h"
 #include "etalon/pyramid/reference.h"
 #include "etalon/renderer/render.h"
+#include "etalon/renderer/stage.h"
 
 namespace etalon::demo {
 

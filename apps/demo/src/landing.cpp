@@ -15,6 +15,7 @@
 #include "etalon/core/image_io.h"
 #include "etalon/datasets_synth/synth.h"
 #include "etalon/renderer/render.h"
+#include "etalon/renderer/stage.h"
 
 #ifndef ETALON_DEMO_MODELS_DIR
 #define ETALON_DEMO_MODELS_DIR "models"

@@ -6,7 +6,7 @@
 #include <opencv2/core.hpp>
 
 #include "etalon/renderer/render.h"
-#include "etalon/renderer/scene_io.h"
+#include "etalon/renderer/stage.h"
 
 namespace etalon {
 
@@ -16,7 +16,7 @@ struct Pose {
 };
 
 struct ReferenceRequest {
-  const SceneDescription* conditions = nullptr;  // camera, sun, sky, ground (objects ignored)
+  const Stage* stage = nullptr;  // the photo's camera, light, ground and fixed content (outlives the reference)
   const Model* model = nullptr;
   Pose pose;
   int level = 0;           // pyramid level: receptors sampled every 2^level
