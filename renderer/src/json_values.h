@@ -2,11 +2,11 @@
 // transforms, albedos, sizes, 2-D points and plane lists, each with the file's JSON path in its errors.
 #pragma once
 
-#include "etalon/core/json_reader.h"
-#include "etalon/renderer/primitive.h"
-
 #include <array>
 #include <vector>
+
+#include "etalon/core/json_reader.h"
+#include "etalon/renderer/primitive.h"
 
 namespace etalon::detail {
 

@@ -1,13 +1,12 @@
 // Materials and textures of model and scene files (docs/file-formats.md "Materials", "Textures").
-#include "etalon/renderer/model_io.h"
-
-#include "etalon/renderer/texture.h"
-#include "json_values.h"
-
 #include <fmt/format.h>
 
 #include <cmath>
 #include <filesystem>
+
+#include "etalon/renderer/model_io.h"
+#include "etalon/renderer/texture.h"
+#include "json_values.h"
 
 namespace etalon {
 namespace {

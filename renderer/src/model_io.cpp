@@ -1,13 +1,13 @@
 // Model files (docs/file-formats.md "Model file"): the CSG node language → Model.
 #include "etalon/renderer/model_io.h"
 
-#include "etalon/renderer/shapes.h"
-#include "json_values.h"
-
 #include <fmt/format.h>
 
 #include <cmath>
 #include <filesystem>
+
+#include "etalon/renderer/shapes.h"
+#include "json_values.h"
 
 namespace etalon {
 namespace {

@@ -1,11 +1,10 @@
 // The lighting a scene or conditions file implies (§1.2, §1.3): the sun, the sky and its distribution,
 // point sources, ground-reflected light and haze.
-#include "etalon/renderer/stage.h"
+#include <memory>
 
 #include "etalon/renderer/atmosphere.h"
+#include "etalon/renderer/stage.h"
 #include "etalon/renderer/texture.h"
-
-#include <memory>
 
 namespace etalon {
 

@@ -1,11 +1,11 @@
 // Model files (docs/file-formats.md "Model file"): JSON → Model, with its materials and textures.
 #pragma once
 
-#include "etalon/core/json_reader.h"
-#include "etalon/renderer/scene.h"
-
 #include <memory>
 #include <string>
+
+#include "etalon/core/json_reader.h"
+#include "etalon/renderer/scene.h"
 
 namespace etalon {
 

@@ -2,17 +2,17 @@
 // the stage of a photo and BuildScene into a scene.
 #pragma once
 
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
 #include "etalon/renderer/atmosphere.h"
 #include "etalon/renderer/camera.h"
 #include "etalon/renderer/camera_physics.h"
 #include "etalon/renderer/clouds.h"
 #include "etalon/renderer/lighting.h"
 #include "etalon/renderer/scene.h"
-
-#include <memory>
-#include <optional>
-#include <string>
-#include <vector>
 
 namespace etalon {
 

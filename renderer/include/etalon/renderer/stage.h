@@ -6,11 +6,11 @@
 // placing candidate models on it (PlaceOnStage) is the cheap step done for every reference image.
 #pragma once
 
-#include "etalon/renderer/scene.h"
-#include "etalon/renderer/scene_description.h"
-
 #include <span>
 #include <vector>
+
+#include "etalon/renderer/scene.h"
+#include "etalon/renderer/scene_description.h"
 
 namespace etalon {
 

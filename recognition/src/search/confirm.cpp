@@ -1,0 +1,44 @@
+// The full-resolution confirmation with sample reuse (fig. 6.2.4a): the reference at the candidate's pose
+// is synthesised coarse to fine from level min(L, 2) down to 0, every level reusing the coarser one's node
+// samples and interpolating where four coarse corners agree (pyramid/reference_synthesis.h).
+#include "etalon/pyramid/reference_synthesis.h"
+#include "search.h"
+
+#include <algorithm>
+
+namespace etalon::search {
+
+void Search::ConfirmAt(Candidate& c, double radius_px) {
+  const Camera& camera = stage_.camera;
+  const auto g = GroundPointAt(camera, groundZ_, c.position_px);
+  if (!g) {
+    c.score = -1;
+    return;
+  }
+  const auto t0 = Clock::now();
+  ReferenceRequest rq;
+  rq.stage = &stage_;
+  rq.model = &ModelOf(c.model);
+  rq.pose = Pose{*g, c.azimuth_deg};
+  rq.psfSigma_px = psfSigma_px_;
+  rq.margin_px = 3;
+  ReferenceSynthesizer synthesizer(rq);
+  for (int level = std::min(coarsestLevel_, 2); level >= 1; --level) synthesizer.Level(level);
+  const Reference ref = synthesizer.Level(0);
+  counters_.renderNs += std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count();
+  counters_.references += 1;
+  counters_.rays += synthesizer.raysTraced();
+  counters_.raysSaved += synthesizer.raysSaved();
+  const cv::Rect2d around(c.position_px.x - radius_px, c.position_px.y - radius_px, 2 * radius_px, 2 * radius_px);
+  const std::vector<Match> m = MatchReference(ref, pyramid_[0], 0, around, 1, counters_);
+  if (m.empty()) {
+    c.score = -1;
+    return;
+  }
+  c.score = m[0].score;
+  c.position_px = m[0].origin_px;
+  const auto g2 = GroundPointAt(camera, groundZ_, c.position_px);
+  if (g2) c.ground = *g2;
+}
+
+}  // namespace etalon::search

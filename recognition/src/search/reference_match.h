@@ -1,0 +1,35 @@
+// Correlating one reference with one level of the photo's pyramid, over the placements whose model origin
+// falls inside a region (§6.2: OpenCV matchTemplate, the global maximum over positions).
+#pragma once
+
+#include "etalon/core/math.h"
+#include "etalon/pyramid/reference.h"
+
+#include <opencv2/core.hpp>
+
+#include <atomic>
+#include <cstdint>
+#include <vector>
+
+namespace etalon::search {
+
+// Work counters summed over the search's threads.
+struct WorkCounters {
+  std::atomic<std::int64_t> renderNs{0}, correlateNs{0}, references{0}, rays{0}, raysSaved{0};
+};
+
+struct Match {
+  double score = 0;
+  Vec2 origin_px{0.0};  // full-resolution image position of the model origin
+};
+
+// Correlates a level-`level` reference with the photo's level for every placement whose model origin falls
+// inside `originRegion` (full-resolution px) and returns the best `maxPeaks` placements, best first.
+// Placements that would push the template over the photo's border are searched with a cut template (the
+// part inside the photo), as long as it keeps 60 % of the object. `corrOut` (optional) receives the whole
+// template's correlation map.
+std::vector<Match> MatchReference(const Reference& ref, const cv::Mat& photoLevel, int level,
+                                  const cv::Rect2d& originRegion, int maxPeaks, WorkCounters& counters,
+                                  cv::Mat* corrOut = nullptr);
+
+}  // namespace etalon::search

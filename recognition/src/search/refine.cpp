@@ -1,0 +1,134 @@
+// Coarse to fine (§6.2.3): every finer level re-renders each surviving candidate at the ground point its
+// match implies (perspective changes the appearance across the image) and re-correlates nearby; then the
+// azimuth is climbed below the sweep's step.
+#include "etalon/recognition/correlation.h"
+#include "search.h"
+
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
+
+#include <algorithm>
+#include <cmath>
+#include <mutex>
+
+namespace etalon::search {
+namespace {
+
+void SortByScore(std::vector<Candidate>& v) {
+  std::stable_sort(v.begin(), v.end(), [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
+}
+
+}  // namespace
+
+void Search::RefineAt(Candidate& c, int level, int samplesPerSide, double radius_px) {
+  const Camera& camera = stage_.camera;
+  const auto g = GroundPointAt(camera, groundZ_, c.position_px);
+  if (!g) {
+    c.score = -1;
+    return;
+  }
+  const Reference ref = RenderAt(c.model, Pose{*g, c.azimuth_deg}, level, samplesPerSide);
+  const cv::Rect2d around(c.position_px.x - radius_px, c.position_px.y - radius_px, 2 * radius_px, 2 * radius_px);
+  const std::vector<Match> m = MatchReference(ref, pyramid_[static_cast<size_t>(level)], level, around, 1, counters_);
+  if (m.empty()) {
+    c.score = -1;
+    return;
+  }
+  c.score = m[0].score;
+  c.position_px = m[0].origin_px;
+  const auto g2 = GroundPointAt(camera, groundZ_, c.position_px);
+  if (g2) c.ground = *g2;
+}
+
+void Search::RefineLevels(std::vector<Candidate>& keep) {
+  for (int level = coarsestLevel_ - 1; level >= ClimbLevel(); --level) {
+    const double radius = 2.5 * std::ldexp(1.0, level + 1);
+    tbb::parallel_for(size_t(0), keep.size(), [&](size_t i) { RefineAt(keep[i], level, 1, radius); });
+    for (Candidate& c : keep) c.levelScores.push_back(c.score);
+    SortByScore(keep);
+    // Prune: finer levels confirm fewer candidates — half of them, never fewer than two, and never one
+    // whose score is within `pruneMargin` of the best.
+    const size_t n = std::max<size_t>(2, keep.size() / 2);
+    size_t k = keep.size();
+    while (k > n && keep[k - 1].score < keep[0].score - options_.pruneMargin) --k;
+    keep.resize(k);
+  }
+}
+
+void Search::ClimbAzimuth(Candidate& b, int level, int samplesPerSide) {
+  const SearchSpec& search = conditions_.search;
+  if (!options_.refineAzimuth || ModelOf(b.model).symmetry_deg <= 0 || AzimuthFixed()) return;
+  // Hill-climb in steps of the sweep's increment (the coarse levels may be a step or two off), then a
+  // parabola through the three best-bracketing scores (§6.2.2 sweeps in steps), halving the spacing down to
+  // step/8.
+  const double radius = 2.0 * std::ldexp(1.0, level);
+  std::vector<Candidate> cache;  // every evaluated azimuth, re-used when the climb revisits it
+  std::mutex cacheMutex;         // the two sides of a bracket are evaluated concurrently
+  // The climb compares scores of one kind: the start re-rendered and re-matched at the climb's level too.
+  RefineAt(b, level, samplesPerSide, radius);
+  cache.push_back(b);
+  auto eval = [&](double az) {
+    Candidate c;
+    {
+      const std::lock_guard<std::mutex> lock(cacheMutex);
+      for (const Candidate& k : cache)
+        if (std::fabs(k.azimuth_deg - az) < 1e-9) return k;
+      c = b;
+    }
+    c.azimuth_deg = az;
+    RefineAt(c, level, samplesPerSide, radius);
+    const std::lock_guard<std::mutex> lock(cacheMutex);
+    cache.push_back(c);
+    return c;
+  };
+  double delta = search.azimuthStep_deg;
+  for (int iter = 0, moves = 0; iter < 12 && delta >= search.azimuthStep_deg / 8.0; ++iter) {
+    Candidate lo, hi;
+    const double a = b.azimuth_deg;
+    tbb::parallel_invoke([&] { lo = eval(a - delta); }, [&] { hi = eval(a + delta); });
+    if ((lo.score > b.score || hi.score > b.score) && moves < 6) {
+      b = lo.score >= hi.score ? lo : hi;  // the maximum lies outside the bracket: move towards it
+      ++moves;
+      continue;
+    }
+    double off, val;
+    ParabolaVertex(lo.score, b.score, hi.score, delta, off, val);
+    if (std::fabs(off) > 1e-9) {
+      const Candidate v = eval(a + off);
+      if (v.score >= b.score) b = v;
+    }
+    delta *= 0.5;
+  }
+  if (!b.levelScores.empty()) b.levelScores.back() = b.score;
+}
+
+void Search::ClimbAndConfirm(std::vector<Candidate>& keep) {
+  if (keep.empty()) return;
+  // The azimuth climb at the climb level, for the best survivors of distinct types.
+  std::vector<size_t> climb = {0};
+  for (size_t i = 1; i < keep.size() && climb.size() < 2; ++i)
+    if (keep[i].model != keep[0].model && keep[i].score >= keep[0].score - options_.pruneMargin) climb.push_back(i);
+  const int climbLevel = ClimbLevel();
+  tbb::parallel_for(size_t(0), climb.size(), [&](size_t i) { ClimbAzimuth(keep[climb[i]], climbLevel, 1); });
+  // The full-resolution confirmation: the survivors re-rendered at level 0 with the final sensor-area
+  // sampling, at their refined azimuths and the positions their matches imply.
+  if (coarsestLevel_ > 0) {
+    // Only the survivors close to the best reach full resolution (never only one).
+    size_t k = std::min<size_t>(keep.size(), 2);
+    for (size_t i : climb) k = std::max(k, i + 1);
+    keep.resize(k);
+    tbb::parallel_for(size_t(0), keep.size(), [&](size_t i) {
+      if (options_.reuseSamples)
+        ConfirmAt(keep[i], 3.0);
+      else
+        RefineAt(keep[i], 0, options_.finalSamplesPerSide, 3.0);
+    });
+    for (Candidate& c : keep) c.levelScores.push_back(c.score);
+  } else {
+    RefineAt(keep[0], 0, options_.finalSamplesPerSide, 2.0);
+    keep[0].levelScores.push_back(keep[0].score);
+  }
+  SortByScore(keep);
+}
+
+}  // namespace etalon::search

@@ -1,0 +1,166 @@
+#include "search.h"
+
+#include "etalon/core/error.h"
+#include "etalon/pyramid/image_pyramid.h"
+#include "etalon/recognition/photometry.h"
+#include "etalon/recognition/psf.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace etalon::search {
+
+Search::Search(const cv::Mat& photo, int bitDepth, const Conditions& conditions, const std::vector<LoadedModel>& models,
+               const RecognizeOptions& options)
+    : photo_(photo),
+      bitDepth_(bitDepth),
+      conditions_(conditions),
+      models_(models),
+      options_(options),
+      start_(Clock::now()) {
+  if (models.empty()) throw InputError("", "--models", "no candidate models given");
+  const SceneDescription& sd = conditions.scene;
+  if (photo.cols != sd.camera.width || photo.rows != sd.camera.height)
+    throw InputError(sd.file, "camera", fmt::format("the photo is {}x{} but the camera is {}x{}", photo.cols,
+                                                    photo.rows, sd.camera.width, sd.camera.height));
+  if (!sd.ground) throw InputError(sd.file, "ground", "recognition needs a ground plane: objects stand on it");
+  // The photo's stage — camera, lighting with its sky table, ground, settings — built once and shared by
+  // every reference (placing a candidate on it is the per-reference step).
+  stage_ = BuildStage(sd);
+  groundZ_ = sd.ground->height;
+}
+
+RecognitionResult Search::Run() {
+  MeasurePhoto();
+  PlanHypotheses();
+  ChooseLevels();
+  const auto tSweep = Clock::now();
+  std::vector<Candidate> pool = CoarsePasses();
+  result_.timing.sweep_ms = Ms(tSweep, Clock::now());
+  const auto tRefine = Clock::now();
+  std::vector<Candidate> keep = SelectCandidates(std::move(pool));
+  RefineLevels(keep);
+  result_.timing.refine_ms = Ms(tRefine, Clock::now());
+  const auto tAzimuth = Clock::now();
+  ClimbAndConfirm(keep);
+  result_.timing.azimuth_ms = Ms(tAzimuth, Clock::now());
+  Decide(std::move(keep));
+  return std::move(result_);
+}
+
+void Search::MeasurePhoto() {
+  // Photometry: linear luminance, the domain the references are rendered in.
+  linear_ = LinearLuminance(photo_, bitDepth_, conditions_.response);
+  // The photo's optical quality (§6.2.4): a given PSF overrides the estimate.
+  const auto tPsf = Clock::now();
+  const PsfEstimate est = EstimatePsf(GreyInPhotoUnits(photo_));
+  result_.noiseSigma = est.noise_sigma;
+  if (conditions_.psfSigma_px) {
+    result_.psfSigma_px = *conditions_.psfSigma_px;
+  } else {
+    result_.psfEstimated = true;
+    result_.psfSigma_px = est.edge_found ? est.psf.sigma_px : 1.0;
+  }
+  result_.timing.psf_ms = Ms(tPsf, Clock::now());
+  psfSigma_px_ = options_.psfAdaptation ? result_.psfSigma_px : 0.0;
+}
+
+void Search::PlanHypotheses() {
+  const Camera& camera = stage_.camera;
+  const SearchSpec& search = conditions_.search;
+  region_ = search.region.value_or(cv::Rect(0, 0, camera.width(), camera.height()));
+  const Vec2 centre(region_.x + 0.5 * (region_.width - 1), region_.y + 0.5 * (region_.height - 1));
+  if (!GroundPointAt(camera, groundZ_, centre))
+    throw InputError(conditions_.scene.file, search.region ? "search.region" : "camera",
+                     "the centre of the search region does not see the ground plane");
+  cells_ = PlanHypothesisCells(camera, groundZ_, region_, options_.maxScaleChange);
+  result_.hypothesisCells = static_cast<int>(cells_.size());
+}
+
+void Search::ChooseLevels() {
+  // The coarsest level: the largest candidate still spans minObjectPx there.
+  const Camera& camera = stage_.camera;
+  const Vec2 centre(region_.x + 0.5 * (region_.width - 1), region_.y + 0.5 * (region_.height - 1));
+  const Vec3 ground = *GroundPointAt(camera, groundZ_, centre);
+  for (const LoadedModel& m : models_) {
+    const Placement candidate{m.model.get(), ground, 0.0};
+    const Scene scene = PlaceOnStage(stage_, {&candidate, 1});
+    const cv::Rect footprint = ProjectedFootprint(scene, 0, false, 0);
+    maxDiameter_px_ = std::max(maxDiameter_px_, std::hypot(footprint.width, footprint.height));
+  }
+  int level = 0;
+  if (options_.pyramid) {
+    level = options_.coarsestLevel >= 0 ? options_.coarsestLevel : 0;
+    if (options_.coarsestLevel < 0)
+      while (level < options_.maxLevel && maxDiameter_px_ / std::ldexp(1.0, level + 1) >= options_.minObjectPx) ++level;
+    while (level > 0 && (camera.width() >> level) < 24) --level;
+  }
+  coarsestLevel_ = level;
+  result_.coarsestLevel = level;
+  pyramid_ = BuildPyramid(linear_, level + 1);
+}
+
+Reference Search::RenderAt(int model, const Pose& pose, int level, int samplesPerSide) {
+  const auto t0 = Clock::now();
+  ReferenceRequest rq;
+  rq.stage = &stage_;
+  rq.model = &ModelOf(model);
+  rq.pose = pose;
+  rq.level = level;
+  rq.samplesPerSide = samplesPerSide;
+  rq.psfSigma_px = psfSigma_px_;
+  rq.margin_px = 3 << level;
+  Reference r = RenderReference(rq);
+  counters_.renderNs += std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count();
+  counters_.references += 1;
+  counters_.rays += r.stats.primaryRays + r.stats.shadowRays;
+  return r;
+}
+
+int Search::ClimbLevel() const {
+  // The azimuth climb runs at level 1 where the part still spans ≥ 2·minObjectPx there (tens of pixels: a
+  // fraction of a degree changes the score smoothly); a smaller part is climbed at full resolution, where a
+  // level-1 reference of ten-odd pixels scores a pose by its aliasing as much as by its shape.
+  return coarsestLevel_ > 0 && 0.5 * maxDiameter_px_ >= 2.0 * options_.minObjectPx ? 1 : 0;
+}
+
+bool Search::AzimuthFixed() const {
+  const SearchSpec& s = conditions_.search;
+  return !s.fullCircle && s.azimuthTo_deg - s.azimuthFrom_deg < 1e-9;
+}
+
+void Search::Decide(std::vector<Candidate> keep) {
+  // The joint decision over levels: finer levels weigh more (w = 2^−level).
+  for (Candidate& c : keep) {
+    double sumWeights = 0, sum = 0;
+    const int n = static_cast<int>(c.levelScores.size());
+    for (int i = 0; i < n; ++i) {
+      const int level = coarsestLevel_ - i;
+      const double w = std::ldexp(1.0, -std::max(level, 0));
+      sumWeights += w;
+      sum += w * c.levelScores[static_cast<size_t>(i)];
+    }
+    c.jointScore = sumWeights > 0 ? sum / sumWeights : c.score;
+    c.azimuth_deg = FoldAzimuth(c.azimuth_deg, ModelOf(c.model).symmetry_deg);
+    const auto g = GroundPointAt(stage_.camera, groundZ_, c.position_px);
+    if (g) c.ground = *g;
+  }
+  std::stable_sort(keep.begin(), keep.end(),
+                   [](const Candidate& a, const Candidate& b) { return a.jointScore > b.jointScore; });
+  result_.candidates = keep;
+  if (!keep.empty()) {
+    result_.best = keep[0];
+    result_.detected = keep[0].score >= options_.detectThreshold;
+  }
+  RecognitionTiming& t = result_.timing;
+  t.render_ms = counters_.renderNs * 1e-6;
+  t.correlate_ms = counters_.correlateNs * 1e-6;
+  t.references = counters_.references;
+  t.rays = counters_.rays;
+  t.raysSavedByReuse = counters_.raysSaved;
+  t.total_ms = Ms(start_, Clock::now());
+}
+
+}  // namespace etalon::search

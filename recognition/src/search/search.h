@@ -1,0 +1,93 @@
+// One recognition (§6.2) as a sequence of steps, one method each, in the order Run() takes them:
+//
+//   MeasurePhoto      photometry (linear luminance) and the photo's PSF and noise (§6.2.4)
+//   PlanHypotheses    the search region and its hypothesis cells (hypotheses.cpp)
+//   ChooseLevels      the coarsest pyramid level and the photo's pyramid (§6.2.3)
+//   CoarsePasses      the coarse sweeps over types × azimuths × cells (coarse_passes.cpp)
+//   SelectCandidates  the candidate pool that goes on to finer levels (candidate_pool.cpp)
+//   RefineLevels      coarse to fine: re-render at the implied ground point, re-match, prune (refine.cpp)
+//   ClimbAndConfirm   the azimuth climb and the full-resolution confirmation (refine.cpp, confirm.cpp)
+//   Decide            the joint decision over levels and the detection threshold
+//
+// A Search is built for one photo and run once; its stage (camera, lighting, ground) is built once and
+// shared by every reference. Private to the recognition module: the public entry is Recognize().
+#pragma once
+
+#include "etalon/pyramid/reference.h"
+#include "etalon/recognition/recognizer.h"
+#include "etalon/renderer/stage.h"
+#include "hypotheses.h"
+#include "reference_match.h"
+
+#include <opencv2/core.hpp>
+
+#include <chrono>
+#include <mutex>
+#include <vector>
+
+namespace etalon::search {
+
+using Clock = std::chrono::steady_clock;
+inline double Ms(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
+
+class Search {
+ public:
+  // photo: as read by ReadImage (CV_32F in the file's units) with its bit depth. The arguments must outlive
+  // the search. Throws InputError for a photo that does not fit the conditions.
+  Search(const cv::Mat& photo, int bitDepth, const Conditions& conditions, const std::vector<LoadedModel>& models,
+         const RecognizeOptions& options);
+
+  RecognitionResult Run();
+
+ private:
+  void MeasurePhoto();
+  void PlanHypotheses();
+  void ChooseLevels();
+  std::vector<Candidate> CoarsePasses();
+  std::vector<Candidate> CoarsePass(const std::vector<HypothesisCell>& cells, int pass, double coarseStep_deg);
+  std::vector<HypothesisCell> PlacesFound(const std::vector<Candidate>& pool) const;
+  bool PlacesDiffer(const std::vector<HypothesisCell>& places) const;
+  std::vector<Candidate> SelectCandidates(std::vector<Candidate> pool) const;
+  void RefineLevels(std::vector<Candidate>& keep);
+  void ClimbAndConfirm(std::vector<Candidate>& keep);
+  void ClimbAzimuth(Candidate& best, int level, int samplesPerSide);
+  void Decide(std::vector<Candidate> keep);
+
+  // The reference of model `model` at `pose`, at pyramid `level`, n×n samples per pixel.
+  Reference RenderAt(int model, const Pose& pose, int level, int samplesPerSide);
+  // Re-renders the candidate at the ground point its match implies and re-matches it within radius_px.
+  void RefineAt(Candidate& c, int level, int samplesPerSide, double radius_px);
+  // The full-resolution confirmation with sample reuse across levels (fig. 6.2.4a).
+  void ConfirmAt(Candidate& c, double radius_px);
+  // The level at which the azimuth is climbed: 1 for parts spanning ≥ 2·minObjectPx there, else 0.
+  int ClimbLevel() const;
+  bool AzimuthFixed() const;
+  const Model& ModelOf(int model) const { return *models_[static_cast<size_t>(model)].model; }
+
+  // Inputs.
+  const cv::Mat& photo_;
+  const int bitDepth_;
+  const Conditions& conditions_;
+  const std::vector<LoadedModel>& models_;
+  const RecognizeOptions& options_;
+  const Clock::time_point start_;
+  // The photo's stage and what was measured of the photo.
+  Stage stage_;
+  double groundZ_ = 0;
+  cv::Mat linear_;        // linear luminance
+  double psfSigma_px_ = 0;  // the blur the references are adapted to (0 without PSF adaptation)
+  // The plan.
+  cv::Rect region_;
+  std::vector<HypothesisCell> cells_;
+  double maxDiameter_px_ = 0;  // the largest candidate's image diagonal at the first hypothesis
+  int coarsestLevel_ = 0;
+  std::vector<cv::Mat> pyramid_;  // the photo's pyramid, levels 0 … coarsestLevel_
+  // Results and counters.
+  RecognitionResult result_;
+  WorkCounters counters_;
+  std::mutex dumpMutex_;
+};
+
+}  // namespace etalon::search
