@@ -72,6 +72,15 @@ cv::Rect ProjectedFootprint(const Scene& scene, int objectIndex, bool includeSha
   return {x0, y0, x1 - x0, y1 - y0};
 }
 
+cv::Rect LevelWindow(const cv::Rect& footprint, int level, int width, int height) {
+  const int s = 1 << level;
+  const int x0 = (footprint.x / s) * s, y0 = (footprint.y / s) * s;
+  const int x1 = std::min(((footprint.x + footprint.width + s - 1) / s) * s, (width / s) * s);
+  const int y1 = std::min(((footprint.y + footprint.height + s - 1) / s) * s, (height / s) * s);
+  if (x1 - x0 < 2 * s || y1 - y0 < 2 * s) return {};
+  return {x0, y0, x1 - x0, y1 - y0};
+}
+
 Reference RenderReference(const ReferenceRequest& req) {
   Reference ref;
   const Placement candidate{req.model, req.pose.ground, req.pose.azimuth_deg};
@@ -79,16 +88,11 @@ Reference RenderReference(const ReferenceRequest& req) {
   scene.settings.samplesPerPixel = req.samplesPerSide * req.samplesPerSide;
   auto o = scene.camera.Project(req.pose.ground);
   if (o) ref.origin_px = *o;
-  cv::Rect r = ProjectedFootprint(scene, 0, req.includeShadow, req.margin_px);
+  const cv::Rect r = ProjectedFootprint(scene, 0, req.includeShadow, req.margin_px);
   if (r.empty()) return ref;
-  // Align the window to the level's grid so that its pixels are exactly the photo pyramid's pixels.
-  const int s = 1 << req.level;
-  const int x0 = (r.x / s) * s, y0 = (r.y / s) * s;
-  const int x1 = std::min(((r.x + r.width + s - 1) / s) * s, (scene.camera.width() / s) * s);
-  const int y1 = std::min(((r.y + r.height + s - 1) / s) * s, (scene.camera.height() / s) * s);
-  if (x1 - x0 < 2 * s || y1 - y0 < 2 * s) return ref;
-  ref.rect = cv::Rect(x0, y0, x1 - x0, y1 - y0);
-  const RenderWindow w{x0, y0, x1 - x0, y1 - y0, s};
+  ref.rect = LevelWindow(r, req.level, scene.camera.width(), scene.camera.height());
+  if (ref.rect.empty()) return ref;
+  const RenderWindow w{ref.rect.x, ref.rect.y, ref.rect.width, ref.rect.height, 1 << req.level};
   const VisibleSurfaces vs = TraceVisible(scene, w);
   const ShadedImage sh = Shade(scene, scene.lighting, vs);
   ref.stats = vs.stats;

@@ -18,6 +18,149 @@ double NodeLevelSigma(double psfSigma_px, int level) {
   return std::sqrt(std::max(0.0, psfSigma_px * psfSigma_px / (s * s) - 1.0 / 24.0));
 }
 
+namespace {
+
+// The node samples of one level: node (a, b) at half-pixel coordinates U = 2·x0 + a·s, V = 2·y0 + b·s
+// (U = 2x + 1 for image coordinate x, so pixel corners have even U), s = 2^level.
+struct NodeGrid {
+  int level = -1, x0 = 0, y0 = 0, gw = 0, gh = 0;
+  std::vector<float> lum;
+  std::vector<std::uint16_t> id;
+  std::vector<std::uint8_t> shadow;
+  std::vector<std::uint8_t> trace;  // 1: still to be traced
+  size_t At(int a, int b) const { return static_cast<size_t>(b) * static_cast<size_t>(gw) + static_cast<size_t>(a); }
+};
+
+NodeGrid NewGrid(int level, const cv::Rect& window) {
+  const int s = 1 << level;
+  NodeGrid g;
+  g.level = level;
+  g.x0 = window.x;
+  g.y0 = window.y;
+  g.gw = 2 * (window.width / s) + 1;
+  g.gh = 2 * (window.height / s) + 1;
+  const size_t nodes = static_cast<size_t>(g.gw) * static_cast<size_t>(g.gh);
+  g.lum.assign(nodes, 0.f);
+  g.id.assign(nodes, 0);
+  g.shadow.assign(nodes, 0);
+  g.trace.assign(nodes, 1);
+  return g;
+}
+
+// A coarse cell (ca, cb) is uniform when its four corners see the same surface with the same sun
+// visibility and nearly the same luminance (the four-corner rule of §1.6).
+bool UniformCell(const NodeGrid& c, int ca, int cb, double tolerance) {
+  if (ca < 0 || cb < 0 || ca + 1 >= c.gw || cb + 1 >= c.gh) return false;
+  const size_t k4[4] = {c.At(ca, cb), c.At(ca + 1, cb), c.At(ca, cb + 1), c.At(ca + 1, cb + 1)};
+  float lo = c.lum[k4[0]], hi = lo;
+  double sum = 0;
+  for (size_t k : k4) {
+    if (c.id[k] != c.id[k4[0]] || c.shadow[k] != c.shadow[k4[0]]) return false;
+    lo = std::min(lo, c.lum[k]);
+    hi = std::max(hi, c.lum[k]);
+    sum += static_cast<double>(c.lum[k]);
+  }
+  const double mean = sum / 4.0;
+  return static_cast<double>(hi - lo) <= tolerance * std::max(mean, 1e-6);
+}
+
+struct TakeOver {
+  std::int64_t reused = 0, interpolated = 0;
+};
+
+// Fills the nodes of `g` that the coarser grid `c` already holds (taken over as they are) and, with the
+// adaptive rule, those inside uniform coarse cells (interpolated bilinearly).
+TakeOver TakeOverCoarse(const NodeGrid& c, NodeGrid& g, const SynthesisOptions& opt) {
+  TakeOver n;
+  const int s = 1 << g.level;
+  const int ps = 1 << c.level;  // the coarse node spacing in half-pixel units
+  for (int b = 0; b < g.gh; ++b)
+    for (int a = 0; a < g.gw; ++a) {
+      const size_t k = g.At(a, b);
+      const int du = 2 * g.x0 + a * s - 2 * c.x0, dv = 2 * g.y0 + b * s - 2 * c.y0;  // relative to the coarse grid
+      if (du < 0 || dv < 0) continue;
+      const int ca = du / ps, cb = dv / ps, ru = du % ps, rv = dv % ps;
+      if (ru == 0 && rv == 0) {
+        if (ca < c.gw && cb < c.gh) {  // a coarse node: its sample is taken over as it is
+          const size_t p = c.At(ca, cb);
+          g.lum[k] = c.lum[p];
+          g.id[k] = c.id[p];
+          g.shadow[k] = c.shadow[p];
+          g.trace[k] = 0;
+          ++n.reused;
+        }
+        continue;
+      }
+      if (!opt.adaptive) continue;
+      // The coarse cells the node touches: on a coarse edge, both cells beside it must be uniform.
+      bool ok = UniformCell(c, ca, cb, opt.tolerance);
+      if (ok && ru == 0) ok = ca == 0 || UniformCell(c, ca - 1, cb, opt.tolerance);
+      if (ok && rv == 0) ok = cb == 0 || UniformCell(c, ca, cb - 1, opt.tolerance);
+      if (!ok) continue;
+      const double tu = static_cast<double>(ru) / ps, tv = static_cast<double>(rv) / ps;
+      const double l00 = c.lum[c.At(ca, cb)], l10 = c.lum[c.At(ca + 1, cb)];
+      const double l01 = c.lum[c.At(ca, cb + 1)], l11 = c.lum[c.At(ca + 1, cb + 1)];
+      g.lum[k] = static_cast<float>((1 - tv) * ((1 - tu) * l00 + tu * l10) + tv * ((1 - tu) * l01 + tu * l11));
+      g.id[k] = c.id[c.At(ca, cb)];
+      g.shadow[k] = c.shadow[c.At(ca, cb)];
+      g.trace[k] = 0;
+      ++n.interpolated;
+    }
+  return n;
+}
+
+// Traces the nodes still marked: what each ray sees, then its shading (sun visibility, sky, material).
+RenderStats TraceNodes(const Scene& scene, NodeGrid& g) {
+  RenderStats stats;
+  std::vector<size_t> todo;
+  for (size_t k = 0; k < g.trace.size(); ++k)
+    if (g.trace[k]) todo.push_back(k);
+  if (todo.empty()) return stats;
+  const int s = 1 << g.level;
+  VisibleSurfaces vs;
+  vs.width = static_cast<int>(todo.size());
+  vs.height = 1;
+  vs.samplesPerSide = 1;
+  vs.window = RenderWindow{0, 0, vs.width, 1, 1};
+  vs.samples.resize(todo.size());
+  tbb::parallel_for(size_t(0), todo.size(), [&](size_t t) {
+    const size_t k = todo[t];
+    const int a = static_cast<int>(k % static_cast<size_t>(g.gw)), b = static_cast<int>(k / static_cast<size_t>(g.gw));
+    const double x = g.x0 - 0.5 + 0.5 * a * s, y = g.y0 - 0.5 + 0.5 * b * s;
+    vs.samples[t] = TraceRay(scene, scene.camera.PrimaryRay(x, y));
+  });
+  const ShadedImage sh = Shade(scene, scene.lighting, vs);
+  const float* rad = sh.radiance.ptr<float>(0);
+  for (size_t t = 0; t < todo.size(); ++t) {
+    const size_t k = todo[t];
+    g.lum[k] = Luminance(rad[3 * t], rad[3 * t + 1], rad[3 * t + 2]);
+    g.id[k] = vs.samples[t].id;
+    g.shadow[k] = sh.shadow.at<std::uint8_t>(0, static_cast<int>(t));
+  }
+  stats.primaryRays = static_cast<std::int64_t>(todo.size());
+  stats.shadowRays = sh.stats.shadowRays;
+  stats.shadowRaysSkipped = sh.stats.shadowRaysSkipped;
+  return stats;
+}
+
+// The level's pixels: the 3 × 3 node cubature over each block; the mask from the block's centre node.
+void Cubature(const NodeGrid& g, int ow, int oh, cv::Mat& image, cv::Mat& mask) {
+  image.create(oh, ow, CV_32F);
+  mask.create(oh, ow, CV_8U);
+  static const float w[3] = {0.25f, 0.5f, 0.25f};
+  for (int i = 0; i < oh; ++i)
+    for (int j = 0; j < ow; ++j) {
+      float v = 0;
+      for (int di = 0; di < 3; ++di)
+        for (int dj = 0; dj < 3; ++dj) v += w[di] * w[dj] * g.lum[g.At(2 * j + dj, 2 * i + di)];
+      image.at<float>(i, j) = v;
+      const size_t c = g.At(2 * j + 1, 2 * i + 1);
+      mask.at<std::uint8_t>(i, j) = (g.id[c] >= 2 || (g.id[c] == 1 && g.shadow[c])) ? 255 : 0;
+    }
+}
+
+}  // namespace
+
 struct ReferenceSynthesizer::Impl {
   ReferenceRequest req;
   SynthesisOptions opt;
@@ -25,12 +168,7 @@ struct ReferenceSynthesizer::Impl {
   cv::Rect footprint;
   Vec2 origin{0.0};
   bool originSeen = false;
-  // The last level's node grid: node (a, b) at half-pixel coordinates U = 2·x0 + a·s, V = 2·y0 + b·s
-  // (U = 2x + 1 for image coordinate x, so pixel corners have even U).
-  int level = -1, x0 = 0, y0 = 0, gw = 0, gh = 0;
-  std::vector<float> lum;
-  std::vector<std::uint16_t> id;
-  std::vector<std::uint8_t> shadow;
+  NodeGrid last;  // the last level's node grid (level −1: none yet)
 };
 
 ReferenceSynthesizer::ReferenceSynthesizer(const ReferenceRequest& req, SynthesisOptions options)
@@ -60,141 +198,24 @@ Reference ReferenceSynthesizer::Level(int level) {
   Impl& m = *impl_;
   Reference ref;
   ref.origin_px = m.origin;
-  const cv::Rect& r = m.footprint;
-  if (r.empty()) return ref;
-  const int s = 1 << level;
-  const int W = m.scene.camera.width(), H = m.scene.camera.height();
-  const int x0 = (r.x / s) * s, y0 = (r.y / s) * s;
-  const int x1 = std::min(((r.x + r.width + s - 1) / s) * s, (W / s) * s);
-  const int y1 = std::min(((r.y + r.height + s - 1) / s) * s, (H / s) * s);
-  if (x1 - x0 < 2 * s || y1 - y0 < 2 * s) return ref;
-  ref.rect = cv::Rect(x0, y0, x1 - x0, y1 - y0);
-  const int ow = (x1 - x0) / s, oh = (y1 - y0) / s;
-  const int gw = 2 * ow + 1, gh = 2 * oh + 1;
-  const size_t nodes = static_cast<size_t>(gw) * static_cast<size_t>(gh);
-  std::vector<float> lum(nodes, 0.f);
-  std::vector<std::uint16_t> id(nodes, 0);
-  std::vector<std::uint8_t> shadow(nodes, 0);
-  std::vector<std::uint8_t> trace(nodes, 1);
-
+  if (m.footprint.empty()) return ref;
+  ref.rect = LevelWindow(m.footprint, level, m.scene.camera.width(), m.scene.camera.height());
+  if (ref.rect.empty()) return ref;
+  NodeGrid g = NewGrid(level, ref.rect);
   // Reuse and the four-corner rule, from the previous (coarser) level's grid.
-  const bool havePrev = m.opt.reuse && m.level > level && m.gw > 0;
-  const int ps = havePrev ? (1 << m.level) : 1;  // the coarse node spacing in half-pixel units
-  auto prevAt = [&](int a, int b) {
-    return static_cast<size_t>(b) * static_cast<size_t>(m.gw) + static_cast<size_t>(a);
-  };
-  // A coarse cell (ca, cb) is uniform when its four corners see the same surface with the same sun
-  // visibility and nearly the same luminance.
-  auto uniform = [&](int ca, int cb) {
-    if (ca < 0 || cb < 0 || ca + 1 >= m.gw || cb + 1 >= m.gh) return false;
-    const size_t c[4] = {prevAt(ca, cb), prevAt(ca + 1, cb), prevAt(ca, cb + 1), prevAt(ca + 1, cb + 1)};
-    float lo = m.lum[c[0]], hi = lo;
-    double sum = 0;
-    for (size_t k : c) {
-      if (m.id[k] != m.id[c[0]] || m.shadow[k] != m.shadow[c[0]]) return false;
-      lo = std::min(lo, m.lum[k]);
-      hi = std::max(hi, m.lum[k]);
-      sum += static_cast<double>(m.lum[k]);
-    }
-    const double mean = sum / 4.0;
-    return static_cast<double>(hi - lo) <= m.opt.tolerance * std::max(mean, 1e-6);
-  };
-  std::int64_t reused = 0, interpolated = 0;
-  if (havePrev) {
-    for (int b = 0; b < gh; ++b)
-      for (int a = 0; a < gw; ++a) {
-        const size_t k = static_cast<size_t>(b) * static_cast<size_t>(gw) + static_cast<size_t>(a);
-        const int du = 2 * x0 + a * s - 2 * m.x0, dv = 2 * y0 + b * s - 2 * m.y0;  // relative to the coarse grid
-        if (du < 0 || dv < 0) continue;
-        const int ca = du / ps, cb = dv / ps, ru = du % ps, rv = dv % ps;
-        if (ru == 0 && rv == 0) {
-          if (ca < m.gw && cb < m.gh) {  // a coarse node: its sample is taken over as it is
-            const size_t p = prevAt(ca, cb);
-            lum[k] = m.lum[p];
-            id[k] = m.id[p];
-            shadow[k] = m.shadow[p];
-            trace[k] = 0;
-            ++reused;
-          }
-          continue;
-        }
-        if (!m.opt.adaptive) continue;
-        // The coarse cells the node touches: on a coarse edge, both cells beside it must be uniform.
-        bool ok = uniform(ca, cb);
-        if (ok && ru == 0) ok = ca == 0 || uniform(ca - 1, cb);
-        if (ok && rv == 0) ok = cb == 0 || uniform(ca, cb - 1);
-        if (!ok) continue;
-        const double tu = static_cast<double>(ru) / ps, tv = static_cast<double>(rv) / ps;
-        const double l00 = m.lum[prevAt(ca, cb)], l10 = m.lum[prevAt(ca + 1, cb)];
-        const double l01 = m.lum[prevAt(ca, cb + 1)], l11 = m.lum[prevAt(ca + 1, cb + 1)];
-        lum[k] = static_cast<float>((1 - tv) * ((1 - tu) * l00 + tu * l10) + tv * ((1 - tu) * l01 + tu * l11));
-        id[k] = m.id[prevAt(ca, cb)];
-        shadow[k] = m.shadow[prevAt(ca, cb)];
-        trace[k] = 0;
-        ++interpolated;
-      }
-  }
-
-  // Trace the remaining nodes: what each ray sees, then its shading (sun visibility, sky, material).
-  std::vector<size_t> todo;
-  for (size_t k = 0; k < nodes; ++k)
-    if (trace[k]) todo.push_back(k);
-  if (!todo.empty()) {
-    VisibleSurfaces vs;
-    vs.width = static_cast<int>(todo.size());
-    vs.height = 1;
-    vs.samplesPerSide = 1;
-    vs.window = RenderWindow{0, 0, vs.width, 1, 1};
-    vs.samples.resize(todo.size());
-    tbb::parallel_for(size_t(0), todo.size(), [&](size_t t) {
-      const size_t k = todo[t];
-      const int a = static_cast<int>(k % static_cast<size_t>(gw)), b = static_cast<int>(k / static_cast<size_t>(gw));
-      const double x = x0 - 0.5 + 0.5 * a * s, y = y0 - 0.5 + 0.5 * b * s;
-      vs.samples[t] = TraceRay(m.scene, m.scene.camera.PrimaryRay(x, y));
-    });
-    const ShadedImage sh = Shade(m.scene, m.scene.lighting, vs);
-    const float* rad = sh.radiance.ptr<float>(0);
-    for (size_t t = 0; t < todo.size(); ++t) {
-      const size_t k = todo[t];
-      lum[k] = Luminance(rad[3 * t], rad[3 * t + 1], rad[3 * t + 2]);
-      id[k] = vs.samples[t].id;
-      shadow[k] = sh.shadow.at<std::uint8_t>(0, static_cast<int>(t));
-    }
-    ref.stats.primaryRays = static_cast<std::int64_t>(todo.size());
-    ref.stats.shadowRays = sh.stats.shadowRays;
-    ref.stats.shadowRaysSkipped = sh.stats.shadowRaysSkipped;
-  }
-  nodesTraced_ += static_cast<std::int64_t>(todo.size());
-  nodesReused_ += reused;
-  nodesInterpolated_ += interpolated;
+  TakeOver taken;
+  if (m.opt.reuse && m.last.level > level && m.last.gw > 0) taken = TakeOverCoarse(m.last, g, m.opt);
+  ref.stats = TraceNodes(m.scene, g);
+  nodesTraced_ += ref.stats.primaryRays;
+  nodesReused_ += taken.reused;
+  nodesInterpolated_ += taken.interpolated;
   raysTraced_ += ref.stats.primaryRays + ref.stats.shadowRays;
-
-  // The level's pixels: the 3 × 3 node cubature over each block; the mask from the block's centre node.
-  cv::Mat img(oh, ow, CV_32F);
-  ref.mask = cv::Mat(oh, ow, CV_8U);
-  static const float w[3] = {0.25f, 0.5f, 0.25f};
-  for (int i = 0; i < oh; ++i)
-    for (int j = 0; j < ow; ++j) {
-      float v = 0;
-      for (int di = 0; di < 3; ++di)
-        for (int dj = 0; dj < 3; ++dj)
-          v += w[di] * w[dj] *
-               lum[static_cast<size_t>(2 * i + di) * static_cast<size_t>(gw) + static_cast<size_t>(2 * j + dj)];
-      img.at<float>(i, j) = v;
-      const size_t c = static_cast<size_t>(2 * i + 1) * static_cast<size_t>(gw) + static_cast<size_t>(2 * j + 1);
-      ref.mask.at<std::uint8_t>(i, j) = (id[c] >= 2 || (id[c] == 1 && shadow[c])) ? 255 : 0;
-    }
-  ref.image = GaussianBlurSigma(img, NodeLevelSigma(m.req.psfSigma_px, level));
+  cv::Mat image;
+  Cubature(g, ref.rect.width >> level, ref.rect.height >> level, image, ref.mask);
+  ref.image = GaussianBlurSigma(image, NodeLevelSigma(m.req.psfSigma_px, level));
   ref.visible = m.originSeen && cv::countNonZero(ref.mask) > 0;
-
-  m.level = level;
-  m.x0 = x0;
-  m.y0 = y0;
-  m.gw = gw;
-  m.gh = gh;
-  m.lum = std::move(lum);
-  m.id = std::move(id);
-  m.shadow = std::move(shadow);
+  g.trace.clear();
+  m.last = std::move(g);
   return ref;
 }
 

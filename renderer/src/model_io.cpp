@@ -25,6 +25,36 @@ class ModelBuilder {
   std::int32_t Node(const JsonReader& j, const Affine& parent, int parentMaterial, int depth = 0) {
     if (!j.IsObject()) j.Fail(fmt::format("a CSG node must be an object, got {}", j.Describe()));
     if (depth >= kMaxDepth) j.Fail(fmt::format("the CSG tree is nested more than {} levels deep", kMaxDepth));
+    const std::string kind = NodeKind(j);
+    const Affine chain = ChainedTransform(j, parent);
+    const int material = NodeMaterial(j, parentMaterial);
+    const JsonReader body = j[kind];
+    CsgNode node;
+    if (kind == "union" || kind == "intersection" || kind == "difference") {
+      if (!body.IsArray()) body.Fail(fmt::format("must be an array of CSG nodes, got {}", body.Describe()));
+      const size_t minChildren = kind == "difference" ? 2 : 1;
+      if (body.Size() < minChildren)
+        body.Fail(fmt::format("{} needs at least {} operand{}, got {}", kind, minChildren, minChildren > 1 ? "s" : "",
+                              body.Size()));
+      node.op = kind == "union" ? CsgOp::kUnion : kind == "intersection" ? CsgOp::kIntersection : CsgOp::kDifference;
+      for (size_t i = 0; i < body.Size(); ++i) node.children.push_back(Node(body.At(i), chain, material, depth + 1));
+    } else if (kind == "complement") {
+      if (!body.IsObject())
+        body.Fail(fmt::format("complement takes one CSG node (an object), got {}", body.Describe()));
+      node.op = CsgOp::kComplement;
+      node.children.push_back(Node(body, chain, material, depth + 1));
+    } else {
+      node.op = CsgOp::kPrimitive;
+      node.prim = PrimitiveNode(kind, body, chain, material);
+    }
+    m_.nodes.push_back(std::move(node));
+    return static_cast<std::int32_t>(m_.nodes.size()) - 1;
+  }
+
+ private:
+  // The node's one operation or primitive; any other key but transform, material, name and comments is an
+  // error naming it.
+  static std::string NodeKind(const JsonReader& j) {
     static const char* kOps[] = {"union",      "intersection", "difference", "complement",  "box",
                                  "sphere",     "ellipsoid",    "cylinder",   "cone",        "double_cone",
                                  "polyhedron", "quadric",      "polygon",    "bezier_patch"};
@@ -51,6 +81,11 @@ class ModelBuilder {
                                      "plus optional transform, material, name)",
                                      kind));
     }
+    return kind;
+  }
+
+  // The node's transform composed with its parents' (model from node); finite and non-singular.
+  static Affine ChainedTransform(const JsonReader& j, const Affine& parent) {
     const Affine local = j.Has("transform") ? ParseTransform(j["transform"]) : Affine{};
     const Affine chain = local.Then(parent);
     if (j.Has("transform")) {
@@ -60,52 +95,39 @@ class ModelBuilder {
       if (!(std::fabs(glm::determinant(chain.L)) > 1e-300))
         j["transform"].Fail("the transform is singular (composed with its parents it flattens the solid)");
     }
-    int material = parentMaterial;
-    if (j.Has("material")) {
-      std::shared_ptr<const Texture> texture = m_.textures[static_cast<size_t>(parentMaterial)];  // inherited
-      m_.materials.push_back(ParseMaterial(j["material"], m_.materials[static_cast<size_t>(parentMaterial)], &texture));
-      m_.textures.push_back(std::move(texture));
-      material = static_cast<int>(m_.materials.size()) - 1;
-    }
-    const JsonReader body = j[kind];
-    CsgNode node;
-    if (kind == "union" || kind == "intersection" || kind == "difference") {
-      if (!body.IsArray()) body.Fail(fmt::format("must be an array of CSG nodes, got {}", body.Describe()));
-      const size_t minChildren = kind == "difference" ? 2 : 1;
-      if (body.Size() < minChildren)
-        body.Fail(fmt::format("{} needs at least {} operand{}, got {}", kind, minChildren, minChildren > 1 ? "s" : "",
-                              body.Size()));
-      node.op = kind == "union" ? CsgOp::kUnion : kind == "intersection" ? CsgOp::kIntersection : CsgOp::kDifference;
-      for (size_t i = 0; i < body.Size(); ++i) node.children.push_back(Node(body.At(i), chain, material, depth + 1));
-    } else if (kind == "complement") {
-      if (!body.IsObject())
-        body.Fail(fmt::format("complement takes one CSG node (an object), got {}", body.Describe()));
-      node.op = CsgOp::kComplement;
-      node.children.push_back(Node(body, chain, material, depth + 1));
-    } else {
-      node.op = CsgOp::kPrimitive;
-      if (!body.IsObject()) body.Fail(fmt::format("must be an object, got {}", body.Describe()));
-      Primitive p = MakePrimitiveAt(kind, body);
-      try {
-        p.Transform(chain);
-      } catch (const InputError& e) {  // a patch whose moved control points are not representable
-        if (!e.file().empty() || !e.jsonPath().empty()) throw;
-        body.Fail(e.problem());
-      }
-      if (!IsFiniteSurfaces(p))
-        body.Fail(
-            "out of the representable range: after the transforms its surface equations are not finite (a "
-            "size, scale or coordinate too large or too small)");
-      p.index = static_cast<std::int32_t>(m_.primitives.size());
-      p.material = material;
-      m_.primitives.push_back(std::move(p));
-      node.prim = static_cast<std::int32_t>(m_.primitives.size()) - 1;
-    }
-    m_.nodes.push_back(std::move(node));
-    return static_cast<std::int32_t>(m_.nodes.size()) - 1;
+    return chain;
   }
 
- private:
+  // The material index of the node's subtree: its own material (inheriting the parent's keys and texture)
+  // or the parent's.
+  int NodeMaterial(const JsonReader& j, int parentMaterial) {
+    if (!j.Has("material")) return parentMaterial;
+    std::shared_ptr<const Texture> texture = m_.textures[static_cast<size_t>(parentMaterial)];  // inherited
+    m_.materials.push_back(ParseMaterial(j["material"], m_.materials[static_cast<size_t>(parentMaterial)], &texture));
+    m_.textures.push_back(std::move(texture));
+    return static_cast<int>(m_.materials.size()) - 1;
+  }
+
+  // A primitive leaf moved into the model frame; returns its index.
+  std::int32_t PrimitiveNode(const std::string& kind, const JsonReader& body, const Affine& chain, int material) {
+    if (!body.IsObject()) body.Fail(fmt::format("must be an object, got {}", body.Describe()));
+    Primitive p = MakePrimitiveAt(kind, body);
+    try {
+      p.Transform(chain);
+    } catch (const InputError& e) {  // a patch whose moved control points are not representable
+      if (!e.file().empty() || !e.jsonPath().empty()) throw;
+      body.Fail(e.problem());
+    }
+    if (!IsFiniteSurfaces(p))
+      body.Fail(
+          "out of the representable range: after the transforms its surface equations are not finite (a "
+          "size, scale or coordinate too large or too small)");
+    p.index = static_cast<std::int32_t>(m_.primitives.size());
+    p.material = material;
+    m_.primitives.push_back(std::move(p));
+    return static_cast<std::int32_t>(m_.primitives.size()) - 1;
+  }
+
   static bool IsFiniteSurfaces(const Primitive& p) {
     auto finitePlane = [](const Plane& q) { return IsFinite(q.n) && std::isfinite(q.d); };
     for (const Plane& q : p.planes)

@@ -1,9 +1,9 @@
 // The azimuths a pass sweeps (§6.2.2: the model is rotated in steps, never the image).
 #pragma once
 
-#include "etalon/recognition/conditions.h"
-
 #include <vector>
+
+#include "etalon/recognition/conditions.h"
 
 namespace etalon::search {
 

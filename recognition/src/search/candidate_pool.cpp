@@ -1,8 +1,8 @@
 // The candidates that go on from the coarse passes to the finer levels.
-#include "search.h"
-
 #include <algorithm>
 #include <cmath>
+
+#include "search.h"
 
 namespace etalon::search {
 namespace {

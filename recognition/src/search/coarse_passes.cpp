@@ -1,14 +1,14 @@
 // The coarse sweeps (§6.2.2): every type × azimuth × hypothesis cell at the coarsest level, the model
 // rotated (shading and shadows change with rotation, so the image is never rotated).
-#include "azimuth_sweep.h"
-#include "etalon/core/image_io.h"
-#include "search.h"
-
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
+
+#include "azimuth_sweep.h"
+#include "etalon/core/image_io.h"
+#include "search.h"
 
 namespace etalon::search {
 
@@ -32,8 +32,8 @@ std::vector<Candidate> Search::CoarsePass(const std::vector<HypothesisCell>& cel
     const HypothesisCell& cell = cells[static_cast<size_t>(t.cell)];
     const Reference ref = RenderAt(t.model, Pose{cell.ground, t.azimuth}, level, 1);
     cv::Mat corr;
-    taskMatches[i] =
-        MatchReference(ref, pyramid_[static_cast<size_t>(level)], level, cell.rect, 2, counters_, dump ? &corr : nullptr);
+    taskMatches[i] = MatchReference(ref, pyramid_[static_cast<size_t>(level)], level, cell.rect, 2, counters_,
+                                    dump ? &corr : nullptr);
     if (dump && !corr.empty()) {
       std::lock_guard<std::mutex> lock(dumpMutex_);
       WriteImage(fmt::format("{}/corr_pass{}_L{}_{}_az{:05.1f}_cell{}.exr", options_.dumpDir, pass, level,
@@ -85,8 +85,7 @@ bool Search::PlacesDiffer(const std::vector<HypothesisCell>& places) const {
     const Vec3 dNew = glm::normalize(p.ground - eye);
     double best = 180;
     for (const HypothesisCell& c1 : cells_)
-      best = std::min(best,
-                      Degrees(std::acos(std::clamp(glm::dot(dNew, glm::normalize(c1.ground - eye)), -1.0, 1.0))));
+      best = std::min(best, Degrees(std::acos(std::clamp(glm::dot(dNew, glm::normalize(c1.ground - eye)), -1.0, 1.0))));
     differs = differs || best > options_.reSweepAngle_deg;
   }
   return differs;

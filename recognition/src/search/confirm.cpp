@@ -1,10 +1,10 @@
 // The full-resolution confirmation with sample reuse (fig. 6.2.4a): the reference at the candidate's pose
 // is synthesised coarse to fine from level min(L, 2) down to 0, every level reusing the coarser one's node
 // samples and interpolating where four coarse corners agree (pyramid/reference_synthesis.h).
+#include <algorithm>
+
 #include "etalon/pyramid/reference_synthesis.h"
 #include "search.h"
-
-#include <algorithm>
 
 namespace etalon::search {
 

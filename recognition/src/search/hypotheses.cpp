@@ -1,9 +1,9 @@
 #include "hypotheses.h"
 
-#include "etalon/recognition/recognizer.h"
-
 #include <algorithm>
 #include <cmath>
+
+#include "etalon/recognition/recognizer.h"
 
 namespace etalon {
 

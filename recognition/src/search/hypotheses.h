@@ -2,17 +2,16 @@
 // hypothesis cells, each with the ground point at its centre.
 #pragma once
 
-#include "etalon/renderer/camera.h"
-
 #include <opencv2/core.hpp>
-
 #include <vector>
+
+#include "etalon/renderer/camera.h"
 
 namespace etalon::search {
 
 struct HypothesisCell {
-  cv::Rect2d rect;  // where the model origin may project (full-resolution px)
-  Vec3 ground{0.0}; // the ground point seen at the cell's centre
+  cv::Rect2d rect;   // where the model origin may project (full-resolution px)
+  Vec3 ground{0.0};  // the ground point seen at the cell's centre
 };
 
 // The search region split into n×n cells, n = 1 … 4 the first for which, inside every cell, the ground's

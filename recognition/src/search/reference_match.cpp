@@ -1,11 +1,11 @@
 #include "reference_match.h"
 
-#include "etalon/recognition/correlation.h"
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <optional>
+
+#include "etalon/recognition/correlation.h"
 
 namespace etalon::search {
 namespace {
@@ -51,8 +51,8 @@ cv::Rect CutWindow(const Reference& ref, const PlacementRange& p, int W, int H) 
 // `reach` holds the origins the whole template reaches (set by the whole template's call); a cut window
 // (`addOnly`) keeps only the peaks outside it.
 void CorrelateWindow(const Reference& ref, const cv::Mat& photoLevel, int level, const PlacementRange& p,
-                     const cv::Rect& k, bool addOnly, int maxPeaks, std::optional<cv::Rect2d>& reach,
-                     cv::Mat* corrOut, std::vector<Match>& out) {
+                     const cv::Rect& k, bool addOnly, int maxPeaks, std::optional<cv::Rect2d>& reach, cv::Mat* corrOut,
+                     std::vector<Match>& out) {
   const double s = std::ldexp(1.0, level);
   const Vec2 d = ref.origin_px - Vec2(ref.rect.x, ref.rect.y);  // origin relative to the template's corner
   const Vec2 dk = d - Vec2(k.x * s, k.y * s);

@@ -2,14 +2,13 @@
 // falls inside a region (§6.2: OpenCV matchTemplate, the global maximum over positions).
 #pragma once
 
-#include "etalon/core/math.h"
-#include "etalon/pyramid/reference.h"
-
-#include <opencv2/core.hpp>
-
 #include <atomic>
 #include <cstdint>
+#include <opencv2/core.hpp>
 #include <vector>
+
+#include "etalon/core/math.h"
+#include "etalon/pyramid/reference.h"
 
 namespace etalon::search {
 

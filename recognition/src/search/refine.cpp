@@ -1,15 +1,15 @@
 // Coarse to fine (§6.2.3): every finer level re-renders each surviving candidate at the ground point its
 // match implies (perspective changes the appearance across the image) and re-correlates nearby; then the
 // azimuth is climbed below the sweep's step.
-#include "etalon/recognition/correlation.h"
-#include "search.h"
-
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
 
 #include <algorithm>
 #include <cmath>
 #include <mutex>
+
+#include "etalon/recognition/correlation.h"
+#include "search.h"
 
 namespace etalon::search {
 namespace {

@@ -1,14 +1,14 @@
 #include "search.h"
 
-#include "etalon/core/error.h"
-#include "etalon/pyramid/image_pyramid.h"
-#include "etalon/recognition/photometry.h"
-#include "etalon/recognition/psf.h"
-
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
+
+#include "etalon/core/error.h"
+#include "etalon/pyramid/image_pyramid.h"
+#include "etalon/recognition/photometry.h"
+#include "etalon/recognition/psf.h"
 
 namespace etalon::search {
 
@@ -23,8 +23,9 @@ Search::Search(const cv::Mat& photo, int bitDepth, const Conditions& conditions,
   if (models.empty()) throw InputError("", "--models", "no candidate models given");
   const SceneDescription& sd = conditions.scene;
   if (photo.cols != sd.camera.width || photo.rows != sd.camera.height)
-    throw InputError(sd.file, "camera", fmt::format("the photo is {}x{} but the camera is {}x{}", photo.cols,
-                                                    photo.rows, sd.camera.width, sd.camera.height));
+    throw InputError(sd.file, "camera",
+                     fmt::format("the photo is {}x{} but the camera is {}x{}", photo.cols, photo.rows, sd.camera.width,
+                                 sd.camera.height));
   if (!sd.ground) throw InputError(sd.file, "ground", "recognition needs a ground plane: objects stand on it");
   // The photo's stage — camera, lighting with its sky table, ground, settings — built once and shared by
   // every reference (placing a candidate on it is the per-reference step).

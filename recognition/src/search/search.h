@@ -13,17 +13,16 @@
 // shared by every reference. Private to the recognition module: the public entry is Recognize().
 #pragma once
 
+#include <chrono>
+#include <mutex>
+#include <opencv2/core.hpp>
+#include <vector>
+
 #include "etalon/pyramid/reference.h"
 #include "etalon/recognition/recognizer.h"
 #include "etalon/renderer/stage.h"
 #include "hypotheses.h"
 #include "reference_match.h"
-
-#include <opencv2/core.hpp>
-
-#include <chrono>
-#include <mutex>
-#include <vector>
 
 namespace etalon::search {
 
@@ -76,7 +75,7 @@ class Search {
   // The photo's stage and what was measured of the photo.
   Stage stage_;
   double groundZ_ = 0;
-  cv::Mat linear_;        // linear luminance
+  cv::Mat linear_;          // linear luminance
   double psfSigma_px_ = 0;  // the blur the references are adapted to (0 without PSF adaptation)
   // The plan.
   cv::Rect region_;

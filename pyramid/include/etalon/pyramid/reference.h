@@ -40,6 +40,11 @@ struct Reference {
 // shells), padded; empty when nothing is in front of the camera.
 cv::Rect ProjectedFootprint(const Scene& scene, int objectIndex, bool includeShadow, int margin_px);
 
+// The footprint aligned to the grid of pyramid level `level` (so that the window's pixels are exactly the
+// photo pyramid's pixels) and clipped to the image's whole level pixels; empty when less than 2×2 level
+// pixels remain.
+cv::Rect LevelWindow(const cv::Rect& footprint, int level, int width, int height);
+
 // The Gaussian sigma, in level-k pixels, that makes a reference rendered with n×n samples per level-k
 // pixel match level k of the photo's pyramid: the photo's PSF σ (full-res px) shrinks by 2^k, and the
 // residual of the 2^k-wide block average that n×n point samples do not integrate adds (1/12)/n².
