@@ -52,21 +52,10 @@ std::string Duration(double s) {
   return t >= 60 ? fmt::format("{}m{:02d}s", t / 60, t % 60) : fmt::format("{}s", t);
 }
 
-int RunBench(const BenchArgs& a) {
-  using Clock = std::chrono::steady_clock;
-  const auto tStart = Clock::now();
-  PrepareOutputDirectory(a.out);  // fail before the long run, not after it
-  // One worker thread by default: the process CPU time per photo is then the work behind the latency, without
-  // the waiting and the idle spinning of a thread pool shared with other programs' load.
-  std::unique_ptr<tbb::global_control> threadLimit;
-  if (a.threads > 0)
-    threadLimit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
-                                                        static_cast<size_t>(a.threads));
-  if (a.threads > 0) cv::setNumThreads(a.threads);  // OpenCV's own pool (resize, matchTemplate) alike
-  const bool full = a.full;
+BenchSetOptions SetOptionsOf(const BenchArgs& a) {
   BenchSetOptions so;
   so.seed = a.seed;
-  if (full) {
+  if (a.full) {
     so.conveyorParts = 32, so.conveyorEmpty = 10, so.landmarkCases = 10, so.landmarkEmpty = 4;
   } else {
     so.conveyorParts = 3, so.conveyorEmpty = 1, so.landmarkCases = 1, so.landmarkEmpty = 1;
@@ -77,54 +66,44 @@ int RunBench(const BenchArgs& a) {
     so.landmarkCases = std::max(1, a.cases / 2);
     so.landmarkEmpty = std::max(1, a.cases / 4);
   }
-  const bool tty = !a.quiet && ::isatty(2);
-  if (!a.quiet) std::cerr << "bench: generating the sets…\n";
-  const BenchSets sets = MakeBenchSets(so);
-  const double setsMs = std::chrono::duration<double, std::milli>(Clock::now() - tStart).count();
+  return so;
+}
 
-  const std::vector<BenchConfig> configs = BenchConfigs(full);
-  // Warm-up, untimed: the first recognition of a process pays for first-touch allocations and lazy
-  // initialisation, which would otherwise be charged to whichever configuration runs first (the default).
-  if (!sets.cases.empty()) {
-    const BenchCase& c = sets.cases.front();
-    (void)Recognize(c.photo, c.bitDepth, c.conditions, sets.banks[static_cast<size_t>(c.bank)], RecognizeOptions{});
-  }
-  const size_t totalRuns = configs.size() * sets.cases.size();  // recognitions (repeats not counted)
-  const auto tRun = Clock::now();
-  size_t done = 0;
-  auto progress = [&](size_t config, size_t photo, size_t photos) {
-    ++done;
-    const double elapsed = std::chrono::duration<double>(Clock::now() - tRun).count();
-    const double eta = elapsed / done * static_cast<double>(totalRuns - done);
-    if (!tty) {  // a log: one line per photo, once every configuration has recognised it
-      if (!a.quiet && done % configs.size() == 0)
+// Progress of the run: a bar with the time left on a terminal, one line per photo in a log.
+class BenchProgress {
+ public:
+  BenchProgress(const BenchArgs& a, const std::vector<BenchConfig>& configs, size_t totalRuns)
+      : quiet_(a.quiet), tty_(!a.quiet && ::isatty(2)), configs_(configs), totalRuns_(totalRuns) {}
+  bool tty() const { return tty_; }
+
+  void operator()(size_t config, size_t photo, size_t photos) {
+    ++done_;
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const double eta = elapsed / static_cast<double>(done_) * static_cast<double>(totalRuns_ - done_);
+    if (!tty_) {  // a log: one line per photo, once every configuration has recognised it
+      if (!quiet_ && done_ % configs_.size() == 0)
         std::cerr << fmt::format("bench: photo {}/{} done ({} elapsed, ETA {})\n", photo + 1, photos, Duration(elapsed),
                                  Duration(eta));
       return;
     }
     constexpr int kBar = 30;
-    const int filled = static_cast<int>(kBar * done / totalRuns);
+    const int filled = static_cast<int>(kBar * done_ / totalRuns_);
     std::cerr << fmt::format("\r[{}{}] {}/{}  config {}/{} {:<22} photo {}/{}  ETA {}   ", std::string(filled, '#'),
-                             std::string(kBar - filled, '.'), done, totalRuns, config + 1, configs.size(),
-                             configs[config].name, photo + 1, photos, Duration(eta))
+                             std::string(kBar - filled, '.'), done_, totalRuns_, config + 1, configs_.size(),
+                             configs_[config].name, photo + 1, photos, Duration(eta))
               << std::flush;
-  };
-  const int repeats = a.repeats > 0 ? a.repeats : (full ? 2 : 1);
-  std::vector<BenchRecord> records = RunConfigs(configs, sets, repeats, progress);
-  if (tty) std::cerr << "\n";
-  if (!a.quiet && !tty)
-    for (size_t i = 0; i < records.size(); ++i) {
-      const BenchRecord& r = records[i];
-      std::cerr << fmt::format(
-          "bench: [{}/{}] {}: median {:.0f} ms CPU, {:.0f} ms wall, type accuracy {:.2f}, error "
-          "{:.2f}\n",
-          i + 1, configs.size(), r.config.name, r.cpuMedian_ms, r.metrics.latencyMedian_ms, r.metrics.typeAccuracy,
-          r.error);
-    }
-  CompareRecords(records);
+  }
 
+ private:
+  bool quiet_, tty_;
+  const std::vector<BenchConfig>& configs_;
+  size_t totalRuns_, done_ = 0;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+BenchRunInfo RunInfoOf(const BenchArgs& a, const BenchSetOptions& so, const BenchSets& sets, int repeats) {
   BenchRunInfo info;
-  info.mode = full ? "full" : "quick";
+  info.mode = a.full ? "full" : "quick";
   info.command = fmt::format("etalon bench --{} --out {}{}{}{}{}", info.mode, a.out,
                              a.cases > 0 ? fmt::format(" --cases {}", a.cases) : "",
                              a.seed != 1 ? fmt::format(" --seed {}", a.seed) : "",
@@ -143,6 +122,48 @@ int RunBench(const BenchArgs& a) {
   info.width = so.width;
   info.height = so.height;
   info.seed = so.seed;
+  return info;
+}
+
+int RunBench(const BenchArgs& a) {
+  using Clock = std::chrono::steady_clock;
+  const auto tStart = Clock::now();
+  PrepareOutputDirectory(a.out);  // fail before the long run, not after it
+  // One worker thread by default: the process CPU time per photo is then the work behind the latency, without
+  // the waiting and the idle spinning of a thread pool shared with other programs' load.
+  std::unique_ptr<tbb::global_control> threadLimit;
+  if (a.threads > 0)
+    threadLimit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                        static_cast<size_t>(a.threads));
+  if (a.threads > 0) cv::setNumThreads(a.threads);  // OpenCV's own pool (resize, matchTemplate) alike
+  const BenchSetOptions so = SetOptionsOf(a);
+  if (!a.quiet) std::cerr << "bench: generating the sets…\n";
+  const BenchSets sets = MakeBenchSets(so);
+  const double setsMs = std::chrono::duration<double, std::milli>(Clock::now() - tStart).count();
+
+  const std::vector<BenchConfig> configs = BenchConfigs(a.full);
+  // Warm-up, untimed: the first recognition of a process pays for first-touch allocations and lazy
+  // initialisation, which would otherwise be charged to whichever configuration runs first (the default).
+  if (!sets.cases.empty()) {
+    const BenchCase& c = sets.cases.front();
+    (void)Recognize(c.photo, c.bitDepth, c.conditions, sets.banks[static_cast<size_t>(c.bank)], RecognizeOptions{});
+  }
+  BenchProgress progress(a, configs, configs.size() * sets.cases.size());  // recognitions (repeats not counted)
+  const int repeats = a.repeats > 0 ? a.repeats : (a.full ? 2 : 1);
+  std::vector<BenchRecord> records =
+      RunConfigs(configs, sets, repeats, [&](size_t c, size_t p, size_t n) { progress(c, p, n); });
+  if (progress.tty()) std::cerr << "\n";
+  if (!a.quiet && !progress.tty())
+    for (size_t i = 0; i < records.size(); ++i) {
+      const BenchRecord& r = records[i];
+      std::cerr << fmt::format(
+          "bench: [{}/{}] {}: median {:.0f} ms CPU, {:.0f} ms wall, type accuracy {:.2f}, error "
+          "{:.2f}\n",
+          i + 1, configs.size(), r.config.name, r.cpuMedian_ms, r.metrics.latencyMedian_ms, r.metrics.typeAccuracy,
+          r.error);
+    }
+  CompareRecords(records);
+  BenchRunInfo info = RunInfoOf(a, so, sets, repeats);
   info.setsMs = setsMs;
   info.totalMs = std::chrono::duration<double, std::milli>(Clock::now() - tStart).count();
   WriteBenchOutputs(a.out, records, info);

@@ -52,6 +52,117 @@ bool SameAnswer(const RecognitionResult& a, const RecognitionResult& b, const st
          glm::length(a.best.position_px - b.best.position_px) <= 1.5;
 }
 
+RecognizeOptions OptionsOf(const EvaluateArgs& a) {
+  RecognizeOptions opt;
+  opt.pyramid = !a.flat;
+  opt.psfAdaptation = !a.noPsf;
+  opt.reuseSamples = !a.noReuse;
+  if (a.threshold >= 0) opt.detectThreshold = a.threshold;
+  if (a.finalSamples > 0) opt.finalSamplesPerSide = a.finalSamples;
+  if (a.scaleChange > 0) opt.maxScaleChange = a.scaleChange;
+  if (a.localiseStep >= 0) opt.localiseStep_deg = a.localiseStep;
+  if (a.sweepStep >= 0) opt.sweepStep_deg = a.sweepStep;
+  return opt;
+}
+
+// What the set's cases produced, in case order.
+struct Evaluation {
+  std::vector<Outcome> outcomes, flatOutcomes;
+  std::vector<RecognitionTiming> timings;
+  std::vector<double> flatMs, cpuMs;
+  int agree = 0, compared = 0;
+  nlohmann::json lines = nlohmann::json::array();
+};
+
+// Recognises case `c` of the set (and, with --compare-flat, by the flat search too) and records it.
+void EvaluateCase(const EvaluateArgs& a, const JsonReader& c, const std::vector<LoadedModel>& models,
+                  const RecognizeOptions& opt, Evaluation& e) {
+  const std::filesystem::path dir(a.set);
+  const Truth truth = ReadTruth((dir / c["truth"].String()).string());
+  const Conditions cond = LoadConditions((dir / c["conditions"].String()).string());
+  int bits = 8;
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::clock_t c0 = std::clock();
+  const cv::Mat photo = ReadPhoto((dir / c["photo"].String()).string(), &bits);
+  const RecognitionResult r = Recognize(photo, bits, cond, models, opt);
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  // CPU time of all threads: on a machine shared with other work the wall time alone says little.
+  const double cpu = 1000.0 * static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+  e.cpuMs.push_back(cpu);
+  const Outcome o = Score(r, truth, ms);
+  e.outcomes.push_back(o);
+  e.timings.push_back(r.timing);
+  nlohmann::json line = {{"id", c["id"].String()},
+                         {"object_free", truth.objectFree},
+                         {"true_type", truth.type},
+                         {"detected", o.detected},
+                         {"type", o.type},
+                         {"score", o.score},
+                         {"true_azimuth_deg", truth.azimuth_deg},
+                         {"azimuth_deg", o.azimuth_deg},
+                         {"azimuth_error_deg", o.azimuthError_deg},
+                         {"position_error_px", o.positionError_px},
+                         {"type_correct", o.typeCorrect},
+                         {"latency_ms", ms},
+                         {"cpu_ms", cpu},
+                         {"timing_ms", TimingJson(r.timing)}};
+  if (a.compareFlat) {
+    // The same photo by the flat full-resolution search (§6.2.3's baseline): do both give the same answer?
+    RecognizeOptions flatOpt = opt;
+    flatOpt.pyramid = false;
+    const auto f0 = std::chrono::steady_clock::now();
+    const RecognitionResult rf = Recognize(photo, bits, cond, models, flatOpt);
+    const double fms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - f0).count();
+    const Outcome of = Score(rf, truth, fms);
+    e.flatOutcomes.push_back(of);
+    e.flatMs.push_back(fms);
+    const bool same = SameAnswer(r, rf, models);
+    e.agree += same;
+    ++e.compared;
+    line["flat"] = {{"detected", of.detected},
+                    {"type", of.type},
+                    {"azimuth_deg", of.azimuth_deg},
+                    {"position_px", {rf.best.position_px.x, rf.best.position_px.y}},
+                    {"latency_ms", fms},
+                    {"same_answer", same}};
+  }
+  e.lines.push_back(line);
+}
+
+// The metrics, the medians of every phase of the time breakdown (docs/recognition.md) and of the work, and
+// the flat comparison.
+nlohmann::json SummaryJson(const Evaluation& e, bool compareFlat) {
+  nlohmann::json j = MetricsJson(Summarize(e.outcomes));
+  auto median = [&](auto field) {
+    std::vector<double> v;
+    for (const RecognitionTiming& t : e.timings) v.push_back(static_cast<double>(field(t)));
+    return Quantile(v, 0.5);
+  };
+  j["timing_median_ms"] = {{"total", median([](const RecognitionTiming& t) { return t.total_ms; })},
+                           {"psf", median([](const RecognitionTiming& t) { return t.psf_ms; })},
+                           {"render", median([](const RecognitionTiming& t) { return t.render_ms; })},
+                           {"correlate", median([](const RecognitionTiming& t) { return t.correlate_ms; })},
+                           {"sweep", median([](const RecognitionTiming& t) { return t.sweep_ms; })},
+                           {"refine", median([](const RecognitionTiming& t) { return t.refine_ms; })},
+                           {"azimuth", median([](const RecognitionTiming& t) { return t.azimuth_ms; })}};
+  j["cpu_median_ms"] = Quantile(e.cpuMs, 0.5);
+  j["work_median"] = {{"references", median([](const RecognitionTiming& t) { return t.references; })},
+                      {"rays", median([](const RecognitionTiming& t) { return t.rays; })},
+                      {"rays_saved_by_reuse", median([](const RecognitionTiming& t) { return t.raysSavedByReuse; })}};
+  if (compareFlat) {
+    nlohmann::json f = MetricsJson(Summarize(e.flatOutcomes));
+    f["same_answer"] = e.agree;
+    f["compared"] = e.compared;
+    f["agreement"] = e.compared ? double(e.agree) / e.compared : 0.0;
+    std::vector<double> latencies;
+    for (const Outcome& o : e.outcomes) latencies.push_back(o.latency_ms);
+    const double pm = Quantile(latencies, 0.5);
+    f["speedup_median"] = pm > 0 ? Quantile(e.flatMs, 0.5) / pm : 0.0;
+    j["flat"] = f;
+  }
+  return j;
+}
+
 int RunEvaluate(const EvaluateArgs& a) {
   namespace fs = std::filesystem;
   const std::string indexFile = (fs::path(a.set) / "index.json").string();
@@ -62,114 +173,19 @@ int RunEvaluate(const EvaluateArgs& a) {
     for (size_t i = 0; i < idx["models"].Size(); ++i) modelFiles.push_back(idx["models"].At(i).String());
   std::vector<LoadedModel> models;
   for (const std::string& f : modelFiles) models.push_back({f, std::make_shared<Model>(LoadModel(f))});
-  RecognizeOptions opt;
-  opt.pyramid = !a.flat;
-  opt.psfAdaptation = !a.noPsf;
-  opt.reuseSamples = !a.noReuse;
-  if (a.threshold >= 0) opt.detectThreshold = a.threshold;
-  if (a.finalSamples > 0) opt.finalSamplesPerSide = a.finalSamples;
-  if (a.scaleChange > 0) opt.maxScaleChange = a.scaleChange;
-  if (a.localiseStep >= 0) opt.localiseStep_deg = a.localiseStep;
-  if (a.sweepStep >= 0) opt.sweepStep_deg = a.sweepStep;
-
+  const RecognizeOptions opt = OptionsOf(a);
   const JsonReader cases = idx["cases"];
   const size_t n = a.limit > 0 ? std::min<size_t>(static_cast<size_t>(a.limit), cases.Size()) : cases.Size();
-  std::vector<Outcome> outcomes, flatOutcomes;
-  std::vector<RecognitionTiming> timings;
-  std::vector<double> flatMs, cpuMs;
-  int agree = 0, compared = 0;
-  nlohmann::json lines = nlohmann::json::array();
-  RecognizeOptions flatOpt = opt;
-  flatOpt.pyramid = false;
+  Evaluation e;
   for (size_t i = 0; i < n; ++i) {
-    const JsonReader c = cases.At(i);
-    const fs::path dir(a.set);
-    const Truth truth = ReadTruth((dir / c["truth"].String()).string());
-    const Conditions cond = LoadConditions((dir / c["conditions"].String()).string());
-    int bits = 8;
-    const auto t0 = std::chrono::steady_clock::now();
-    const std::clock_t c0 = std::clock();
-    const cv::Mat photo = ReadPhoto((dir / c["photo"].String()).string(), &bits);
-    const RecognitionResult r = Recognize(photo, bits, cond, models, opt);
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    // CPU time of all threads: on a machine shared with other work the wall time alone says little.
-    const double cpu = 1000.0 * static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
-    cpuMs.push_back(cpu);
-    const Outcome o = Score(r, truth, ms);
-    outcomes.push_back(o);
-    timings.push_back(r.timing);
-    nlohmann::json line = {{"id", c["id"].String()},
-                           {"object_free", truth.objectFree},
-                           {"true_type", truth.type},
-                           {"detected", o.detected},
-                           {"type", o.type},
-                           {"score", o.score},
-                           {"true_azimuth_deg", truth.azimuth_deg},
-                           {"azimuth_deg", o.azimuth_deg},
-                           {"azimuth_error_deg", o.azimuthError_deg},
-                           {"position_error_px", o.positionError_px},
-                           {"type_correct", o.typeCorrect},
-                           {"latency_ms", ms},
-                           {"cpu_ms", cpu},
-                           {"timing_ms", TimingJson(r.timing)}};
-    if (a.compareFlat) {
-      // The same photo by the flat full-resolution search (§6.2.3's baseline): do both give the same answer?
-      const auto f0 = std::chrono::steady_clock::now();
-      const RecognitionResult rf = Recognize(photo, bits, cond, models, flatOpt);
-      const double fms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - f0).count();
-      const Outcome of = Score(rf, truth, fms);
-      flatOutcomes.push_back(of);
-      flatMs.push_back(fms);
-      const bool same = SameAnswer(r, rf, models);
-      agree += same;
-      ++compared;
-      line["flat"] = {{"detected", of.detected},
-                      {"type", of.type},
-                      {"azimuth_deg", of.azimuth_deg},
-                      {"position_px", {rf.best.position_px.x, rf.best.position_px.y}},
-                      {"latency_ms", fms},
-                      {"same_answer", same}};
-    }
-    lines.push_back(line);
-    if (!a.quiet) std::cerr << fmt::format("\r[{}/{}] {}   ", i + 1, n, c["id"].String()) << std::flush;
+    EvaluateCase(a, cases.At(i), models, opt, e);
+    if (!a.quiet) std::cerr << fmt::format("\r[{}/{}] {}   ", i + 1, n, cases.At(i)["id"].String()) << std::flush;
   }
   if (!a.quiet) std::cerr << "\n";
-  nlohmann::json j = MetricsJson(Summarize(outcomes));
-  // Median of every phase of the time breakdown (docs/recognition.md).
-  auto median = [&](auto field) {
-    std::vector<double> v;
-    for (const RecognitionTiming& t : timings) v.push_back(static_cast<double>(field(t)));
-    return Quantile(v, 0.5);
-  };
-  j["timing_median_ms"] = {{"total", median([](const RecognitionTiming& t) { return t.total_ms; })},
-                           {"psf", median([](const RecognitionTiming& t) { return t.psf_ms; })},
-                           {"render", median([](const RecognitionTiming& t) { return t.render_ms; })},
-                           {"correlate", median([](const RecognitionTiming& t) { return t.correlate_ms; })},
-                           {"sweep", median([](const RecognitionTiming& t) { return t.sweep_ms; })},
-                           {"refine", median([](const RecognitionTiming& t) { return t.refine_ms; })},
-                           {"azimuth", median([](const RecognitionTiming& t) { return t.azimuth_ms; })}};
-  j["cpu_median_ms"] = Quantile(cpuMs, 0.5);
-  j["work_median"] = {{"references", median([](const RecognitionTiming& t) { return t.references; })},
-                      {"rays", median([](const RecognitionTiming& t) { return t.rays; })},
-                      {"rays_saved_by_reuse", median([](const RecognitionTiming& t) { return t.raysSavedByReuse; })}};
-  if (a.compareFlat) {
-    nlohmann::json f = MetricsJson(Summarize(flatOutcomes));
-    f["same_answer"] = agree;
-    f["compared"] = compared;
-    f["agreement"] = compared ? double(agree) / compared : 0.0;
-    const double pm = Quantile(
-        [&] {
-          std::vector<double> v;
-          for (const Outcome& o : outcomes) v.push_back(o.latency_ms);
-          return v;
-        }(),
-        0.5);
-    f["speedup_median"] = pm > 0 ? Quantile(flatMs, 0.5) / pm : 0.0;
-    j["flat"] = f;
-  }
+  const nlohmann::json j = SummaryJson(e, a.compareFlat);
   if (!a.outcomes.empty()) {
     std::string text;
-    for (const auto& l : lines) text += l.dump() + "\n";
+    for (const auto& l : e.lines) text += l.dump() + "\n";
     WriteFileAtomically(a.outcomes, text);
   }
   if (!a.out.empty()) WriteFileAtomically(a.out, j.dump(2) + "\n");

@@ -4,7 +4,6 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
-#include <atomic>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -43,17 +42,21 @@ void CheckWritable(const std::string& path) {
 }
 
 std::string CreateTemporaryBeside(const std::string& path) {
-  static std::atomic<int> counter{0};
   const std::filesystem::path target(path);
   const std::filesystem::path dir = DirectoryOf(target);
-  const std::filesystem::path tmp =
-      dir / fmt::format(".{}.tmp{}-{}{}", target.stem().string(), ::getpid(), counter++, target.extension().string());
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
-  if (fd < 0)
-    throw InputError(path, "",
-                     fmt::format("cannot write: cannot create a file in {}: {}", dir.string(), std::strerror(errno)));
-  ::close(fd);
-  return tmp.string();
+  // Exclusive creation picks a free name: no counter shared between threads is needed.
+  for (int n = 0;; ++n) {
+    const std::filesystem::path tmp =
+        dir / fmt::format(".{}.tmp{}-{}{}", target.stem().string(), ::getpid(), n, target.extension().string());
+    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+    if (fd >= 0) {
+      ::close(fd);
+      return tmp.string();
+    }
+    if (errno != EEXIST || n >= 100000)
+      throw InputError(path, "",
+                       fmt::format("cannot write: cannot create a file in {}: {}", dir.string(), std::strerror(errno)));
+  }
 }
 
 void WriteAtomically(const std::string& path, const std::function<void(const std::string& temporary)>& write) {
