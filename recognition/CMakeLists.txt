@@ -5,6 +5,16 @@ etalon_add_module(NAME recognition
     src/correlation.cpp
     src/evaluation.cpp
     src/photometry.cpp
-    src/psf.cpp
+    src/psf/abel.cpp
+    src/psf/edge_detection.cpp
+    src/psf/edge_model.cpp
+    src/psf/esf.cpp
+    src/psf/gaussian_fit.cpp
+    src/psf/grey_image.cpp
+    src/psf/kernel_fit.cpp
+    src/psf/measured_fit.cpp
+    src/psf/noise.cpp
+    src/psf/psf.cpp
+    src/psf/psf_model.cpp
     src/recognizer.cpp
   DEPS etalon::pyramid etalon::renderer opencv_imgproc Eigen3::Eigen TBB::tbb fmt::fmt)

@@ -1,6 +1,10 @@
 etalon_add_test(NAME recognition_tests
   SOURCES
+    abel_test.cpp
     correlation_test.cpp
+    edge_photo.cpp
+    noise_test.cpp
+    psf_model_test.cpp
     psf_test.cpp
     recognizer_test.cpp
   DEPS etalon::recognition etalon::pyramid etalon::renderer)

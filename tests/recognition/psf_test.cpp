@@ -1,10 +1,9 @@
-// Tests of PSF and noise estimation (Ivanov & Batrakov 1995, §6.2.4; slanted edge after ISO 12233).
+// Tests of PSF estimation (Ivanov & Batrakov 1995, §6.2.4; slanted edge after ISO 12233).
 // Every synthetic photo comes from a fixed seed, printed through SCOPED_TRACE when an assertion fails.
 #include "etalon/recognition/psf.h"
 
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -14,128 +13,18 @@
 #include <string>
 #include <vector>
 
+#include "edge_photo.h"
+#include "etalon/core/math.h"
+#include "etalon/recognition/noise.h"
+
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
-// How the blur is applied to the synthetic photo.
-//  Discrete: the 16x16-supersampled (antialiased) step is blurred on the pixel grid by cv::GaussianBlur,
-//            i.e. exactly what etalon does to a rendered reference.
-//  Optical:  the blur acts before the pixel integrates: each of the 16x16 subsamples takes the
-//            analytically blurred step Phi(d / sigma), i.e. a continuous Gaussian optic, then the pixel.
-enum class Blur { Discrete, Optical };
-
-struct EdgeSpec {
-  double angle_deg = 5.0;  // direction of the edge line, from +x towards +y
-  double sigma = 1.0;      // Gaussian blur, px
-  double noise = 2.0;      // additive Gaussian noise, 8-bit units
-  bool flip = false;       // polarity
-  std::uint64_t seed = 1;
-  double dark = 60.0, bright = 190.0;
-  int size = 256;
-  Blur blur = Blur::Discrete;
-};
-
-std::string Describe(const EdgeSpec& s) {
-  char buf[160];
-  std::snprintf(buf, sizeof buf, "seed=%llu angle=%.1f sigma=%.2f noise=%.1f flip=%d dark=%.0f bright=%.0f %s",
-                static_cast<unsigned long long>(s.seed), s.angle_deg, s.sigma, s.noise, s.flip ? 1 : 0, s.dark,
-                s.bright, s.blur == Blur::Discrete ? "discrete" : "optical");
-  return buf;
-}
-
-// Coverage (0..1) of the bright half-plane over each pixel, supersampled 16x16, on a padded canvas so that
-// the blur sees the edge continue past the photo's border; then Gaussian blur, crop.
-cv::Mat RenderCoverage(int size, double angle_deg, double cx, double cy, bool flip, double sigma,
-                       Blur blur = Blur::Discrete) {
-  if (blur == Blur::Optical) {
-    const double a = angle_deg * kPi / 180.0;
-    const double nx = -std::sin(a) * (flip ? -1.0 : 1.0), ny = std::cos(a) * (flip ? -1.0 : 1.0);
-    const double reach = 6.0 * sigma + 1.0;
-    // Phi(ds / sigma) tabulated every 1/1024 px (linear interpolation error < 1e-7 of the contrast).
-    const double step = 1.0 / 1024.0, lo = -reach - 1.0;
-    std::vector<double> tab(static_cast<size_t>(std::ceil(2.0 * (reach + 1.0) / step)) + 2);
-    for (size_t i = 0; i < tab.size(); ++i)
-      tab[i] = 0.5 * std::erfc(-(lo + static_cast<double>(i) * step) / (sigma * std::sqrt(2.0)));
-    auto phi = [&](double ds) {
-      const double u = (ds - lo) / step;
-      const size_t i = static_cast<size_t>(u);
-      const double f = u - static_cast<double>(i);
-      return tab[i] * (1.0 - f) + tab[i + 1] * f;
-    };
-    cv::Mat cov(size, size, CV_32F);
-    for (int y = 0; y < size; ++y)
-      for (int x = 0; x < size; ++x) {
-        const double d = nx * (x - cx) + ny * (y - cy);
-        double v = d > reach ? 1.0 : 0.0;
-        if (std::abs(d) <= reach) {
-          v = 0.0;
-          for (int i = 0; i < 16; ++i)
-            for (int j = 0; j < 16; ++j) {
-              const double ds = d + nx * ((j + 0.5) / 16.0 - 0.5) + ny * ((i + 0.5) / 16.0 - 0.5);
-              v += phi(ds);
-            }
-          v /= 256.0;
-        }
-        cov.at<float>(y, x) = static_cast<float>(v);
-      }
-    return cov;
-  }
-  const int pad = static_cast<int>(std::ceil(4.0 * sigma)) + 4;
-  const int n = size + 2 * pad;
-  const double a = angle_deg * kPi / 180.0;
-  const double nx = -std::sin(a) * (flip ? -1.0 : 1.0), ny = std::cos(a) * (flip ? -1.0 : 1.0);
-  cv::Mat cov(n, n, CV_32F);
-  for (int y = 0; y < n; ++y) {
-    for (int x = 0; x < n; ++x) {
-      const double px = x - pad, py = y - pad;
-      const double d = nx * (px - cx) + ny * (py - cy);
-      double v;
-      if (d > 0.75) {
-        v = 1.0;
-      } else if (d < -0.75) {
-        v = 0.0;
-      } else {
-        int in = 0;
-        for (int i = 0; i < 16; ++i)
-          for (int j = 0; j < 16; ++j) {
-            const double sx = px - 0.5 + (j + 0.5) / 16.0, sy = py - 0.5 + (i + 0.5) / 16.0;
-            if (nx * (sx - cx) + ny * (sy - cy) > 0.0) ++in;
-          }
-        v = in / 256.0;
-      }
-      cov.at<float>(y, x) = static_cast<float>(v);
-    }
-  }
-  cv::Mat blurred;
-  if (sigma > 0.0) {
-    const int k = 2 * static_cast<int>(std::ceil(4.0 * sigma)) + 1;
-    cv::GaussianBlur(cov, blurred, cv::Size(k, k), sigma, sigma, cv::BORDER_REPLICATE);
-  } else {
-    blurred = cov;
-  }
-  return blurred(cv::Rect(pad, pad, size, size)).clone();
-}
-
-// Levels + noise, rounded and saturated to 8 bits.
-cv::Mat Quantise8(const cv::Mat& cov, double dark, double bright, double noise, std::mt19937_64& rng) {
-  std::normal_distribution<double> nd(0.0, 1.0);
-  cv::Mat out(cov.size(), CV_8U);
-  for (int y = 0; y < cov.rows; ++y)
-    for (int x = 0; x < cov.cols; ++x) {
-      const double v = dark + (bright - dark) * static_cast<double>(cov.at<float>(y, x)) + noise * nd(rng);
-      out.at<std::uint8_t>(y, x) = cv::saturate_cast<std::uint8_t>(std::lround(v));
-    }
-  return out;
-}
-
-cv::Mat RenderEdge(const EdgeSpec& s) {
-  std::mt19937_64 rng(s.seed);
-  std::uniform_real_distribution<double> off(-3.0, 3.0);
-  const double cx = 0.5 * (s.size - 1) + off(rng), cy = 0.5 * (s.size - 1) + off(rng);
-  const cv::Mat cov = RenderCoverage(s.size, s.angle_deg, cx, cy, s.flip, s.sigma, s.blur);
-  return Quantise8(cov, s.dark, s.bright, s.noise, rng);
-}
+using etalon::kPi;
+using etalon::test::Blur;
+using etalon::test::Describe;
+using etalon::test::EdgeSpec;
+using etalon::test::Quantise8;
+using etalon::test::RenderEdge;
 
 double AngleError(double a, double b) {
   double d = std::fmod(std::abs(a - b), 180.0);
@@ -470,167 +359,6 @@ TEST(PsfEstimate, PillboxBlurPicksMeasuredPsf) {
   std::printf("pillbox r=3: sigma_g=%.3f res_g=%.3f res_m=%.3f kernel %dx%d, k(2)/k(0)=%.3f, mass(r<=3.5)=%.3f\n",
               est.gaussian_sigma_px, est.fit_residual_gaussian, est.fit_residual_measured, k.rows, k.cols, ratio,
               inside);
-}
-
-// Noise estimation must not be fooled by texture and edges filling most of the picture.
-TEST(NoiseSigma, RobustToTextureAndEdges) {
-  std::mt19937_64 rng(2718);
-  SCOPED_TRACE("seed=2718");
-  std::normal_distribution<double> nd(0.0, 1.0);
-  cv::Mat img(256, 256, CV_32F);
-  for (int y = 0; y < 256; ++y)
-    for (int x = 0; x < 256; ++x) {
-      double v = 100.0 + 0.1 * x - 0.05 * y;                            // shading: the plane fit absorbs it
-      if (x < 200) v += 40.0 * std::sin(0.7 * x) * std::cos(0.45 * y);  // texture over 78% of the picture
-      if ((x / 23 + y / 31) % 2 == 0 && x < 200) v += 60.0;             // and a checkerboard of edges
-      img.at<float>(y, x) = static_cast<float>(v + 3.0 * nd(rng));
-    }
-  cv::Rect where;
-  const double s = etalon::EstimateNoiseSigma(img, &where);
-  EXPECT_NEAR(s, 3.0, 0.3);
-  EXPECT_GE(where.x, 192);
-  // Noise-only picture: essentially unbiased (pooled over all tiles).
-  cv::Mat pure(256, 256, CV_32F);
-  for (int y = 0; y < 256; ++y)
-    for (int x = 0; x < 256; ++x) pure.at<float>(y, x) = static_cast<float>(5.0 * nd(rng));
-  EXPECT_NEAR(etalon::EstimateNoiseSigma(pure), 5.0, 0.1);
-}
-
-// ---------------------------------------------------------------------------------------------------------
-// Abel inversion: an analytic Gaussian LSF L(x) = exp(-x^2/2s^2)/(sqrt(2 pi) s) must invert to the 2-D
-// Gaussian h(r) = exp(-r^2/2s^2)/(2 pi s^2), and its sampled kernel must equal the 2-D Gaussian kernel.
-TEST(AbelInversion, GaussianLsfGivesGaussianPsf) {
-  for (double s : {0.8, 1.5, 3.0, 6.0}) {
-    SCOPED_TRACE(s);
-    const double dx = 0.25;
-    const int n = static_cast<int>(std::ceil(8.0 * s / dx)) + 1;
-    std::vector<double> lsf(static_cast<size_t>(n));
-    for (int i = 0; i < n; ++i) {
-      const double x = i * dx;
-      lsf[static_cast<size_t>(i)] = std::exp(-0.5 * x * x / (s * s)) / (std::sqrt(2.0 * kPi) * s);
-    }
-    const std::vector<double> h = etalon::InverseAbel(lsf, dx);
-    ASSERT_EQ(h.size(), lsf.size());
-    const double h0 = 1.0 / (2.0 * kPi * s * s);
-    double max_rel = 0;
-    for (int k = 0; k < n; ++k) {
-      const double r = k * dx;
-      const double truth = h0 * std::exp(-0.5 * r * r / (s * s));
-      ASSERT_TRUE(std::isfinite(h[static_cast<size_t>(k)]));
-      max_rel = std::max(max_rel, std::abs(h[static_cast<size_t>(k)] - truth) / h0);
-    }
-    // Tolerance: the linear-shell discretisation error is that of linear interpolation, about
-    // (dx/s)^2 / 8 of the peak; allowed: (dx/s)^2 / 4, i.e. 2.4% at s = 0.8 and 0.17% at s = 6 (plus 1e-4).
-    const double tol = 0.25 * (dx / s) * (dx / s) + 1e-4;
-    EXPECT_LT(max_rel, tol);
-    const int radius = std::max(1, static_cast<int>(std::ceil(3.5 * s)));
-    const cv::Mat k = etalon::KernelFromRadialProfile(h, dx, radius);
-    const cv::Mat g = Outer(etalon::MakeGaussianKernel(s));
-    ASSERT_EQ(k.size(), g.size());
-    double maxdiff = 0, maxg = 0;
-    cv::minMaxLoc(cv::abs(k - g), nullptr, &maxdiff);
-    cv::minMaxLoc(g, nullptr, &maxg);
-    // Tolerance: max |kernel difference| below the same fraction of the kernel's peak.
-    EXPECT_LT(maxdiff, tol * maxg) << "maxdiff=" << maxdiff << " peak=" << maxg;
-    std::printf("Abel sigma=%.1f: max |h - h_true| / h(0) = %.2e, max |K - G| / max G = %.2e\n", s, max_rel,
-                maxdiff / maxg);
-  }
-}
-
-TEST(AbelInversion, RegularisedInversionOfNoisyLsf) {
-  std::mt19937_64 rng(99);
-  SCOPED_TRACE("seed=99");
-  std::normal_distribution<double> nd(0.0, 1.0);
-  const double s = 2.0, dx = 0.25;
-  const int n = 80;
-  std::vector<double> lsf(n);
-  const double l0 = 1.0 / (std::sqrt(2.0 * kPi) * s);
-  for (int i = 0; i < n; ++i) {
-    const double x = i * dx;
-    lsf[static_cast<size_t>(i)] = l0 * std::exp(-0.5 * x * x / (s * s)) + 0.002 * l0 * nd(rng);
-  }
-  const auto h = etalon::InverseAbel(lsf, dx, 1e-3);
-  ASSERT_EQ(h.size(), lsf.size());
-  const double h0 = 1.0 / (2.0 * kPi * s * s);
-  for (int k = 0; k < n; ++k) {
-    const double r = k * dx;
-    EXPECT_NEAR(h[static_cast<size_t>(k)], h0 * std::exp(-0.5 * r * r / (s * s)), 0.05 * h0) << k;
-  }
-  EXPECT_TRUE(etalon::InverseAbel({}, 0.25).empty());
-  EXPECT_TRUE(etalon::InverseAbel({1.0, 0.5}, 0.0).empty());
-}
-
-// ---------------------------------------------------------------------------------------------------------
-TEST(Kernels, SumToOneOddSizeAndRadius) {
-  for (double s : {0.0, 0.1, 0.3, 0.7, 1.0, 2.5, 10.0}) {
-    SCOPED_TRACE(s);
-    const cv::Mat k = etalon::MakeGaussianKernel(s);
-    EXPECT_EQ(k.type(), CV_32F);
-    EXPECT_EQ(k.cols, 1);
-    const int r = std::max(1, static_cast<int>(std::ceil(3.5 * s)));
-    EXPECT_EQ(k.rows, 2 * r + 1);
-    EXPECT_NEAR(cv::sum(k)[0], 1.0, 1e-6);
-    const auto psf = etalon::MakeGaussianPsf(s);
-    EXPECT_EQ(psf.kernel.rows, 2 * r + 1);
-    EXPECT_EQ(psf.kernel.cols, 2 * r + 1);
-    EXPECT_NEAR(cv::sum(psf.kernel)[0], 1.0, 1e-5);
-  }
-  // The discrete kernel's variance is sigma^2 (for small sigma, plain point samples would fall far short);
-  // the truncation at 3.5 sigma costs up to 0.4% of it.
-  for (double s : {0.2, 0.3, 0.5, 0.7, 1.0, 2.0, 4.0}) {
-    const cv::Mat k = etalon::MakeGaussianKernel(s);
-    double var = 0;
-    for (int i = 0; i < k.rows; ++i) var += static_cast<double>(k.at<float>(i, 0)) * std::pow(i - k.rows / 2, 2.0);
-    EXPECT_NEAR(var, s * s, 5e-3 * s * s + 1e-6) << s;
-  }
-  const cv::Mat kr = etalon::KernelFromRadialProfile({1.0, 0.8, 0.4, 0.1}, 0.5);
-  EXPECT_EQ(kr.rows % 2, 1);
-  EXPECT_NEAR(cv::sum(kr)[0], 1.0, 1e-6);
-  EXPECT_NEAR(cv::sum(etalon::MakeGaussianKernel(std::nan("")))[0], 1.0, 1e-6);
-}
-
-TEST(Blur, ConstantImageStaysConstant) {
-  const cv::Mat img(64, 80, CV_32F, cv::Scalar(123.25));
-  etalon::PsfModel m = etalon::MakeGaussianPsf(2.3);
-  for (int pass = 0; pass < 2; ++pass) {
-    const cv::Mat out = etalon::BlurWithPsf(img, m);
-    ASSERT_EQ(out.size(), img.size());
-    ASSERT_EQ(out.type(), CV_32F);
-    double mn, mx;
-    cv::minMaxLoc(out, &mn, &mx);
-    EXPECT_NEAR(mn, 123.25, 1e-3);
-    EXPECT_NEAR(mx, 123.25, 1e-3);
-    m.kind = etalon::PsfModel::Kind::Measured;
-    m.kernel = etalon::KernelFromRadialProfile({1.0, 0.9, 0.5, 0.2, 0.05}, 0.7);
-  }
-}
-
-TEST(Blur, SeparableMatchesFullKernelAndConvolutionOrientation) {
-  cv::Mat img(96, 128, CV_32F);
-  cv::RNG rng(1234);
-  rng.fill(img, cv::RNG::UNIFORM, 0.0, 255.0);
-  const etalon::PsfModel g = etalon::MakeGaussianPsf(1.7);
-  etalon::PsfModel full = g;
-  full.kind = etalon::PsfModel::Kind::Measured;
-  const cv::Mat a = etalon::BlurWithPsf(img, g), b = etalon::BlurWithPsf(img, full);
-  double maxdiff;
-  cv::minMaxLoc(cv::abs(a - b), nullptr, &maxdiff);
-  EXPECT_LT(maxdiff, 1e-3);
-  // Convolution, not correlation: a delta reproduces an asymmetric kernel unflipped.
-  cv::Mat delta = cv::Mat::zeros(15, 15, CV_32F);
-  delta.at<float>(7, 7) = 1.0f;
-  etalon::PsfModel asym;
-  asym.kind = etalon::PsfModel::Kind::Measured;
-  asym.kernel = (cv::Mat_<float>(3, 3) << 0.0f, 0.5f, 0.0f, 0.0f, 0.2f, 0.3f, 0.0f, 0.0f, 0.0f);
-  const cv::Mat out = etalon::BlurWithPsf(delta, asym);
-  EXPECT_NEAR(static_cast<double>(out.at<float>(6, 7)), 0.5, 1e-6);
-  EXPECT_NEAR(static_cast<double>(out.at<float>(7, 8)), 0.3, 1e-6);
-  EXPECT_NEAR(static_cast<double>(out.at<float>(7, 7)), 0.2, 1e-6);
-  // Other depths and channels are accepted and come back as float of the same shape.
-  const cv::Mat c8(20, 30, CV_8UC3, cv::Scalar(10, 20, 30));
-  const cv::Mat oc = etalon::BlurWithPsf(c8, g);
-  EXPECT_EQ(oc.type(), CV_32FC3);
-  EXPECT_NEAR(oc.at<cv::Vec3f>(10, 15)[2], 30.0f, 1e-3f);
 }
 
 // The measured PSF of a Gaussian edge (forced through the same code path as any PSF) must resemble the
