@@ -1,17 +1,18 @@
 # The bottom of the module graph: errors, JSON reading, image I/O and codecs, date and time, colour,
-# the seeded RNG, atomic file writing and small planar geometry. Every other module depends on it.
+# the seeded RNG, atomic file writing, small planar geometry and the one Gaussian kernel. Every other module depends on it.
 etalon_add_module(NAME core
   SOURCES
     src/atomic_file.cpp
     src/colour.cpp
     src/datetime.cpp
     src/error.cpp
+    src/gaussian.cpp
     src/geometry2d.cpp
     src/image_codecs.cpp
     src/image_io.cpp
     src/json_reader.cpp
     src/rng.cpp
-  DEPS glm::glm nlohmann_json::nlohmann_json fmt::fmt opencv_core)
+  DEPS glm::glm nlohmann_json::nlohmann_json fmt::fmt opencv_core opencv_imgproc)
 target_link_libraries(etalon_core PRIVATE PNG::PNG JPEG::JPEG ${CMAKE_DL_LIBS})
 
 # OpenImageIO behind a C interface (src/oiio_module.h), dlopen'ed by image_io.cpp on the first image that

@@ -3,44 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <opencv2/imgproc.hpp>
 
 #include "etalon/core/error.h"
 #include "etalon/core/image_io.h"
 
 namespace etalon {
-
-int GaussianKernelRadius(double sigma_px) {
-  if (!(sigma_px > 0) || !std::isfinite(sigma_px)) return 0;
-  return std::max(1, static_cast<int>(std::ceil(3.5 * sigma_px)));
-}
-
-cv::Mat GaussianKernel1D(double sigma_px) {
-  const int r = GaussianKernelRadius(sigma_px);
-  cv::Mat k(2 * r + 1, 1, CV_64F);
-  if (r == 0) {
-    k.at<double>(0) = 1.0;
-    return k;
-  }
-  double sum = 0;
-  for (int i = -r; i <= r; ++i) {
-    const double v = std::exp(-0.5 * (i * i) / (sigma_px * sigma_px));
-    k.at<double>(i + r) = v;
-    sum += v;
-  }
-  k /= sum;
-  return k;
-}
-
-cv::Mat GaussianBlurLinear(const cv::Mat& image, double sigma_px) {
-  ETALON_CHECK(image.depth() == CV_32F, "GaussianBlurLinear expects a CV_32F image");
-  if (GaussianKernelRadius(sigma_px) == 0) return image.clone();
-  cv::Mat k;
-  GaussianKernel1D(sigma_px).convertTo(k, CV_32F);
-  cv::Mat out;
-  cv::sepFilter2D(image, out, CV_32F, k, k, cv::Point(-1, -1), 0.0, cv::BORDER_REPLICATE);
-  return out;
-}
 
 cv::Mat ExposeEncodeQuantise(const cv::Mat& radiance, const SensorParams& sensor, Rng& rng, cv::Mat* clean) {
   ETALON_CHECK(radiance.type() == CV_32FC3, "ExposeEncodeQuantise expects CV_32FC3");

@@ -17,6 +17,7 @@
 #include "etalon/core/atomic_file.h"
 #include "etalon/core/colour.h"
 #include "etalon/core/error.h"
+#include "etalon/core/gaussian.h"
 #include "etalon/core/geometry2d.h"
 #include "etalon/core/image_io.h"
 #include "etalon/core/json_interop.h"
@@ -458,7 +459,7 @@ SynthCase SynthGenerator::Generate(int index) const {
 
   const cv::Rect inner(pad, pad, o.width, o.height);
   const cv::Mat radiance = o.povray ? RenderWithPovray(scene, o.supersample, c.id) : r.radiance;
-  const cv::Mat blurred = GaussianBlurLinear(radiance, psfSigma)(inner);
+  const cv::Mat blurred = GaussianBlur(radiance, psfSigma)(inner);
   const cv::Mat id = r.id(inner);
   // Exposure: a surface of the part's albedo facing the sun (plus the full sky) maps to whiteLevel.
   const double albedo = std::max(Luminance(model.materials[0].albedo), 0.05);

@@ -5,16 +5,9 @@
 #include <opencv2/imgproc.hpp>
 
 #include "etalon/core/colour.h"
+#include "etalon/core/gaussian.h"
 
 namespace etalon {
-
-cv::Mat GaussianBlurSigma(const cv::Mat& image, double sigma) {
-  if (!(sigma >= 0.05)) return image.clone();
-  const int r = std::max(1, static_cast<int>(std::ceil(3.5 * sigma)));
-  cv::Mat out;
-  cv::GaussianBlur(image, out, cv::Size(2 * r + 1, 2 * r + 1), sigma, sigma, cv::BORDER_REPLICATE);
-  return out;
-}
 
 double LevelSigma(double psfSigma_px, int level, int samplesPerSide) {
   const double s = std::ldexp(1.0, level);
@@ -96,8 +89,7 @@ Reference RenderReference(const ReferenceRequest& req) {
   ref.stats = vs.stats;
   ref.stats.shadowRays = sh.stats.shadowRays;
   ref.stats.shadowRaysSkipped = sh.stats.shadowRaysSkipped;
-  ref.image =
-      GaussianBlurSigma(LuminanceImage(sh.radiance), LevelSigma(req.psfSigma_px, req.level, req.samplesPerSide));
+  ref.image = GaussianBlur(LuminanceImage(sh.radiance), LevelSigma(req.psfSigma_px, req.level, req.samplesPerSide));
   ref.mask = cv::Mat(vs.height, vs.width, CV_8U);
   ref.objectMask = cv::Mat(vs.height, vs.width, CV_8U);
   const int aov = vs.AovSample();

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "etalon/core/colour.h"
+#include "etalon/core/gaussian.h"
 
 namespace etalon {
 
@@ -186,7 +187,7 @@ Reference ReferenceSynthesizer::Level(int level) {
       const size_t c = static_cast<size_t>(2 * i + 1) * static_cast<size_t>(gw) + static_cast<size_t>(2 * j + 1);
       ref.mask.at<std::uint8_t>(i, j) = (id[c] >= 2 || (id[c] == 1 && shadow[c])) ? 255 : 0;
     }
-  ref.image = GaussianBlurSigma(img, NodeLevelSigma(m.req.psfSigma_px, level));
+  ref.image = GaussianBlur(img, NodeLevelSigma(m.req.psfSigma_px, level));
   ref.visible = m.originSeen && cv::countNonZero(ref.mask) > 0;
 
   m.level = level;

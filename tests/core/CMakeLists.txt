@@ -3,6 +3,7 @@ etalon_add_test(NAME core_tests
     atomic_file_test.cpp
     colour_test.cpp
     datetime_test.cpp
+    gaussian_test.cpp
     geometry2d_test.cpp
     image_io_test.cpp
     json_reader_test.cpp

@@ -320,30 +320,6 @@ TEST(Synth, NoiseAndBlurChangeNothingElse) {
   }
 }
 
-TEST(Synth, GaussianKernel) {
-  EXPECT_EQ(GaussianKernelRadius(0.0), 0);
-  EXPECT_EQ(GaussianKernelRadius(0.2), 1);
-  EXPECT_EQ(GaussianKernelRadius(1.0), 4);
-  EXPECT_EQ(GaussianKernelRadius(3.0), 11);
-  for (double s : {0.5, 1.3, 3.0}) {
-    const cv::Mat k = GaussianKernel1D(s);
-    const int r = GaussianKernelRadius(s);
-    ASSERT_EQ(k.rows, 2 * r + 1);
-    double sum = 0, var = 0;
-    for (int i = -r; i <= r; ++i) sum += k.at<double>(i + r), var += i * i * k.at<double>(i + r);
-    EXPECT_NEAR(sum, 1.0, 1e-12);
-    EXPECT_NEAR(std::sqrt(var), s, 0.02 * s + 0.05);
-  }
-  // A point blurs into the kernel's outer product.
-  cv::Mat img(31, 31, CV_32F, cv::Scalar(0));
-  img.at<float>(15, 15) = 1;
-  const cv::Mat b = GaussianBlurLinear(img, 2.0);
-  const cv::Mat k = GaussianKernel1D(2.0);
-  EXPECT_NEAR(b.at<float>(15, 15), k.at<double>(7) * k.at<double>(7), 1e-6);
-  EXPECT_NEAR(b.at<float>(15, 18), k.at<double>(7) * k.at<double>(10), 1e-6);
-  EXPECT_NEAR(cv::sum(b)[0], 1.0, 1e-5);
-}
-
 TEST(Synth, ObjectFreeCasesShowOnlyTheBelt) {
   for (const SynthCase& c : SmallSet()) {
     if (!c.truth["object_free"].get<bool>()) continue;

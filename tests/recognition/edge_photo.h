@@ -11,7 +11,8 @@ namespace etalon::test {
 
 // How the blur is applied to the synthetic photo.
 //  Discrete: the 16x16-supersampled (antialiased) step is blurred on the pixel grid by cv::GaussianBlur,
-//            i.e. exactly what etalon does to a rendered reference.
+//            the plain sampled Gaussian: a grid blur like the one etalon gives a rendered reference (its
+//            own kernel, core/gaussian.h, is the same from 1.5 px on and has the full variance below).
 //  Optical:  the blur acts before the pixel integrates: each of the 16x16 subsamples takes the
 //            analytically blurred step Phi(d / sigma), i.e. a continuous Gaussian optic, then the pixel.
 enum class Blur { Discrete, Optical };

@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "etalon/core/error.h"
+#include "etalon/core/gaussian.h"
 #include "etalon/core/image_io.h"
 #include "etalon/core/json_interop.h"
 #include "etalon/pyramid/reference.h"
@@ -27,7 +28,7 @@ cv::Mat SimulatePhoto(const SceneDescription& scene, const PhotoChain& chain, Rn
   d.settings.shadows = true;
   d.settings.samplesPerPixel = chain.supersample * chain.supersample;
   const RenderOutput r = Render(BuildScene(d));
-  const cv::Mat blurred = GaussianBlurLinear(r.radiance, chain.psfSigma_px)(cv::Rect(pad, pad, W, H));
+  const cv::Mat blurred = GaussianBlur(r.radiance, chain.psfSigma_px)(cv::Rect(pad, pad, W, H));
   return ExposeEncodeQuantise(blurred, chain.sensor, noise);
 }
 

@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "etalon/core/error.h"
+#include "etalon/core/gaussian.h"
 
 namespace etalon {
 namespace {
@@ -14,31 +15,6 @@ cv::Mat IdentityKernel() {
   cv::Mat k = cv::Mat::zeros(3, 3, CV_32F);
   k.at<float>(1, 1) = 1.0f;
   return k;
-}
-
-// Variance of the untruncated sampled Gaussian of width s.
-double SampledVariance(double s) {
-  const int rr = static_cast<int>(std::ceil(8.0 * s)) + 2;
-  double sum = 0, var = 0;
-  for (int i = -rr; i <= rr; ++i) {
-    const double e = std::exp(-0.5 * (i / s) * (i / s));
-    sum += e;
-    var += e * i * i;
-  }
-  return var / sum;
-}
-
-// The width whose sampled Gaussian has the discrete variance sigma^2 (bisection, 60 halvings).
-double VarianceMatchedWidth(double sigma_px) {
-  double lo = 0.5 * sigma_px, hi = 3.0 * sigma_px + 0.5;
-  for (int it = 0; it < 60; ++it) {
-    const double mid = 0.5 * (lo + hi);
-    if (SampledVariance(mid) < sigma_px * sigma_px)
-      lo = mid;
-    else
-      hi = mid;
-  }
-  return 0.5 * (lo + hi);
 }
 
 // Radius (px, at least 1) enclosing 99.9% of the volume 2 pi int h(r) r dr of the profile hp sampled every
@@ -60,28 +36,14 @@ int VolumeRadius(const std::vector<double>& hp, double dr) {
 }  // namespace
 
 cv::Mat MakeGaussianKernel(double sigma_px) {
-  if (!std::isfinite(sigma_px) || sigma_px <= 1e-6) {
+  // A PSF kernel has at least 3 taps (radius >= 1), so the identity is {0, 1, 0}.
+  if (GaussianKernelRadius(sigma_px) == 0) {
     cv::Mat k = cv::Mat::zeros(3, 1, CV_32F);
     k.at<float>(1, 0) = 1.0f;
     return k;
   }
-  // Radius 3.5 sigma keeps 99.95% of the 1-D mass; capped so that absurd sigmas cannot exhaust memory.
-  const int r = std::clamp(static_cast<int>(std::ceil(3.5 * sigma_px)), 1, 4096);
-  // Point samples of a Gaussian narrower than ~0.6 px blur far less than sigma (at sigma 0.3 the sampled
-  // kernel's variance is that of sigma 0.09): widen the sampled Gaussian until its discrete variance is
-  // sigma^2, since sigma is measured as a continuous blur (§6.2.4) and the reference must get the same
-  // second moment. Taps differ from the plain sampled Gaussian by < 1e-3 at 0.7 px, < 1e-7 from 1 px.
-  const double s_use = sigma_px < 1.5 ? VarianceMatchedWidth(sigma_px) : sigma_px;
-  std::vector<double> v(static_cast<size_t>(2 * r + 1));
-  double sum = 0;
-  for (int i = -r; i <= r; ++i) {
-    const double e = std::exp(-0.5 * (i / s_use) * (i / s_use));
-    v[static_cast<size_t>(i + r)] = e;
-    sum += e;
-  }
-  for (double& e : v) e /= sum;
-  cv::Mat k(2 * r + 1, 1, CV_32F);
-  for (int i = 0; i < 2 * r + 1; ++i) k.at<float>(i, 0) = static_cast<float>(v[static_cast<size_t>(i)]);
+  cv::Mat k;
+  GaussianKernel1D(sigma_px).convertTo(k, CV_32F);
   return k;
 }
 
@@ -96,14 +58,9 @@ PsfModel MakeGaussianPsf(double sigma_px) {
 
 cv::Mat BlurWithPsf(const cv::Mat& image, const PsfModel& psf) {
   if (image.empty()) return cv::Mat();
+  if (psf.kind == PsfModel::Kind::Gaussian || psf.kernel.empty()) return GaussianBlur(image, psf.sigma_px);
   cv::Mat src;
   image.convertTo(src, CV_32F);
-  cv::Mat dst;
-  if (psf.kind == PsfModel::Kind::Gaussian || psf.kernel.empty()) {
-    const cv::Mat k = MakeGaussianKernel(psf.sigma_px);
-    cv::sepFilter2D(src, dst, CV_32F, k, k, cv::Point(-1, -1), 0.0, cv::BORDER_REPLICATE);
-    return dst;
-  }
   cv::Mat k;
   psf.kernel.convertTo(k, CV_32F);
   if (k.channels() != 1) throw InputError("", "", "PSF kernel must have one channel");
@@ -115,6 +72,7 @@ cv::Mat BlurWithPsf(const cv::Mat& image, const PsfModel& psf) {
   }
   cv::Mat kf;
   cv::flip(k, kf, -1);
+  cv::Mat dst;
   cv::filter2D(src, dst, CV_32F, kf, cv::Point(-1, -1), 0.0, cv::BORDER_REPLICATE);
   return dst;
 }

@@ -1,5 +1,6 @@
 // The simulated camera chain of the synthetic photos (§1.7-1.8, simplified): the renderer already integrates
-// the irradiance over each sensor cell (n×n supersampling); here the optics' PSF blurs the linear image, the
+// the irradiance over each sensor cell (n×n supersampling); the optics' PSF blurs the linear image (by
+// GaussianBlur of core/gaussian.h, the kernel recognition blurs its references with); here the
 // exposure scales it, the sensor saturates, the response is sRGB, read noise is added to the encoded signal
 // and the result is quantised to 8 bits.
 #pragma once
@@ -11,14 +12,6 @@
 #include "etalon/renderer/camera_physics.h"
 
 namespace etalon {
-
-// Radius of the sampled Gaussian kernel, max(1, ceil(3.5 sigma)) (the same rule as recognition's
-// MakeGaussianKernel, so a reference blurred with the true sigma uses the same kernel).
-int GaussianKernelRadius(double sigma_px);
-// Normalised 1-D Gaussian sampled at integer offsets -r..r: CV_64F column of size 2r+1. sigma <= 0: {1}.
-cv::Mat GaussianKernel1D(double sigma_px);
-// Separable Gaussian blur of a CV_32F image of any channel count, border replicated; sigma <= 0 copies.
-cv::Mat GaussianBlurLinear(const cv::Mat& image, double sigma_px);
 
 struct SensorParams {
   double exposure = 1;    // linear radiance → [0, 1] display scale (saturates at 1)

@@ -47,7 +47,4 @@ double LevelSigma(double psfSigma_px, int level, int samplesPerSide);
 
 Reference RenderReference(const ReferenceRequest& req);
 
-// Blurs by a Gaussian of `sigma` pixels (separable; identity for sigma < 0.05).
-cv::Mat GaussianBlurSigma(const cv::Mat& image, double sigma);
-
 }  // namespace etalon

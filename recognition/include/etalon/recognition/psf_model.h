@@ -20,18 +20,20 @@ struct PsfModel {
   cv::Mat kernel;
 };
 
-// Sampled, normalised 1-D Gaussian: CV_32F column vector of size 2r+1, r = max(1, ceil(3.5 sigma)).
-// Below ~0.7 px the sampled Gaussian is widened so that the discrete kernel's variance is sigma^2 (plain
-// point samples at sigma 0.3 would only blur by 0.09 px); taps differ from the plain sampled Gaussian by
-// < 1e-3 at 0.7 px and < 1e-7 from 1 px on. The 2-D Gaussian is separable: its kernel is k * k^T. sigma <= 0 (or not
-// finite) gives the identity.
+// The Gaussian PSF's 1-D kernel: etalon's one Gaussian, GaussianKernel1D of core/gaussian.h, as a CV_32F
+// column of size 2r+1, r = max(1, ceil(3.5 sigma)). It is variance-matched (discrete variance sigma^2,
+// since sigma is measured as a continuous blur): below 1.5 px the sampled Gaussian is widened (plain point
+// samples at sigma 0.3 would only blur by 0.09 px); taps differ from the plain sampled Gaussian by < 1e-3
+// at 0.7 px and < 1e-7 from 1 px on. The 2-D Gaussian is separable: its kernel is k * k^T. sigma <= 1e-6
+// (or not finite) gives the identity, with 3 taps {0, 1, 0} like every PSF kernel of radius >= 1.
 cv::Mat MakeGaussianKernel(double sigma_px);
 
 // A Gaussian PsfModel with its 2-D kernel.
 PsfModel MakeGaussianPsf(double sigma_px);
 
 // Blurs by the PSF. image: any depth, any channel count (converted to CV_32F); returns CV_32F of the same
-// size and channels. Gaussian: separable cv::sepFilter2D; Measured: cv::filter2D (true convolution).
+// size and channels. Gaussian: GaussianBlur of core/gaussian.h (separable); Measured: cv::filter2D (true
+// convolution).
 // Border: replicate.
 cv::Mat BlurWithPsf(const cv::Mat& image, const PsfModel& psf);
 
