@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "etalon/core/colour.h"
+#include "etalon/core/gaussian.h"
 #include "etalon/renderer/stage.h"
 
 namespace etalon {
@@ -212,7 +213,7 @@ Reference ReferenceSynthesizer::Level(int level) {
   raysTraced_ += ref.stats.primaryRays + ref.stats.shadowRays;
   cv::Mat image;
   Cubature(g, ref.rect.width >> level, ref.rect.height >> level, image, ref.mask);
-  ref.image = GaussianBlurSigma(image, NodeLevelSigma(m.req.psfSigma_px, level));
+  ref.image = GaussianBlur(image, NodeLevelSigma(m.req.psfSigma_px, level));
   ref.visible = m.originSeen && cv::countNonZero(ref.mask) > 0;
   g.trace.clear();
   m.last = std::move(g);
