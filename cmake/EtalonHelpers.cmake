@@ -24,17 +24,28 @@ function(etalon_add_module)
   target_link_libraries(etalon_${M_NAME} PUBLIC ${M_DEPS} PRIVATE etalon_options)
 endfunction()
 
-# etalon_add_test(NAME <name> SOURCES ... DEPS ...)
-# One GoogleTest executable; ctest discovers each case.
+# The labels of the test suite (docs/testing.md): every ctest test carries exactly one, so that
+# `ctest -L unit` runs the fast deterministic tests only; plain `ctest` still runs them all.
+#   unit        fast, deterministic unit and seeded property tests
+#   stress      the million-ray stress suites and the other long seeded stress runs
+#   crosscheck  the POV-Ray cross-checks (anything that runs the external povray)
+#   cli         a project program (etalon, etalon_render_bench) run as a subprocess: exit codes, stderr,
+#               output files
+set(ETALON_TEST_LABELS unit stress crosscheck cli)
+
+# etalon_add_test(NAME <name> LABELS <label> SOURCES ... DEPS ...)
+# One GoogleTest executable; ctest discovers each case and gives it the label (exactly one).
 function(etalon_add_test)
-  cmake_parse_arguments(T "" "NAME" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(T "" "NAME;LABELS" "SOURCES;DEPS" ${ARGN})
+  if(NOT T_LABELS IN_LIST ETALON_TEST_LABELS)
+    message(FATAL_ERROR "etalon_add_test(${T_NAME}): LABELS must be one of ${ETALON_TEST_LABELS}, not '${T_LABELS}'")
+  endif()
   add_executable(${T_NAME} ${T_SOURCES})
   target_link_libraries(${T_NAME} PRIVATE ${T_DEPS} GTest::gtest GTest::gtest_main etalon_options)
   target_include_directories(${T_NAME} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${T_NAME} PRIVATE
     ETALON_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    ETALON_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
     ETALON_BINARY="$<TARGET_FILE:etalon>")
   set_target_properties(${T_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-  gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS ${T_LABELS})
 endfunction()

@@ -9,7 +9,7 @@ add_subdirectory(renderer)
 if(TARGET etalon_render_bench)
   add_test(NAME render_bench_smoke
            COMMAND $<TARGET_FILE:etalon_render_bench> --quick --out ${CMAKE_BINARY_DIR}/render_bench_smoke)
-  set_tests_properties(render_bench_smoke PROPERTIES TIMEOUT 600)
+  set_tests_properties(render_bench_smoke PROPERTIES TIMEOUT 600 LABELS cli)
 endif()
 add_subdirectory(apps)
 add_subdirectory(recognition)

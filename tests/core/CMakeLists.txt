@@ -1,4 +1,4 @@
-etalon_add_test(NAME core_tests
+etalon_add_test(NAME core_tests LABELS unit
   SOURCES
     atomic_file_test.cpp
     colour_test.cpp

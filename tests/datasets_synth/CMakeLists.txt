@@ -1,4 +1,4 @@
-etalon_add_test(NAME datasets_synth_tests
+etalon_add_test(NAME datasets_synth_tests LABELS unit
   SOURCES
     photo_chain_test.cpp
     synth_test.cpp

@@ -1,4 +1,4 @@
-etalon_add_test(NAME pyramid_tests
+etalon_add_test(NAME pyramid_tests LABELS unit
   SOURCES
     image_pyramid_test.cpp
     reference_test.cpp

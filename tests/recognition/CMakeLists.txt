@@ -1,4 +1,4 @@
-etalon_add_test(NAME recognition_tests
+etalon_add_test(NAME recognition_tests LABELS unit
   SOURCES
     correlation_test.cpp
     psf_test.cpp
