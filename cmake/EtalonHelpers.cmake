@@ -49,3 +49,13 @@ function(etalon_add_test)
   set_target_properties(${T_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS ${T_LABELS})
 endfunction()
+
+# etalon_add_test_support(NAME <name> SOURCES ... DEPS ...)
+# A static library of test helpers (generators, reference solvers, fixtures) shared by test executables;
+# its includes are rooted at tests/ like the tests' own ("renderer/support/ray_comparison.h").
+function(etalon_add_test_support)
+  cmake_parse_arguments(S "" "NAME" "SOURCES;DEPS" ${ARGN})
+  add_library(${S_NAME} STATIC ${S_SOURCES})
+  target_include_directories(${S_NAME} PUBLIC ${PROJECT_SOURCE_DIR}/tests)
+  target_link_libraries(${S_NAME} PUBLIC ${S_DEPS} GTest::gtest PRIVATE etalon_options)
+endfunction()

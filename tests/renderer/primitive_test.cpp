@@ -1,7 +1,11 @@
 #include "etalon/renderer/primitive.h"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "etalon/core/error.h"
@@ -155,6 +159,56 @@ TEST(Shapes, EllipsoidBoundsAreExact) {
   e.Transform(Affine{Mat3(1.0), Vec3(10, 0, 0)});
   EXPECT_NEAR(e.bounds.lo.x, 10, 1e-12);
   EXPECT_NEAR(e.bounds.hi.z, 6, 1e-12);
+}
+
+// Near-degenerate quadrics, exactly (their seeded stress: stress_near_degenerate_test.cpp).
+TEST(NearDegenerateQuadrics, DenormalAndHugeCoefficientsAreNormalisedExactly) {
+  // A sphere typed with coefficients 1e-310 (subnormal) or 1e300: MakeQuadric normalises by a power of
+  // two, so the solid is the unit sphere exactly (1/1e-310 would overflow to inf and give NaNs).
+  for (double scale : {1e-310, 1e-200, 1.0, 1e200, 1e300}) {
+    SCOPED_TRACE(fmt::format("scale {}", scale));
+    const Primitive q = MakeQuadric({-scale, -scale, -scale, 0, 0, 0, 0, 0, 0, scale}, {});
+    SpanList s;
+    q.Intersect(Ray{{0.6, 0, -5}, {0, 0, 1}}, 0, kInf, s);
+    ASSERT_EQ(s.size(), 1);
+    EXPECT_NEAR(s[0].in.t, 5 - 0.8, 1e-14);
+    EXPECT_NEAR(s[0].out.t, 5 + 0.8, 1e-14);
+    const Vec3 n = q.OutwardNormal(s[0].in.surf, {0.6, 0, -0.8});
+    EXPECT_NEAR(glm::length(n - Vec3(0.6, 0, -0.8)), 0, 1e-15);
+  }
+}
+
+// Why quadrics keep their own frame: baking a rotation into A (the old representation) moves the rim of
+// a flat ellipsoid by ~ε·(aspect ratio)² of its size; the frame form keeps it to ~ε.
+TEST(NearDegenerateQuadrics, BakedRotationWouldMisplaceAFlatEllipsoidsRim) {
+  const double pi = 3.14159265358979323846;
+  const Vec3 axis = glm::normalize(Vec3(1, 2, 3));
+  const double ang = 0.7;
+  const Mat3 Rm = RotationAbout(axis, ang);
+  Primitive e = MakeEllipsoid({0, 0, 0}, {1, 1, 1e-6});
+  e.Transform(Affine{Rm, Vec3(0.0)});
+  Primitive baked = e;  // the same quadric with the rotation multiplied into A
+  baked.quadric.A = glm::transpose(e.quadric.frame) * e.quadric.A * e.quadric.frame;
+  baked.quadric.frame = Mat3(1.0);
+  double errFrame = 0, errBaked = 0;
+  for (int k = 0; k < 64; ++k) {
+    // Rays in the ellipsoid's mid-plane aimed at its rim, whose exact distance is known.
+    const double phi = 2 * pi * k / 64;
+    const Vec3 dirLocal(std::cos(phi), std::sin(phi), 0);
+    const Vec3 o = Rm * (3.0 * dirLocal), d = -(Rm * dirLocal);
+    SpanList a, b;
+    e.Intersect(Ray{o, d}, 0, kInf, a);
+    baked.Intersect(Ray{o, d}, 0, kInf, b);
+    ASSERT_EQ(a.size(), 1);
+    errFrame = std::max(errFrame, std::fabs(a[0].in.t - 2.0));
+    if (b.size() == 1)
+      errBaked = std::max(errBaked, std::fabs(b[0].in.t - 2.0));
+    else
+      errBaked = std::max(errBaked, 1.0);
+  }
+  std::printf("flat ellipsoid rim error: frame form %.3g, baked rotation %.3g\n", errFrame, errBaked);
+  EXPECT_LT(errFrame, 1e-14);
+  EXPECT_GT(errBaked, 1e-7);  // documents the bug the frame form fixes
 }
 
 }  // namespace
