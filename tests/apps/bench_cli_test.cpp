@@ -1,5 +1,5 @@
 // `etalon bench` as a subprocess: the smallest quick run writes all four outputs, well-formed; bad input
-// gives one line and exit code 2 (../shared/contract.md).
+// gives one line and exit code 2 (docs/cli.md).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -9,37 +9,25 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "cli_run.h"
 #include "etalon/core/image_io.h"
+#include "support/cli_run.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
+using etalon::test::ExpectOneLineBadInput;
+using etalon::test::ReadFile;
 using etalon::test::RunEtalon;
 using etalon::test::RunResult;
 
-class BenchCli : public etalon::test::TempDirTest {
- protected:
-  static std::string Read(const fs::path& p) {
-    std::ifstream f(p, std::ios::binary);
-    std::stringstream s;
-    s << f.rdbuf();
-    return s.str();
-  }
-  void ExpectOneLineBadInput(const RunResult& r, const std::string& mention) {
-    EXPECT_EQ(r.code, 2) << r.err;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-    EXPECT_EQ(r.err.rfind("etalon: ", 0), 0u) << r.err;
-    EXPECT_NE(r.err.find(mention), std::string::npos) << r.err;
-  }
-};
+using BenchCli = etalon::test::TempDirTest;
 
 TEST_F(BenchCli, SmallestQuickRunWritesAllOutputs) {
   const RunResult r = RunEtalon({"bench", "--quick", "--cases", "1", "--out", "out", "-q"}, dir_);
   ASSERT_EQ(r.code, 0) << r.err;
   const fs::path out = dir_ / "out";
-  const nlohmann::json j = nlohmann::json::parse(Read(out / "results.json"));
+  const nlohmann::json j = nlohmann::json::parse(ReadFile(out / "results.json"));
   const nlohmann::json& cs = j.at("configurations");
   ASSERT_GE(cs.size(), 5u);
   bool sawDefault = false;
@@ -56,10 +44,10 @@ TEST_F(BenchCli, SmallestQuickRunWritesAllOutputs) {
   }
   EXPECT_TRUE(sawDefault);
   EXPECT_TRUE(j.at("unswept_knobs").is_array());
-  const std::string csv = Read(out / "results.csv");
+  const std::string csv = ReadFile(out / "results.csv");
   EXPECT_EQ(static_cast<size_t>(std::count(csv.begin(), csv.end(), '\n')), cs.size() + 1);
   EXPECT_EQ(csv.rfind("name,baseline,knob,", 0), 0u);
-  const std::string md = Read(out / "results.md");
+  const std::string md = ReadFile(out / "results.md");
   EXPECT_NE(md.find("| **default** |"), std::string::npos);
   EXPECT_NE(md.find("## Baselines against the default"), std::string::npos);
   int bits = 0;

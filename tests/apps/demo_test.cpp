@@ -1,7 +1,6 @@
 // The two applications of §6.2 (apps/demo): a tiny stream of each, checked for well-formed outputs and right
-// answers, and the `etalon demo` command on bad input (one line on stderr, exit code 2, no output).
+// answers (the `etalon demo` command on bad input: demo_cli_test.cpp).
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -14,17 +13,13 @@
 #include "etalon/datasets_synth/photo_chain.h"
 #include "etalon/demo/conveyor.h"
 #include "etalon/demo/landing.h"
+#include "support/temp_dir.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-fs::path FreshDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("etalon_demo_test_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+using etalon::test::TempDir;
 
 std::vector<nlohmann::json> ReadJsonLines(const fs::path& file) {
   std::ifstream f(file);
@@ -36,34 +31,6 @@ std::vector<nlohmann::json> ReadJsonLines(const fs::path& file) {
 nlohmann::json ReadJson(const fs::path& file) {
   std::ifstream f(file);
   return nlohmann::json::parse(f);
-}
-
-struct CliResult {
-  int code = -1;
-  std::string err;
-};
-
-// Runs `etalon ARGS` in `dir`, stderr captured in a file.
-CliResult RunCli(const std::string& args, const fs::path& dir) {
-  const fs::path errFile = dir / "stderr.txt";
-  const std::string cmd = "cd '" + dir.string() + "' && '" + std::string(ETALON_BINARY) + "' " + args +
-                          " > /dev/null 2> '" + errFile.string() + "'";
-  const int status = std::system(cmd.c_str());
-  CliResult r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128;
-  std::ifstream f(errFile);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  r.err = ss.str();
-  fs::remove(errFile);
-  return r;
-}
-
-void ExpectOneLineError(const CliResult& r, const std::string& mentions) {
-  EXPECT_EQ(r.code, 2) << r.err;
-  ASSERT_FALSE(r.err.empty());
-  EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "not exactly one line: " << r.err;
-  EXPECT_NE(r.err.find(mentions), std::string::npos) << r.err;
 }
 
 }  // namespace
@@ -108,7 +75,8 @@ TEST(LandingFix, RecoversTheCameraFromTheLandmarksPixelAndTheAltitude) {
 }
 
 TEST(ConveyorDemo, TwoPartsGiveCorrectGraspCommandsAndPictures) {
-  const fs::path out = FreshDir("conveyor");
+  const TempDir tmp("demo");
+  const fs::path& out = tmp.path();
   etalon::demo::ConveyorOptions o;
   o.outDir = out.string();
   o.parts = 2;
@@ -146,11 +114,11 @@ TEST(ConveyorDemo, TwoPartsGiveCorrectGraspCommandsAndPictures) {
        {"part_000.png", "part_001.png", "contact_sheet.png", "photos/part_000.png", "photos/part_000.conditions.json"})
     EXPECT_TRUE(fs::is_regular_file(out / f)) << f;
   EXPECT_NE(log.str().find("summary: 2/2"), std::string::npos);
-  fs::remove_all(out);
 }
 
 TEST(LandingDemo, TwoFramesGiveFixesWithinTheAcceptance) {
-  const fs::path out = FreshDir("landing");
+  const TempDir tmp("demo");
+  const fs::path& out = tmp.path();
   etalon::demo::LandingOptions o;
   o.outDir = out.string();
   o.frames = 2;
@@ -181,43 +149,4 @@ TEST(LandingDemo, TwoFramesGiveFixesWithinTheAcceptance) {
   EXPECT_LT(sum.at("median_fix_error_pct_of_range").get<double>(), 0.5);
   for (const char* f : {"frame_00.png", "frame_01.png", "fix_error.png", "photos/frame_00.png"})
     EXPECT_TRUE(fs::is_regular_file(out / f)) << f;
-  fs::remove_all(out);
-}
-
-TEST(DemoCli, ConveyorRejectsBadPartCount) {
-  const fs::path dir = FreshDir("cli_parts");
-  for (const char* bad : {"--parts 0", "--parts -3"}) {
-    SCOPED_TRACE(bad);
-    ExpectOneLineError(RunCli(std::string("demo conveyor --out o ") + bad, dir), "--parts");
-  }
-  ExpectOneLineError(RunCli("demo conveyor --out o --parts many", dir), "--parts");
-  EXPECT_FALSE(fs::exists(dir / "o"));
-  fs::remove_all(dir);
-}
-
-TEST(DemoCli, ConveyorRejectsAnUnwritableOutputDirectory) {
-  const fs::path dir = FreshDir("cli_out");
-  std::ofstream(dir / "afile") << "x";
-  ExpectOneLineError(RunCli("demo conveyor --parts 1 --out afile/sub", dir), "--out");
-  fs::remove_all(dir);
-}
-
-TEST(DemoCli, LandingRejectsBadNumbersAndUnknownOptions) {
-  const fs::path dir = FreshDir("cli_landing");
-  ExpectOneLineError(RunCli("demo landing --out o --frames 0", dir), "--frames");
-  ExpectOneLineError(RunCli("demo landing --out o --width -5", dir), "--width");
-  ExpectOneLineError(RunCli("demo landing --out o --to-m 9000", dir), "--to-m");
-  ExpectOneLineError(RunCli("demo landing --out o --altitude 3", dir), "--altitude");
-  ExpectOneLineError(RunCli("demo landing --frames 1 --out afile/sub", (std::ofstream(dir / "afile") << "x", dir)),
-                     "--out");
-  EXPECT_FALSE(fs::exists(dir / "o"));
-  fs::remove_all(dir);
-}
-
-TEST(DemoCli, UnknownDemoIsAnError) {
-  const fs::path dir = FreshDir("cli_unknown");
-  const CliResult r = RunCli("demo harbour", dir);
-  EXPECT_EQ(r.code, 2) << r.err;
-  EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;
-  fs::remove_all(dir);
 }

@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "cli_run.h"
 #include "etalon/core/image_io.h"
+#include "support/cli_run.h"
 
 namespace {
 

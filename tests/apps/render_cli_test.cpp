@@ -1,4 +1,4 @@
-// The `etalon` program on bad input (../shared/contract.md): every mistake gives exactly one line on stderr
+// The `etalon` program on bad input (docs/cli.md): every mistake gives exactly one line on stderr
 // that names the file, the JSON path (or the flag) and the problem, exit code 2, no crash, and no output
 // file (nor any temporary) left behind. Each test runs the real binary as a subprocess in a fresh directory.
 #include <fcntl.h>
@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "cli_run.h"
+#include "support/cli_run.h"
 
 namespace fs = std::filesystem;
 

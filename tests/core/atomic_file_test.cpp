@@ -6,45 +6,31 @@
 
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 #include "etalon/core/error.h"
+#include "support/temp_dir.h"
 
 namespace etalon {
 namespace {
 
 namespace fs = std::filesystem;
 
-class AtomicFileTest : public ::testing::Test {
+class AtomicFileTest : public test::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::path(::testing::TempDir()) / fmt_name();
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  static std::string fmt_name() {
-    return std::string("etalon_atomic_") + ::testing::UnitTest::GetInstance()->current_test_info()->name();
-  }
-  static std::string Read(const fs::path& p) {
-    std::ifstream f(p, std::ios::binary);
-    std::stringstream s;
-    s << f.rdbuf();
-    return s.str();
-  }
   size_t Entries() const {
     return static_cast<size_t>(std::distance(fs::directory_iterator(dir_), fs::directory_iterator{}));
   }
-  fs::path dir_;
 };
+
+using test::ReadFile;
 
 TEST_F(AtomicFileTest, WritesAndReplaces) {
   const std::string p = (dir_ / "a.txt").string();
   WriteFileAtomically(p, "first");
-  EXPECT_EQ(Read(p), "first");
+  EXPECT_EQ(ReadFile(p), "first");
   WriteFileAtomically(p, std::string("sec\0nd", 6));
-  EXPECT_EQ(Read(p), std::string("sec\0nd", 6));
+  EXPECT_EQ(ReadFile(p), std::string("sec\0nd", 6));
   EXPECT_EQ(Entries(), 1u);  // no temporary left
 }
 
@@ -65,7 +51,7 @@ TEST_F(AtomicFileTest, AFailedWriteKeepsTheOldFileAndLeavesNoTemporary) {
   }
   EXPECT_EQ(fs::path(seenTemporary).parent_path(), dir_);
   EXPECT_EQ(fs::path(seenTemporary).extension(), ".png");  // format-by-extension writers see the format
-  EXPECT_EQ(Read(p), "old");
+  EXPECT_EQ(ReadFile(p), "old");
   EXPECT_EQ(Entries(), 1u);
   // Any other exception also removes the temporary and passes through.
   EXPECT_THROW(WriteAtomically(p, [](const std::string&) { throw std::runtime_error("boom"); }), std::runtime_error);

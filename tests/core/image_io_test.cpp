@@ -16,25 +16,16 @@
 #include <vector>
 
 #include "etalon/core/error.h"
+#include "support/temp_dir.h"
 
 namespace etalon {
 namespace {
 
 namespace fs = std::filesystem;
 
-class ImageIo : public ::testing::Test {
+class ImageIo : public test::TempDirTest {
  protected:
-  void SetUp() override {
-    char tmpl[] = "/tmp/etalon-imageio-XXXXXX";
-    ASSERT_NE(::mkdtemp(tmpl), nullptr);
-    dir_ = tmpl;
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
-  fs::path dir_;
+  std::string Path(const std::string& name) const { return tmp_.File(name); }
 };
 
 // Whether OpenImageIO is mapped into this process.
@@ -52,15 +43,6 @@ cv::Mat RandomImage(int type, unsigned seed, int rows = 37, int cols = 53) {
   rng.fill(m, cv::RNG::UNIFORM, 0, CV_MAT_DEPTH(type) == CV_16U ? 65536 : 256);
   return m;
 }
-
-std::string Slurp(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
-void Spit(const std::string& path, const std::string& bytes) { std::ofstream(path, std::ios::binary) << bytes; }
 
 void ExpectSameValues(const cv::Mat& written, const cv::Mat& read) {
   ASSERT_EQ(read.size(), written.size());
@@ -131,14 +113,14 @@ TEST_F(ImageIo, PngChannelOrderIsRgb) {
 
 TEST_F(ImageIo, CorruptOrTruncatedFilesAreOneInputError) {
   const std::string sig("\x89PNG\r\n\x1a\n", 8);
-  Spit(Path("junk.png"), sig + "this is not image data at all");
+  test::WriteFile(Path("junk.png"), sig + "this is not image data at all");
   const cv::Mat img = RandomImage(CV_8UC3, 7, 64, 64);
   WriteImage(Path("good.png"), img);
   WriteImage(Path("good.jpg"), img);
-  const std::string png = Slurp(Path("good.png")), jpg = Slurp(Path("good.jpg"));
-  Spit(Path("cut.png"), png.substr(0, png.size() / 2));
-  Spit(Path("cut.jpg"), jpg.substr(0, jpg.size() / 2));
-  Spit(Path("empty.png"), "");
+  const std::string png = test::ReadFile(Path("good.png")), jpg = test::ReadFile(Path("good.jpg"));
+  test::WriteFile(Path("cut.png"), png.substr(0, png.size() / 2));
+  test::WriteFile(Path("cut.jpg"), jpg.substr(0, jpg.size() / 2));
+  test::WriteFile(Path("empty.png"), "");
   for (const std::string name : {"junk.png", "cut.png", "cut.jpg", "empty.png", "missing.png"}) {
     SCOPED_TRACE(name);
     try {

@@ -3,3 +3,6 @@ etalon_add_test(NAME datasets_synth_tests LABELS unit
     photo_chain_test.cpp
     synth_test.cpp
   DEPS etalon::datasets_synth etalon::renderer nlohmann_json::nlohmann_json)
+# `synth --povray`: runs the external POV-Ray.
+etalon_add_test(NAME datasets_synth_povray_tests LABELS crosscheck SOURCES synth_povray_test.cpp
+  DEPS etalon::datasets_synth etalon::renderer)

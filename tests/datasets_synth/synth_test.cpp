@@ -8,41 +8,23 @@
 #include <filesystem>
 #include <fstream>
 
+#include "datasets_synth/support/small_options.h"
 #include "etalon/core/colour.h"
 #include "etalon/core/datetime.h"
 #include "etalon/core/error.h"
 #include "etalon/core/image_io.h"
 #include "etalon/core/json_interop.h"
 #include "etalon/datasets_synth/photo_chain.h"
-#include "etalon/datasets_synth/povray_export.h"
 #include "etalon/renderer/render.h"
 #include "etalon/renderer/scene_io.h"
+#include "support/image_compare.h"
+#include "support/temp_dir.h"
 
 namespace etalon {
 namespace {
 
-std::vector<std::string> Bank() {
-  std::vector<std::string> files;
-  for (const char* n : {"bracket", "cone", "cube", "flange", "prism", "sphere"})
-    files.push_back(std::string(ETALON_SOURCE_DIR) + "/models/parts/" + n + ".json");
-  return files;
-}
-
-SynthOptions Small() {
-  SynthOptions o;
-  o.seed = 7;
-  o.count = 8;
-  o.objectFree = 3;
-  o.width = 160;
-  o.height = 120;
-  o.modelFiles = Bank();
-  return o;
-}
-
-bool SameBits(const cv::Mat& a, const cv::Mat& b) {
-  return a.size() == b.size() && a.type() == b.type() && a.isContinuous() && b.isContinuous() &&
-         std::memcmp(a.data, b.data, a.total() * a.elemSize()) == 0;
-}
+using test::SameBits;
+using test::Small;
 
 // The small set, generated once (other tests reuse it).
 const std::vector<SynthCase>& SmallSet() {
@@ -397,21 +379,10 @@ TEST(Synth, ExposureMapsThePartNearTheWhiteLevel) {
   }
 }
 
-class TempDir {
- public:
-  TempDir() : path_(std::filesystem::temp_directory_path() / ("etalon_synth_test_" + std::to_string(::getpid()))) {
-    std::filesystem::remove_all(path_);
-    std::filesystem::create_directories(path_);
-  }
-  ~TempDir() { std::filesystem::remove_all(path_); }
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  std::filesystem::path path_;
-};
+using test::TempDir;
 
 TEST(Synth, WriteCaseAndSet) {
-  TempDir tmp;
+  const TempDir tmp("synth");
   const SynthCase& c = SmallSet()[2];
   WriteCase(c, tmp.path().string());
   const auto base = tmp.path() / c.id;
@@ -493,33 +464,6 @@ TEST(Synth, DefaultBankIsTheModelsDirectory) {
   EXPECT_TRUE(std::is_sorted(files.begin(), files.end()));
   EXPECT_TRUE(std::any_of(files.begin(), files.end(),
                           [](const std::string& f) { return std::filesystem::path(f).filename() == "cube.json"; }));
-}
-
-// `synth --povray` smoke test (one small photo): the same case rendered by POV-Ray with radiosity has the
-// same truth and conditions and looks like etalon's photo of it — the part where the truth says, grey
-// levels within a few steps on average (the shading models differ: interreflections, radiosity sampling).
-TEST(Synth, PovrayRadiosityPhotoOfTheSameCase) {
-  if (!pov::PovrayAvailable()) GTEST_SKIP() << "povray is not installed (scripts/install_deps.sh installs it)";
-  SynthOptions o = Small();
-  o.width = 96;
-  o.height = 72;
-  o.supersample = 1;
-  o.keepClean = true;
-  SynthOptions p = o;
-  p.povray = true;
-  const SynthCase e = GenerateCase(o, 0), q = GenerateCase(p, 0);
-  EXPECT_EQ(q.truth["renderer"], "povray-radiosity");
-  EXPECT_EQ(e.truth["renderer"], "etalon");
-  EXPECT_EQ(q.conditions.dump(), e.conditions.dump());
-  EXPECT_EQ(q.truth["position_px"].dump(), e.truth["position_px"].dump());
-  ASSERT_EQ(q.clean.size(), e.clean.size());
-  const double meanAbs = cv::norm(q.clean, e.clean, cv::NORM_L1) / static_cast<double>(e.clean.total() * 3);
-  EXPECT_LT(meanAbs, 6.0) << "mean |POV-Ray − etalon| in 8-bit steps";
-  // Not a blank or saturated image: the part stands out of the belt in both.
-  cv::Scalar mean, sd;
-  cv::meanStdDev(q.clean, mean, sd);
-  EXPECT_GT(sd[1], 3.0);
-  EXPECT_LT(mean[1], 250.0);
 }
 
 }  // namespace

@@ -5,19 +5,13 @@
 #include <cstdio>
 #include <opencv2/imgproc.hpp>
 
-#include "etalon/core/json_interop.h"
 #include "etalon/pyramid/image_pyramid.h"
+#include "pyramid/support/reference_conditions.h"
 
 namespace etalon {
 namespace {
 
-SceneDescription Conditions() {
-  const nlohmann::json j = ParseJsonText(R"({ "camera": { "position": [0.05, -0.3, 0.4], "look_at": [0, 0, 0],
-      "width": 256, "height": 192, "hfov_deg": 40 }, "sun": { "azimuth_deg": 210, "elevation_deg": 40 },
-      "sky": { "diffuse_ratio": 0.2 }, "ground": { "height": 0, "albedo": 0.3 } })",
-                                         "c.json");
-  return ParseSceneDescription(ReadJson(j, "c.json", ""));
-}
+using test::ReferenceConditions;
 
 ReferenceRequest Request(const SceneDescription& d, const Model& m) {
   ReferenceRequest rq;
@@ -44,7 +38,7 @@ TEST(NodeLevelSigma, ShrinksThePsfAndRemovesTheCubatureVariance) {
 // Reuse without the four-corner rule traces a strict subset of the rays and gives the very same images;
 // the four-corner rule saves more rays and stays within a stated tolerance of the fully traced reference.
 TEST(ReferenceSynthesizer, ReuseMatchesTheFullyTracedReferenceWithFewerRays) {
-  const SceneDescription d = Conditions();
+  const SceneDescription d = ReferenceConditions();
   for (const char* part : {"bracket", "cube"}) {
     const Model m = LoadModel(std::string(ETALON_SOURCE_DIR "/models/parts/") + part + ".json");
     ReferenceSynthesizer full(Request(d, m), SynthesisOptions{false, false, 0.02});
@@ -84,7 +78,7 @@ TEST(ReferenceSynthesizer, ReuseMatchesTheFullyTracedReferenceWithFewerRays) {
 // The node-cubature reference matches the photo's pyramid level as well as the block-centre reference of
 // RenderReference does: both against a supersampled full-resolution render averaged down.
 TEST(ReferenceSynthesizer, LevelMatchesTheAveragedFullResolutionRender) {
-  const SceneDescription d = Conditions();
+  const SceneDescription d = ReferenceConditions();
   const Model m = LoadModel(ETALON_SOURCE_DIR "/models/parts/bracket.json");
   ReferenceRequest rq = Request(d, m);
   rq.psfSigma_px = 0;

@@ -3,19 +3,13 @@
 #include <gtest/gtest.h>
 
 #include "etalon/core/colour.h"
-#include "etalon/core/json_interop.h"
 #include "etalon/pyramid/image_pyramid.h"
+#include "pyramid/support/reference_conditions.h"
 
 namespace etalon {
 namespace {
 
-SceneDescription Conditions() {
-  const nlohmann::json j = ParseJsonText(R"({ "camera": { "position": [0.05, -0.3, 0.4], "look_at": [0, 0, 0],
-      "width": 256, "height": 192, "hfov_deg": 40 }, "sun": { "azimuth_deg": 210, "elevation_deg": 40 },
-      "sky": { "diffuse_ratio": 0.2 }, "ground": { "height": 0, "albedo": 0.3 } })",
-                                         "c.json");
-  return ParseSceneDescription(ReadJson(j, "c.json", ""));
-}
+using test::ReferenceConditions;
 
 TEST(LevelSigma, CombinesPsfAndBlockAperture) {
   EXPECT_NEAR(LevelSigma(2.0, 1, 1), std::sqrt(1.0 + 1.0 / 12), 1e-12);
@@ -23,7 +17,7 @@ TEST(LevelSigma, CombinesPsfAndBlockAperture) {
 }
 
 TEST(RenderReference, WindowIsAlignedToTheLevelGridAndCoversObjectAndShadow) {
-  const SceneDescription d = Conditions();
+  const SceneDescription d = ReferenceConditions();
   const Model m = LoadModel(ETALON_SOURCE_DIR "/models/parts/cube.json");
   for (int level = 0; level < 3; ++level) {
     ReferenceRequest rq;
@@ -47,7 +41,7 @@ TEST(RenderReference, WindowIsAlignedToTheLevelGridAndCoversObjectAndShadow) {
 // A level-k reference rendered with 2×2 samples per pixel equals the 2×2 block mean of the level-(k−1)
 // point-sampled reference of the same window: the sub-samples are exactly the finer level's receptors.
 TEST(RenderReference, SupersampledLevelEqualsAveragedFinerLevel) {
-  SceneDescription d = Conditions();
+  SceneDescription d = ReferenceConditions();
   const Model m = LoadModel(ETALON_SOURCE_DIR "/models/parts/bracket.json");
   Scene s1 = BuildScene(d);
   s1.AddObject(m, Vec3(0, 0, 0), 40);

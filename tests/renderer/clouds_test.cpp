@@ -11,13 +11,14 @@
 #include "etalon/core/json_interop.h"
 #include "etalon/renderer/render.h"
 #include "etalon/renderer/scene_io.h"
+#include "support/scene_json.h"
 
 namespace etalon {
 namespace {
 
 using json = nlohmann::json;
 
-SceneDescription Describe(const json& j) { return ParseSceneDescription(ReadJson(j, "test.json", "")); }
+using test::Describe;
 
 TEST(Clouds, TransparencyFunctionIsTheBooks) {
   Cloud c;

@@ -12,22 +12,17 @@
 #include "etalon/core/json_interop.h"
 #include "etalon/renderer/render.h"
 #include "etalon/renderer/scene_io.h"
+#include "support/image_compare.h"
+#include "support/scene_json.h"
 
 namespace etalon {
 namespace {
 
 using json = nlohmann::json;
 
-SceneDescription Describe(const json& j) { return ParseSceneDescription(ReadJson(j, "test.json", "")); }
-
-json Camera(const Vec3& pos, const Vec3& at, int w, int h, double hfov, const Vec3& up = Vec3(0, 0, 1)) {
-  return {{"position", {pos.x, pos.y, pos.z}},
-          {"look_at", {at.x, at.y, at.z}},
-          {"up", {up.x, up.y, up.z}},
-          {"width", w},
-          {"height", h},
-          {"hfov_deg", hfov}};
-}
+using test::CameraJson;
+using test::Describe;
+using test::PixelVec3;
 
 json Object(const json& material, const json& csg, const Vec3& pos = Vec3(0.0), double azimuth = 0) {
   return {
@@ -36,11 +31,6 @@ json Object(const json& material, const json& csg, const Vec3& pos = Vec3(0.0), 
 
 json Box(const Vec3& lo, const Vec3& hi) {
   return {{"box", {{"min", {lo.x, lo.y, lo.z}}, {"max", {hi.x, hi.y, hi.z}}}}};
-}
-
-Vec3 Px(const cv::Mat& m, int i, int j) {
-  const cv::Vec3f v = m.at<cv::Vec3f>(i, j);
-  return Vec3(v[0], v[1], v[2]);
 }
 
 // A uniform sky of radiance `sky` and (optionally) a sun, set directly so that the expected radiances are
@@ -131,7 +121,7 @@ TEST(Optics, FresnelSplitConservesEnergyAndIsReciprocal) {
 //   R + (1 − R)² e^(−αh) (1 + R e^(−αh)) / (1 − R² e^(−2αh))
 // (reflected at the top; transmitted after 2k inner reflections; back out of the top after 2k + 1).
 double SlabSeenRadiance(double ior, double alpha, double h, int maxDepth, double minWeight) {
-  const json j = {{"camera", Camera({0, 0, 5}, {0, 0, 0}, 9, 9, 2, {0, 1, 0})},
+  const json j = {{"camera", CameraJson({0, 0, 5}, {0, 0, 0}, 9, 9, 2, {0, 1, 0})},
                   {"ground", nullptr},
                   {"render", {{"max_depth", maxDepth}, {"min_weight", minWeight}}},
                   {"objects",
@@ -141,7 +131,7 @@ double SlabSeenRadiance(double ior, double alpha, double h, int maxDepth, double
   SetLights(s, Rgb(1.0));
   const RenderOutput out = Render(s);
   EXPECT_EQ(out.id.at<std::uint16_t>(4, 4), 2);
-  return Px(out.radiance, 4, 4).g;
+  return PixelVec3(out.radiance, 4, 4).g;
 }
 
 TEST(OpticsRender, SlabReflectanceAndTransmittanceSumToOne) {
@@ -162,14 +152,14 @@ TEST(OpticsRender, BouguerLambertDecayThroughASlab) {
 }
 
 TEST(OpticsRender, AbsorptionPerChannel) {
-  const json j = {{"camera", Camera({0, 0, 5}, {0, 0, 0}, 9, 9, 2, {0, 1, 0})},
+  const json j = {{"camera", CameraJson({0, 0, 5}, {0, 0, 0}, 9, 9, 2, {0, 1, 0})},
                   {"ground", nullptr},
                   {"objects",
                    {Object({{"albedo", 0.0}, {"transparency", 1.0}, {"ior", 1.0}, {"absorption", {0.0, 1.0, 3.0}}},
                            Box({-10, -10, 0}, {10, 10, 0.5}))}}};
   Scene s = BuildScene(Describe(j));
   SetLights(s, Rgb(1.0));
-  const Vec3 L = Px(Render(s).radiance, 4, 4);
+  const Vec3 L = PixelVec3(Render(s).radiance, 4, 4);
   EXPECT_NEAR(L.x, 1.0, 1e-6);
   EXPECT_NEAR(L.y, std::exp(-0.5), 1e-6);
   EXPECT_NEAR(L.z, std::exp(-1.5), 1e-6);
@@ -188,7 +178,7 @@ json MirrorRoom(double mirror, double albedo, int maxDepth, double minWeight, bo
   } else {
     objects.push_back(Object({{"albedo", {0.9, 0.1, 0.1}}}, Box({4, -2, -1}, {6, 2, 3})));
   }
-  return {{"camera", Camera({0, -6, 1}, {0, 0, 1}, 15, 15, 4)},
+  return {{"camera", CameraJson({0, -6, 1}, {0, 0, 1}, 15, 15, 4)},
           {"ground", nullptr},
           {"render", {{"max_depth", maxDepth}, {"min_weight", minWeight}}},
           {"objects", objects}};
@@ -199,7 +189,7 @@ Vec3 CentreOf(const json& j, std::uint16_t* id = nullptr) {
   SetLights(s, Rgb(1.0), Vec3(1, 0.2, 0.5));  // the sun lights the mirror's front, not the red face
   const RenderOutput out = Render(s);
   if (id) *id = out.id.at<std::uint16_t>(7, 7);
-  return Px(out.radiance, 7, 7);
+  return PixelVec3(out.radiance, 7, 7);
 }
 
 TEST(OpticsRender, MirrorAt45DegreesShowsTheObjectBesideIt) {
@@ -236,7 +226,7 @@ TEST(OpticsRender, RayStartingInsideASolidExitsAtTheRightT) {
       {"model": {"csg": {"sphere": {"radius": 1.0}}}, "position": [0, 0, 1.5]},
       {"model": {"csg": {"union": [{"sphere": {"radius": 1.0}}, {"sphere": {"radius": 1.0, "center": [1.5, 0, 0]}}]}},
        "position": [10, 0, 0]}]})");
-  j["camera"] = Camera({0, -10, 1.5}, {0, 0, 1.5}, 8, 8, 10);
+  j["camera"] = CameraJson({0, -10, 1.5}, {0, 0, 1.5}, 8, 8, 10);
   const Scene s = BuildScene(Describe(j));
   const SurfaceSample a = TraceRay(s, Ray{Vec3(0.3, 0, 1.5), Vec3(1, 0, 0)});
   EXPECT_EQ(a.id, 2);
@@ -256,7 +246,7 @@ TEST(OpticsRender, GlassSphereInAUniformSkyShowsTheSky) {
   // the sphere (refractions, inner reflections) sees L_sky to the weight cut away. (Each inner hit's
   // refracted branch ends in the sky at once: the tree is a chain, 64 generations are cheap.)
   const json j = {
-      {"camera", Camera({0, -4, 0}, {0, 0, 0}, 24, 24, 32)},
+      {"camera", CameraJson({0, -4, 0}, {0, 0, 0}, 24, 24, 32)},
       {"ground", nullptr},
       {"render", {{"max_depth", 64}, {"min_weight", 1e-9}}},
       {"objects", {Object({{"albedo", 0.0}, {"transparency", 1.0}, {"ior", 1.5}}, {{"sphere", {{"radius", 1.0}}}})}}};
@@ -269,7 +259,7 @@ TEST(OpticsRender, GlassSphereInAUniformSkyShowsTheSky) {
     for (int k = 0; k < out.id.cols; ++k) {
       if (out.id.at<std::uint16_t>(i, k) != 2) continue;
       ++onSphere;
-      worst = std::max(worst, std::fabs(Px(out.radiance, i, k).y - 1.0));
+      worst = std::max(worst, std::fabs(PixelVec3(out.radiance, i, k).y - 1.0));
     }
   EXPECT_GT(onSphere, 200);
   EXPECT_LT(worst, 1e-4);
@@ -279,7 +269,7 @@ TEST(OpticsRender, TransparentBodiesCastAttenuatedShadows) {
   // The sun overhead; a floating slab z ∈ [1, 1.5] of transparency τ and absorption α shades the ground
   // below by τ² e^(−α·0.5) (two surfaces, one path inside; no refraction of sun rays: no caustics).
   const double tau = 0.8, alpha = 1.2;
-  const json j = {{"camera", Camera({0, -6, 0.5}, {0, 0, 0}, 31, 31, 20)},
+  const json j = {{"camera", CameraJson({0, -6, 0.5}, {0, 0, 0}, 31, 31, 20)},
                   {"ground", {{"height", 0}, {"albedo", 0.5}}},
                   {"objects",
                    {Object({{"albedo", 0.2}, {"transparency", tau}, {"ior", 1.5}, {"absorption", alpha}},
@@ -289,11 +279,11 @@ TEST(OpticsRender, TransparentBodiesCastAttenuatedShadows) {
   const RenderOutput out = Render(s);
   ASSERT_EQ(out.id.at<std::uint16_t>(15, 15), 1);  // the ground under the slab, seen below it
   const double lit = 0.5 * 2.0 / kPi;              // r_d E / π
-  EXPECT_NEAR(Px(out.radiance, 15, 15).y, lit * tau * tau * std::exp(-alpha * 0.5), 1e-6);
+  EXPECT_NEAR(PixelVec3(out.radiance, 15, 15).y, lit * tau * tau * std::exp(-alpha * 0.5), 1e-6);
   // The --shadow output marks points whose sun transmittance (luminance) is below ½: here 0.35.
   EXPECT_EQ(out.shadow.at<std::uint8_t>(15, 15), 255);
   EXPECT_EQ(out.shadow.at<std::uint8_t>(30, 15), 0);  // nearer the camera, outside the shadow
-  EXPECT_NEAR(Px(out.radiance, 30, 15).y, lit, 1e-6);
+  EXPECT_NEAR(PixelVec3(out.radiance, 30, 15).y, lit, 1e-6);
 }
 
 TEST(OpticsRender, DeterministicAndFiniteWhateverTheThreads) {
@@ -310,7 +300,7 @@ TEST(OpticsRender, DeterministicAndFiniteWhateverTheThreads) {
     else
       objects.push_back(Object(mat, Box({0, 0, 0}, {r(rng), r(rng), r(rng)}), {u(rng), u(rng), 0}, 360 * f(rng)));
   }
-  const json j = {{"camera", Camera({1, -7, 3}, {0, 0, 0.5}, 64, 48, 50)},
+  const json j = {{"camera", CameraJson({1, -7, 3}, {0, 0, 0.5}, 64, 48, 50)},
                   {"sun", {{"azimuth_deg", 200}, {"elevation_deg", 40}}},
                   {"sky", {{"diffuse_ratio", 0.3}}},
                   {"ground", {{"height", 0}, {"albedo", 0.3}}},
@@ -336,9 +326,9 @@ TEST(OpticsIo, AbsorptionFormsAndLimits) {
   EXPECT_THROW(material({{"absorption", -1}}), InputError);
   EXPECT_THROW(material({{"absorption", {0.1, 0.2}}}), InputError);
   EXPECT_THROW(material({{"mirror", 0.7}, {"transparency", 0.5}}), InputError);
-  const json j = {{"camera", Camera({0, -5, 1}, {0, 0, 0}, 8, 8, 30)}, {"render", {{"max_depth", 65}}}};
+  const json j = {{"camera", CameraJson({0, -5, 1}, {0, 0, 0}, 8, 8, 30)}, {"render", {{"max_depth", 65}}}};
   EXPECT_THROW(Describe(j), InputError);
-  const json k = {{"camera", Camera({0, -5, 1}, {0, 0, 0}, 8, 8, 30)},
+  const json k = {{"camera", CameraJson({0, -5, 1}, {0, 0, 0}, 8, 8, 30)},
                   {"render", {{"max_depth", 3}, {"min_weight", 0.01}}}};
   const SceneDescription d = Describe(k);
   EXPECT_EQ(d.settings.maxDepth, 3);

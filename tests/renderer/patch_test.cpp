@@ -268,6 +268,7 @@ TEST(PatchTransform, MovingControlPointsMovesHitsAndKeepsTheInsideSign) {
 }
 
 TEST(PatchIntersect, GrazingAndDegenerateRaysGiveNoNaN) {
+  SCOPED_TRACE(testing::Message() << "seed " << kSeed + 7);
   std::mt19937_64 rng(kSeed + 7);
   std::uniform_real_distribution<double> u(0.0, 1.0), dir(-1.0, 1.0);
   for (int k = 0; k < 100; ++k) {

@@ -10,30 +10,21 @@
 #include "etalon/renderer/lighting.h"
 #include "etalon/renderer/render.h"
 #include "etalon/renderer/scene_io.h"
+#include "support/image_compare.h"
+#include "support/scene_json.h"
 
 namespace etalon {
 namespace {
 
-SceneDescription Describe(const nlohmann::json& j) { return ParseSceneDescription(ReadJson(j, "test.json", "")); }
-
-nlohmann::json Camera(const Vec3& pos, const Vec3& at, int w = 64, int h = 48, double hfov = 40) {
-  return {{"position", {pos.x, pos.y, pos.z}},
-          {"look_at", {at.x, at.y, at.z}},
-          {"width", w},
-          {"height", h},
-          {"hfov_deg", hfov}};
-}
-
-Vec3 At3(const cv::Mat& m, int i, int j) {
-  const cv::Vec3f v = m.at<cv::Vec3f>(i, j);
-  return Vec3(v[0], v[1], v[2]);
-}
+using test::CameraJson;
+using test::Describe;
+using test::PixelVec3;
 
 // Lambert's law on a sphere (1.4.9 with r_s = r_retro = 0): L = r_d E cos i / π on the lit side, 0 beyond the
 // terminator n·s = 0, here seen side-on (the sun at 90° to the view) so the terminator is the centre line.
 TEST(Physics, LambertSphereRadianceProfileAndTerminator) {
   const nlohmann::json j = {
-      {"camera", Camera({0, -10, 0}, {0, 0, 0}, 81, 81, 14)},
+      {"camera", CameraJson({0, -10, 0}, {0, 0, 0}, 81, 81, 14)},
       {"sun", {{"direction", {1, 0, 0}}}},
       {"sky", {{"diffuse_ratio", 0}}},
       {"ground", nullptr},
@@ -45,9 +36,9 @@ TEST(Physics, LambertSphereRadianceProfileAndTerminator) {
   for (int i = 0; i < out.id.rows; ++i)
     for (int jj = 0; jj < out.id.cols; ++jj) {
       if (out.id.at<std::uint16_t>(i, jj) != 2) continue;
-      const Vec3 n = At3(out.normal, i, jj);
+      const Vec3 n = PixelVec3(out.normal, i, jj);
       const double expected = 0.8 * std::max(0.0, n.x) / kPi;
-      worst = std::max(worst, std::fabs(At3(out.radiance, i, jj).g - expected));
+      worst = std::max(worst, std::fabs(PixelVec3(out.radiance, i, jj).g - expected));
       if (n.x > 1e-3) {
         ++lit;
         EXPECT_EQ(out.shadow.at<std::uint8_t>(i, jj), 0);
@@ -61,9 +52,9 @@ TEST(Physics, LambertSphereRadianceProfileAndTerminator) {
   EXPECT_NEAR(static_cast<double>(lit) / (lit + dark), 0.5, 0.03);
   // The centre row: the terminator lies at the centre column; the profile is the cosine of the normal.
   const int c = 40;
-  EXPECT_EQ(At3(out.radiance, c, c - 2).g, 0.0);
-  EXPECT_GT(At3(out.radiance, c, c + 2).g, 0.0);
-  EXPECT_GT(At3(out.radiance, c, c + 20).g, At3(out.radiance, c, c + 2).g);
+  EXPECT_EQ(PixelVec3(out.radiance, c, c - 2).g, 0.0);
+  EXPECT_GT(PixelVec3(out.radiance, c, c + 2).g, 0.0);
+  EXPECT_GT(PixelVec3(out.radiance, c, c + 20).g, PixelVec3(out.radiance, c, c + 2).g);
 }
 
 // A point source above a white ground: E = I₀ q^m cos α / r² (1.2.12) with q = cos α = h/r below a
@@ -71,7 +62,7 @@ TEST(Physics, LambertSphereRadianceProfileAndTerminator) {
 void CheckPointSource(double m) {
   const double h = 2.0, I0 = 5.0;
   const nlohmann::json j = {
-      {"camera", Camera({0.3, -0.2, 40}, {0.3, 0.1, 0}, 48, 48, 20)},
+      {"camera", CameraJson({0.3, -0.2, 40}, {0.3, 0.1, 0}, 48, 48, 20)},
       {"sky", {{"diffuse_ratio", 0}}},
       {"ground", {{"albedo", 1.0}}},
       {"lights", {{{"position", {0, 0, h}}, {"intensity", I0}, {"axis", {0, 0, -1}}, {"exponent", m}}}}};
@@ -85,7 +76,7 @@ void CheckPointSource(double m) {
       const Vec3 p = s.camera.position() + d * (-s.camera.position().z / d.z);
       const double r = glm::length(p - Vec3(0, 0, h)), q = h / r;
       const double expected = I0 * std::pow(q, m) * q / (r * r) / kPi;
-      worst = std::max(worst, std::fabs(At3(out.radiance, i, k).g / expected - 1.0));
+      worst = std::max(worst, std::fabs(PixelVec3(out.radiance, i, k).g / expected - 1.0));
     }
   EXPECT_LT(worst, 1e-5) << "m = " << m;
 }
@@ -97,7 +88,7 @@ TEST(Physics, CosMIndicatrixPointSource) { CheckPointSource(3.0); }
 // R gives on its axis at distance h the exact E = I₀ / (h² + R²); the sampled sum converges to it.
 TEST(Physics, ExtendedDiscSourceMatchesTheAnalyticIrradiance) {
   const double R = 1.0, h = 1.0, I0 = 3.0;
-  const nlohmann::json j = {{"camera", Camera({0, 0, 30}, {0, 0, 0}, 9, 9, 1)},
+  const nlohmann::json j = {{"camera", CameraJson({0, 0, 30}, {0, 0, 0}, 9, 9, 1)},
                             {"sky", {{"diffuse_ratio", 0}}},
                             {"ground", {{"albedo", 1.0}}},
                             {"lights",
@@ -112,14 +103,14 @@ TEST(Physics, ExtendedDiscSourceMatchesTheAnalyticIrradiance) {
   const Scene s = BuildScene(d);
   const RenderOutput out = Render(s);
   const double expected = I0 / (h * h + R * R) / kPi;
-  EXPECT_NEAR(At3(out.radiance, 4, 4).g / expected, 1.0, 0.005);
+  EXPECT_NEAR(PixelVec3(out.radiance, 4, 4).g / expected, 1.0, 0.005);
 }
 
 // (1.7.4) on a uniform radiance field (the uniform sky seen directly): E = π τ L / (4 N²) cos⁴ w, with
 // tan w = r / f at the image offset r.
 TEST(Physics, Cos4FalloffAtKnownFieldAngles) {
   // hfov = 2 atan(50.5 / 50): a focal length of exactly 50 px across 101 px.
-  nlohmann::json j = {{"camera", Camera({0, 0, 1}, {0, 10, 1}, 101, 61, 2 * Degrees(std::atan(50.5 / 50.0)))},
+  nlohmann::json j = {{"camera", CameraJson({0, 0, 1}, {0, 10, 1}, 101, 61, 2 * Degrees(std::atan(50.5 / 50.0)))},
                       {"sky", {{"diffuse_ratio", 0.5}}},
                       {"ground", nullptr}};
   j["camera"]["optics"] = {{"f_number", 2.8}, {"transmittance", 0.9}};
@@ -136,10 +127,10 @@ TEST(Physics, Cos4FalloffAtKnownFieldAngles) {
     const double r = std::hypot(p.x - 50.0, p.y - 30.0);
     const double w = std::atan(r / f);
     const double expected = gain * L * std::pow(std::cos(w), 4);
-    EXPECT_NEAR(At3(out.radiance, p.y, p.x).g / expected, 1.0, 1e-6) << p.x << "," << p.y;
+    EXPECT_NEAR(PixelVec3(out.radiance, p.y, p.x).g / expected, 1.0, 1e-6) << p.x << "," << p.y;
   }
   // At the edge midpoint r = f, w = 45°: cos⁴ w = 1/4.
-  EXPECT_NEAR(At3(out.radiance, 30, 100).g / (gain * L), 0.25, 1e-6);
+  EXPECT_NEAR(PixelVec3(out.radiance, 30, 100).g / (gain * L), 0.25, 1e-6);
 }
 
 // The uniform sky on a plane tilted by γ: E_h (1 + cos γ)/2 (1.3.10); the CIE type-5 sky is uniform, so its
@@ -218,7 +209,7 @@ TEST(Physics, SkyTermOnTiltedPlanesCieTableMatchesBruteForce) {
 // A rendered tilted plane under a CIE sky sees albedo × L̄ × the tilt factor.
 TEST(Physics, RenderedTiltedPlaneUnderCieSky) {
   const nlohmann::json j = {
-      {"camera", Camera({0, -10, 3}, {0, 0, 1}, 32, 32, 40)},
+      {"camera", CameraJson({0, -10, 3}, {0, 0, 1}, 32, 32, 40)},
       {"sun", {{"azimuth_deg", 200}, {"elevation_deg", 35}}},
       {"sky", {{"diffuse_ratio", 0.3}, {"distribution", "cie_clear"}}},
       {"render", {{"shadows", false}}},
@@ -230,11 +221,11 @@ TEST(Physics, RenderedTiltedPlaneUnderCieSky) {
   const Scene s = BuildScene(Describe(j));
   const RenderOutput out = Render(s);
   ASSERT_EQ(out.id.at<std::uint16_t>(16, 16), 2);
-  const Vec3 n = glm::normalize(At3(out.normal, 16, 16));
+  const Vec3 n = glm::normalize(PixelVec3(out.normal, 16, 16));
   const Vec3 u = s.lighting.sun->dirToSun;
   const double sky = s.lighting.sky.radiance.g * SkyDistribution::TiltFactorBruteForce(CieStandardSky(12), u, n, 200);
   const double sun = std::max(0.0, glm::dot(n, u)) / kPi;
-  EXPECT_NEAR(At3(out.radiance, 16, 16).g / (sky + sun), 1.0, 0.01);
+  EXPECT_NEAR(PixelVec3(out.radiance, 16, 16).g / (sky + sun), 1.0, 0.01);
   // The sky behind the plane is the CIE distribution seen directly.
   int skyPixels = 0;
   for (int i = 0; i < out.id.rows; ++i)
@@ -242,8 +233,8 @@ TEST(Physics, RenderedTiltedPlaneUnderCieSky) {
       if (out.id.at<std::uint16_t>(i, k) != 0) continue;
       ++skyPixels;
       const Vec3 d = s.camera.Direction(k, i);
-      EXPECT_NEAR(At3(out.radiance, i, k).g, s.lighting.sky.radiance.g * s.lighting.sky.distribution->RadianceScale(d),
-                  1e-6);
+      EXPECT_NEAR(PixelVec3(out.radiance, i, k).g,
+                  s.lighting.sky.radiance.g * s.lighting.sky.distribution->RadianceScale(d), 1e-6);
     }
   EXPECT_GT(skyPixels, 10);
 }
@@ -252,7 +243,7 @@ TEST(Physics, RenderedTiltedPlaneUnderCieSky) {
 // horizontal plus the sky.
 TEST(Physics, GroundReflectedLightOnAVerticalWall) {
   nlohmann::json j = {
-      {"camera", Camera({0, -10, 1}, {0, 0, 1}, 16, 16, 5)},
+      {"camera", CameraJson({0, -10, 1}, {0, 0, 1}, 16, 16, 5)},
       {"sun", {{"azimuth_deg", 0}, {"elevation_deg", 30}}},  // behind the wall (north): the wall faces south
       {"sky", {{"diffuse_ratio", 0.2}}},
       {"ground", {{"albedo", 0.25}, {"reflected_light", true}}},
@@ -264,17 +255,17 @@ TEST(Physics, GroundReflectedLightOnAVerticalWall) {
   ASSERT_EQ(out.id.at<std::uint16_t>(8, 8), 2);
   const double eSky = 0.2, eg = std::sin(Radians(30.0)) + eSky;
   const double expected = eSky / kPi * 0.5 + 0.25 * eg / kPi * 0.5;
-  EXPECT_NEAR(At3(out.radiance, 8, 8).g, expected, 1e-6);
+  EXPECT_NEAR(PixelVec3(out.radiance, 8, 8).g, expected, 1e-6);
   // Without the key the wall sees only the sky.
   j["ground"].erase("reflected_light");
   const RenderOutput plain = Render(BuildScene(Describe(j)));
-  EXPECT_NEAR(At3(plain.radiance, 8, 8).g, eSky / kPi * 0.5, 1e-6);
+  EXPECT_NEAR(PixelVec3(plain.radiance, 8, 8).g, eSky / kPi * 0.5, 1e-6);
 }
 
 // Extinction and airlight with distance (§1.7): L(R) = L₀ e^(−βR) + L_air (1 − e^(−βR)), per pixel of the
 // ground seen at grazing angles (distances from ~10 m to ~2 km).
 TEST(Physics, ExtinctionAndAirlightWithDistance) {
-  nlohmann::json j = {{"camera", Camera({0, 0, 10}, {0, 100, 0}, 32, 64, 30)},
+  nlohmann::json j = {{"camera", CameraJson({0, 0, 10}, {0, 100, 0}, 32, 64, 30)},
                       {"sun", {{"azimuth_deg", 90}, {"elevation_deg", 40}}},
                       {"sky", {{"diffuse_ratio", 0.25}}},
                       {"ground", {{"albedo", 0.3}}}};
@@ -286,15 +277,15 @@ TEST(Physics, ExtinctionAndAirlightWithDistance) {
   for (int i = 0; i < out.id.rows; ++i) {
     if (out.id.at<std::uint16_t>(i, 16) != 1) {
       // The sky is not attenuated (it is the haze's own background).
-      EXPECT_EQ(At3(out.radiance, i, 16), At3(clear.radiance, i, 16));
+      EXPECT_EQ(PixelVec3(out.radiance, i, 16), PixelVec3(clear.radiance, i, 16));
       continue;
     }
     const double R = out.depth.at<float>(i, 16);
-    const Vec3 l0 = At3(clear.radiance, i, 16);
+    const Vec3 l0 = PixelVec3(clear.radiance, i, 16);
     const Rgb air(0.2, 0.25, 0.3);
     for (int c = 0; c < 3; ++c) {
       const double t = std::exp(-2.0e-3 * R);
-      EXPECT_NEAR(At3(out.radiance, i, 16)[c], l0[c] * t + air[c] * (1 - t), 1e-6);
+      EXPECT_NEAR(PixelVec3(out.radiance, i, 16)[c], l0[c] * t + air[c] * (1 - t), 1e-6);
     }
     ++checked;
   }
@@ -321,7 +312,7 @@ TEST(Physics, WhiteLambertPlaneNeverExceedsTheIncidentIrradiance) {
     for (const Vec3& v : {c - e1 - e2, c + e1 - e2, c + e1 + e2, c - e1 + e2}) verts.push_back({v.x, v.y, v.z});
     const Vec3 cam = c + 20.0 * glm::normalize(u + 0.3 * e1);
     nlohmann::json j = {
-        {"camera", Camera(cam, c, 9, 9, 2)},
+        {"camera", CameraJson(cam, c, 9, 9, 2)},
         {"sun", {{"azimuth_deg", az}, {"elevation_deg", elev}}},
         {"atmosphere", {{"tau0", tau0}, {"spectral", k % 2 == 0}}},
         {"sky",
@@ -332,14 +323,14 @@ TEST(Physics, WhiteLambertPlaneNeverExceedsTheIncidentIrradiance) {
     const Scene s = BuildScene(Describe(j));
     const RenderOutput out = Render(s);
     ASSERT_EQ(out.id.at<std::uint16_t>(4, 4), 2) << "seed " << seed << " case " << k;
-    const Vec3 n = glm::normalize(At3(out.normal, 4, 4));
+    const Vec3 n = glm::normalize(PixelVec3(out.normal, 4, 4));
     const Lighting& L = s.lighting;
     const double tilt = L.sky.distribution ? L.sky.distribution->TiltFactor(n) : 0.5 * (1 + n.z);
     for (int ch = 0; ch < 3; ++ch) {
       const double eSun = L.sun->irradiance[ch] * std::max(0.0, glm::dot(n, u));
       const double eSky = kPi * L.sky.radiance[ch] * tilt;
       const double eGround = kPi * L.groundRadiance[ch] * 0.5 * (1 - n.z);
-      const double reflected = kPi * At3(out.radiance, 4, 4)[ch];
+      const double reflected = kPi * PixelVec3(out.radiance, 4, 4)[ch];
       EXPECT_LE(reflected, (eSun + eSky + eGround) * (1 + 1e-6)) << "seed " << seed << " case " << k;
       EXPECT_GE(reflected, eSun * (1 - 1e-6)) << "seed " << seed << " case " << k;  // the plate is lit
     }
@@ -475,7 +466,7 @@ TEST(Physics, ResponseCurvesAndPsfChain) {
 }
 
 TEST(Physics, SpectralSunAndSkyColour) {
-  nlohmann::json j = {{"camera", Camera({0, -10, 1}, {0, 0, 0})},
+  nlohmann::json j = {{"camera", CameraJson({0, -10, 1}, {0, 0, 0})},
                       {"sun", {{"azimuth_deg", 180}, {"elevation_deg", 8}}},
                       {"atmosphere", {{"tau0", 0.4}, {"spectral", true}}}};
   const Lighting low = MakeLighting(Describe(j));
@@ -499,7 +490,7 @@ TEST(Physics, BadPhysicsKeysAreReported) {
     }
     return std::string("no error");
   };
-  const nlohmann::json base = {{"camera", Camera({0, -10, 1}, {0, 0, 0})}};
+  const nlohmann::json base = {{"camera", CameraJson({0, -10, 1}, {0, 0, 0})}};
   nlohmann::json j = base;
   j["sky"] = {{"distribution", "cie_sunny"}};
   EXPECT_NE(message(j).find("sky.distribution"), std::string::npos) << message(j);
@@ -528,7 +519,7 @@ namespace etalon {
 namespace {
 
 TEST(Physics, RenderResponseKeySelectsTheDisplayCurve) {
-  nlohmann::json j = {{"camera", Camera({0, -10, 1}, {0, 0, 0})}, {"render", {{"response", {{"gamma", 2.0}}}}}};
+  nlohmann::json j = {{"camera", CameraJson({0, -10, 1}, {0, 0, 0})}, {"render", {{"response", {{"gamma", 2.0}}}}}};
   const SceneDescription d = Describe(j);
   ASSERT_TRUE(d.settings.response.has_value());
   cv::Mat img(1, 2, CV_32FC3, cv::Scalar(0.25, 0.25, 0.25));

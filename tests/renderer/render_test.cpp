@@ -4,6 +4,7 @@
 
 #include "etalon/renderer/scene_io.h"
 #include "etalon/renderer/shapes.h"
+#include "support/image_compare.h"
 
 namespace etalon {
 namespace {
@@ -17,9 +18,7 @@ Scene DemoScene(int w = 160, int h = 120) {
   return BuildScene(d);
 }
 
-bool SameBits(const cv::Mat& a, const cv::Mat& b) {
-  return a.size() == b.size() && a.type() == b.type() && std::memcmp(a.data, b.data, a.total() * a.elemSize()) == 0;
-}
+using test::SameBits;
 
 TEST(Render, BitIdenticalWhateverTheThreadCount) {
   const Scene s = DemoScene();

@@ -18,6 +18,8 @@
 #include "etalon/renderer/sun_position.h"
 #include "etalon/renderer/texture.h"
 #include "support/input_error.h"
+#include "support/scene_json.h"
+#include "support/temp_dir.h"
 
 namespace etalon {
 namespace {
@@ -29,10 +31,7 @@ Model ModelFromText(const std::string& text) {
   return ParseModel(ReadJson(j, "m.json", ""));
 }
 
-SceneDescription SceneFromText(const std::string& text) {
-  const nlohmann::json j = ParseJsonText(text, "s.json");
-  return ParseSceneDescription(ReadJson(j, "s.json", ""));
-}
+using test::SceneFromText;
 
 const char* kCamera =
     R"("camera": {"position": [0, -5, 2], "look_at": [0, 0, 0], "width": 64, "height": 48, "hfov_deg": 40})";
@@ -253,25 +252,7 @@ TEST(SceneIo, CommentKeysAreIgnored) {
 
 // --- model files ------------------------------------------------------------------------------------------
 
-class TempDir {
- public:
-  TempDir() {
-    char tmpl[] = "/tmp/etalon-io-XXXXXX";
-    if (::mkdtemp(tmpl)) path_ = tmpl;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  const fs::path& path() const { return path_; }
-  void Write(const std::string& name, const std::string& text) const {
-    fs::create_directories((path_ / name).parent_path());
-    std::ofstream(path_ / name) << text;
-  }
-
- private:
-  fs::path path_;
-};
+using test::TempDir;
 
 TEST(SceneIo, RelativeModelPathIsResolvedAgainstTheSceneFile) {
   TempDir t;
@@ -441,10 +422,9 @@ TEST(SceneIo, GroundCheckerTextureAndInheritedMaterialTexture) {
 }
 
 TEST(SceneIo, TextureErrorsNameTheFileAndJsonPath) {
-  const fs::path dir = fs::temp_directory_path() / ("etalon_scene_io_tex_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  { std::ofstream(dir / "corrupt.png") << "not a png"; }
-  const std::string file = (dir / "s.json").string();
+  const TempDir dir("scene-io");
+  dir.Write("corrupt.png", "not a png");
+  const std::string file = dir.File("s.json");
   struct Case {
     std::string ground, path, problem;
   };
@@ -487,7 +467,6 @@ TEST(SceneIo, TextureErrorsNameTheFileAndJsonPath) {
                   R"(, "ground": {"material": {"texture": {"type": "noise", "size": 1, "albedo2": 0.5}}}})");
   });
   EXPECT_EQ(groundMaterial.jsonPath(), "ground.material.texture");
-  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <glm/geometric.hpp>
@@ -16,8 +17,7 @@
 namespace etalon {
 namespace {
 
-nlohmann::json LoadJson(const std::string& relative_path) {
-  const std::string path = std::string(ETALON_SOURCE_DIR) + "/" + relative_path;
+nlohmann::json LoadJson(const std::string& path) {
   std::ifstream in(path);
   EXPECT_TRUE(in.good()) << "cannot open " << path;
   return nlohmann::json::parse(in);
@@ -48,7 +48,7 @@ constexpr double kPublishedRounding = 5e-7;
 constexpr double kSpaTolerance = kPublishedRounding + 1e-9;
 
 TEST(SunPosition, NrelPublishedTestVector) {
-  const nlohmann::json spa = LoadJson("tests/data/sun_spa_test.json");
+  const nlohmann::json spa = LoadJson(ETALON_SOURCE_DIR "/tests/data/sun_spa_test.json");
   const nlohmann::json& in = spa.at("input");
   const nlohmann::json& expected = spa.at("expected");
   const UtcTime t = ParseIso8601(in.at("time").get<std::string>());
@@ -96,7 +96,7 @@ TEST(SunPosition, MatchesPyEphemReferenceTable) {
   // The comparison itself must not see 359.9999 vs 0.0001 as 360 degrees apart.
   ASSERT_NEAR(AzimuthDifferenceDeg(359.9999, 0.0001), -0.0002, 1e-12);
   ASSERT_NEAR(AzimuthDifferenceDeg(0.0001, 359.9999), 0.0002, 1e-12);
-  const nlohmann::json ref = LoadJson("tests/data/sun_reference.json");
+  const nlohmann::json ref = LoadJson(ETALON_SOURCE_DIR "/tests/data/sun_reference.json");
   const nlohmann::json& cases = ref.at("cases");
   ASSERT_GE(cases.size(), 1u);
   double max_geo_zenith = 0, max_geo_azimuth = 0, max_app_zenith = 0, max_app_azimuth = 0;
@@ -330,7 +330,9 @@ TEST(SunPosition, RefractionFollowsSpa) {
 }
 
 TEST(SunPosition, NoNanAnywhereInRange) {
-  std::mt19937_64 rng(20240601);
+  const std::uint64_t seed = 20240601;
+  SCOPED_TRACE(testing::Message() << "seed " << seed);
+  std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> latitude(-90, 90), longitude(-180, 180), elevation(-400, 9000),
       pressure(0, 5000), temperature(-100, 100);
   std::uniform_int_distribution<std::int64_t> seconds(ParseIso8601("1900-01-01T00:00:00Z").unix_seconds,

@@ -16,16 +16,15 @@
 #include "etalon/core/json_interop.h"
 #include "etalon/renderer/render.h"
 #include "etalon/renderer/scene_io.h"
+#include "support/scene_json.h"
+#include "support/temp_dir.h"
 
 namespace etalon {
 namespace {
 
 namespace fs = std::filesystem;
 
-SceneDescription SceneFromText(const std::string& text, const std::string& file = "s.json") {
-  const nlohmann::json j = ParseJsonText(text, file);
-  return ParseSceneDescription(ReadJson(j, file, ""));
-}
+using test::SceneFromText;
 
 // A camera 10 m above the origin looking straight down (image up = +Y), 64×64, 90° field.
 const char* kTopCamera =
@@ -198,9 +197,8 @@ std::string WriteTestImage(const fs::path& dir) {
 }
 
 TEST(Texture, ImageIsSrgbDecodedAndBilinear) {
-  const fs::path dir = fs::temp_directory_path() / ("etalon_texture_test_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  const auto img = LoadTextureImage(WriteTestImage(dir));
+  const test::TempDir dir("texture");
+  const auto img = LoadTextureImage(WriteTestImage(dir.path()));
   ASSERT_EQ(img->rgb.cols, 4);
   EXPECT_NEAR(img->rgb.at<cv::Vec3f>(1, 2)[0], SrgbDecode((80 + 100) / 255.0), 1e-6);
   EXPECT_NEAR(img->rgb.at<cv::Vec3f>(0, 0)[2], 1.0, 1e-6);
@@ -218,7 +216,6 @@ TEST(Texture, ImageIsSrgbDecodedAndBilinear) {
   f.wrap = TextureWrap::kNone;
   f.outside = Rgb(0.123);
   EXPECT_EQ(f.Value({-0.1, 1.0}).r, 0.123);
-  fs::remove_all(dir);
 }
 
 // The checkered ground (ground.texture type "checker") in a render: each cell's radiance is that of an
@@ -303,15 +300,14 @@ TEST(Texture, PlacementCarriesTheModelsTexture) {
 
 TEST(Texture, GeoreferencedAerialImageGround) {
   // §6.5.1: ground albedo a(X, Y) from an image with its north-west corner at (−2, 1) and 0.5 m pixels.
-  const fs::path dir = fs::temp_directory_path() / ("etalon_texture_geo_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  WriteTestImage(dir);  // 4 × 2 pixels: X ∈ [−2, 0], Y ∈ [0, 1]
-  const std::string file = (dir / "s.json").string();
+  const test::TempDir dir("texture");
+  WriteTestImage(dir.path());  // 4 × 2 pixels: X ∈ [−2, 0], Y ∈ [0, 1]
+  const std::string file = dir.File("s.json");
   const SceneDescription d = SceneFromText(std::string("{") + kTopCamera + R"(, "ground": {"albedo": 0.25,
       "texture": {"type": "image", "image": "tex.png", "georef": {"corner": [-2, 1], "pixel_size_m": 0.5}}}})",
                                            file);
   const Scene s = BuildScene(d);
-  const auto img = LoadTextureImage((dir / "tex.png").string());
+  const auto img = LoadTextureImage(dir.File("tex.png"));
   auto albedo = [&](double X, double Y) {
     Material m = s.materials()[static_cast<size_t>(s.groundMaterial())];
     Vec3 n(0, 0, 1);
@@ -332,7 +328,6 @@ TEST(Texture, GeoreferencedAerialImageGround) {
   Vec3 n(0, 0, 1);
   ApplyTexture(sg, sg.groundMaterial(), -1, Vec3(-0.75, 0.25, 0), m, n);
   EXPECT_NEAR(m.albedo.r, img->rgb.at<cv::Vec3f>(1, 2)[0], 1e-6);
-  fs::remove_all(dir);
 }
 
 TEST(Texture, SupersamplingAveragesTheCheckerAcrossAPixel) {

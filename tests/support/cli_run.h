@@ -1,4 +1,5 @@
-// Running the etalon program as a subprocess (ETALON_BINARY) from the CLI tests.
+// Test support: the etalon program (ETALON_BINARY) run as a subprocess, its exit code, stdout and stderr
+// captured; the listing of a directory; the bad-input contract. TempDirTest gives each test its directory.
 #pragma once
 
 #include <fcntl.h>
@@ -7,13 +8,15 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <set>
 #include <string>
 #include <vector>
+
+#include "support/temp_dir.h"
 
 namespace etalon::test {
 
@@ -85,26 +88,13 @@ inline std::set<std::string> Listing(const fs::path& dir) {
   return names;
 }
 
-inline void WriteFile(const fs::path& p, const std::string& text) {
-  fs::create_directories(p.parent_path());
-  std::ofstream(p, std::ios::binary) << text;
+// The bad-input contract of the etalon program: exit code 2 and exactly one line on stderr, "etalon: …",
+// that mentions `mention` (a flag, a file or a JSON path).
+inline void ExpectOneLineBadInput(const RunResult& r, const std::string& mention) {
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "not exactly one line: " << r.err;
+  EXPECT_EQ(r.err.rfind("etalon: ", 0), 0u) << r.err;
+  EXPECT_NE(r.err.find(mention), std::string::npos) << r.err;
 }
-
-// A test in a fresh temporary directory of its own, removed afterwards.
-class TempDirTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    char tmpl[] = "/tmp/etalon-cli-XXXXXX";
-    ASSERT_NE(::mkdtemp(tmpl), nullptr);
-    dir_ = tmpl;
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  void Write(const std::string& name, const std::string& text) { WriteFile(dir_ / name, text); }
-
-  fs::path dir_;
-};
 
 }  // namespace etalon::test
