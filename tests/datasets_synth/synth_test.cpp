@@ -17,6 +17,7 @@
 #include "etalon/datasets_synth/photo_chain.h"
 #include "etalon/renderer/render.h"
 #include "etalon/renderer/scene_io.h"
+#include "etalon/renderer/stage.h"
 #include "support/image_compare.h"
 #include "support/temp_dir.h"
 

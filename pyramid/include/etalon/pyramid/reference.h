@@ -6,7 +6,7 @@
 #include <opencv2/core.hpp>
 
 #include "etalon/renderer/render.h"
-#include "etalon/renderer/scene_io.h"
+#include "etalon/renderer/stage.h"
 
 namespace etalon {
 
@@ -16,7 +16,7 @@ struct Pose {
 };
 
 struct ReferenceRequest {
-  const SceneDescription* conditions = nullptr;  // camera, sun, sky, ground (objects ignored)
+  const Stage* stage = nullptr;  // the photo's camera, light, ground and fixed content (outlives the reference)
   const Model* model = nullptr;
   Pose pose;
   int level = 0;           // pyramid level: receptors sampled every 2^level
@@ -39,6 +39,11 @@ struct Reference {
 // The full-resolution image rectangle that holds the object's box and its shadow on the ground (§5.3
 // shells), padded; empty when nothing is in front of the camera.
 cv::Rect ProjectedFootprint(const Scene& scene, int objectIndex, bool includeShadow, int margin_px);
+
+// The footprint aligned to the grid of pyramid level `level` (so that the window's pixels are exactly the
+// photo pyramid's pixels) and clipped to the image's whole level pixels; empty when less than 2×2 level
+// pixels remain.
+cv::Rect LevelWindow(const cv::Rect& footprint, int level, int width, int height);
 
 // The Gaussian sigma, in level-k pixels, that makes a reference rendered with n×n samples per level-k
 // pixel match level k of the photo's pyramid: the photo's PSF σ (full-res px) shrinks by 2^k, and the
