@@ -12,13 +12,14 @@
 #include "etalon/renderer/render.h"
 #include "etalon/renderer/scene_io.h"
 #include "etalon/renderer/stage.h"
+#include "support/scene_json.h"
 
 namespace etalon {
 namespace {
 
 using json = nlohmann::json;
 
-SceneDescription Describe(const json& j) { return ParseSceneDescription(ReadJson(j, "test.json", "")); }
+using test::Describe;
 
 TEST(Clouds, TransparencyFunctionIsTheBooks) {
   Cloud c;
