@@ -38,7 +38,7 @@ namespace {
 using json = nlohmann::json;
 namespace fs = std::filesystem;
 
-// --- CSG node builders (the model file format of ../shared/contract.md) -------------------------------------
+// --- CSG node builders (the model file format, docs/file-formats.md) ----------------------------------------
 
 json A(double x, double y, double z) { return json::array({x, y, z}); }
 json Box(double x0, double y0, double z0, double x1, double y1, double z1) {

@@ -1,5 +1,5 @@
 // `etalon bench [--quick | --full] --out DIR`: run time against error over seeded synthetic sets, with the
-// baselines of docs/benchmarks.md in the same run (../shared/contract.md).
+// baselines of docs/benchmarks.md in the same run (docs/cli.md).
 #include <fmt/format.h>
 #include <tbb/global_control.h>
 #include <unistd.h>

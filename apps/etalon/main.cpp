@@ -1,6 +1,6 @@
 // etalon: recognise a known object's type and pose in a photo by synthesising adaptive references.
 //
-// Exit codes (../shared/contract.md): 0 success, 2 bad input (one line on stderr naming the file, the JSON
+// Exit codes (docs/cli.md): 0 success, 2 bad input (one line on stderr naming the file, the JSON
 // path or flag, and the problem), 1 internal failure.
 #include <fmt/format.h>
 

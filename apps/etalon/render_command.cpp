@@ -1,4 +1,4 @@
-// `etalon render SCENE.json -o OUT …`: renders a scene file (../shared/contract.md).
+// `etalon render SCENE.json -o OUT …`: renders a scene file (docs/cli.md).
 #include <fcntl.h>
 #include <fmt/format.h>
 #include <unistd.h>

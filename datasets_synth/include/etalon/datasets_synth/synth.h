@@ -1,7 +1,7 @@
 // Seeded synthetic photos of a conveyor cell with ground truth (docs/datasets.md).
 //
 // Each case is one photo of a grey belt (the ground plane) with at most one part of the model bank on it,
-// the conditions file that `etalon recognize` needs for it (../shared/contract.md: a scene file without
+// the conditions file that `etalon recognize` needs for it (docs/file-formats.md: a scene file without
 // objects, no "psf", so the recogniser has to estimate the blur) and the truth (type, azimuth, position,
 // the PSF sigma and noise actually applied, ...). The photo is simulated by the chain of §1.7-1.8:
 // sensor-area integration (n×n supersampling), a Gaussian PSF, exposure, sRGB encoding, additive read

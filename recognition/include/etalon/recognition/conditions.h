@@ -1,5 +1,5 @@
 // Capture conditions of a photo (§6.2.1): a scene file without objects, plus the search and the photo's
-// optical quality (../shared/contract.md, `etalon recognize`).
+// optical quality (docs/file-formats.md, docs/cli.md `etalon recognize`).
 #pragma once
 
 #include <opencv2/core.hpp>

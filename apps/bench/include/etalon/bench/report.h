@@ -1,4 +1,4 @@
-// The outputs of `etalon bench` (../shared/contract.md): results.csv, results.json, results.md and
+// The outputs of `etalon bench` (docs/cli.md): results.csv, results.json, results.md and
 // pareto.png, each written to a temporary beside its path and renamed.
 #pragma once
 
