@@ -5,6 +5,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "etalon/core/colour.h"
+#include "etalon/renderer/render.h"
 
 namespace etalon {
 

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "etalon/core/colour.h"
+#include "etalon/renderer/render.h"
 
 namespace etalon {
 

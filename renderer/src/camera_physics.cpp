@@ -7,7 +7,7 @@
 #include "etalon/core/error.h"
 #include "etalon/core/image_io.h"
 #include "etalon/renderer/camera.h"
-#include "etalon/renderer/render.h"
+#include "etalon/renderer/render_window.h"
 
 namespace etalon {
 

@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "etalon/renderer/bvh.h"
-#include "etalon/renderer/render.h"
+#include "etalon/renderer/render_stats.h"
 #include "etalon/renderer/scene.h"
 
 namespace etalon::detail {

@@ -9,8 +9,8 @@
 #include "etalon/core/colour.h"
 #include "etalon/core/image_io.h"
 #include "etalon/core/json_reader.h"
-#include "etalon/renderer/render.h"
 #include "etalon/renderer/scene.h"
+#include "etalon/renderer/surface_sample.h"
 
 namespace etalon {
 namespace {

@@ -5,6 +5,7 @@
 #include "etalon/core/colour.h"
 #include "etalon/core/json_interop.h"
 #include "etalon/pyramid/image_pyramid.h"
+#include "etalon/renderer/render.h"
 
 namespace etalon {
 namespace {

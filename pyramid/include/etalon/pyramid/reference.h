@@ -5,7 +5,7 @@
 #include <memory>
 #include <opencv2/core.hpp>
 
-#include "etalon/renderer/render.h"
+#include "etalon/renderer/render_stats.h"
 #include "etalon/renderer/scene_io.h"
 
 namespace etalon {
