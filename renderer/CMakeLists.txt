@@ -6,6 +6,8 @@ etalon_add_module(NAME renderer
     src/camera_physics.cpp
     src/clouds.cpp
     src/csg.cpp
+    src/frame_pool.cpp
+    src/huge_pages.cpp
     src/patch.cpp
     src/primitive.cpp
     src/ray_tree.cpp

@@ -28,6 +28,7 @@
 #include "etalon/core/json_interop.h"
 #include "etalon/core/rng.h"
 #include "etalon/datasets_synth/povray_export.h"
+#include "etalon/renderer/frame_pool.h"
 #include "etalon/renderer/render.h"
 #include "etalon/renderer/scene_io.h"
 
@@ -179,9 +180,11 @@ struct EtalonTiming {
   RenderOutput output;
 };
 
-EtalonTiming TimeEtalon(const Scene& scene, int threads, int runs) {
+// `pool`: the frames' buffers, reused from render to render (the bench renders many frames of one size).
+EtalonTiming TimeEtalon(const Scene& scene, int threads, int runs, FramePool& pool) {
   RenderOptions opt;
   opt.threads = threads;
+  opt.framePool = &pool;
   EtalonTiming t;
   runs = std::max(runs, 1);
   std::vector<double> ms(static_cast<size_t>(runs)), cpu(static_cast<size_t>(runs));
@@ -486,10 +489,12 @@ int Run(const Args& args) {
                     {"planes", n.planes}}}};
 
   // etalon, all cores then one.
+  FramePool pool;
   RenderOptions warm;
+  warm.framePool = &pool;
   Render(scene, RenderWindow::Full(scene.camera), warm);
-  const EtalonTiming all = TimeEtalon(scene, 0, args.runs);
-  const EtalonTiming one = TimeEtalon(scene, 1, std::max(1, args.runs / 2));
+  const EtalonTiming all = TimeEtalon(scene, 0, args.runs, pool);
+  const EtalonTiming one = TimeEtalon(scene, 1, std::max(1, args.runs / 2), pool);
   const double rays = static_cast<double>(all.stats.primaryRays + all.stats.shadowRays);
   const double raysPerSecPerCore = rays / (all.bestMs * 1e-3) / cores;
   const double raysPerSecOneThread = rays / (one.bestMs * 1e-3);

@@ -22,6 +22,7 @@
 #include "etalon/core/json_interop.h"
 #include "etalon/datasets_synth/photo_chain.h"
 #include "etalon/datasets_synth/povray_export.h"
+#include "etalon/renderer/frame_pool.h"
 #include "etalon/renderer/render.h"
 #include "etalon/renderer/scene_io.h"
 #include "sun_sampling.h"
@@ -245,8 +246,10 @@ RenderOutput RenderStrips(const Scene& scene, int threads) {
   RenderOutput all;
   all.radiance.create(H, W, CV_32FC3);
   all.id.create(H, W, CV_16U);
+  FramePool pool;  // the strips are frames of one size
   RenderOptions ro;
   ro.threads = threads;
+  ro.framePool = &pool;
   for (int y0 = 0; y0 < H; y0 += kRenderStripRows) {
     const int h = std::min(kRenderStripRows, H - y0);
     const RenderOutput r = Render(scene, RenderWindow{0, y0, W, h, 1}, ro);

@@ -8,128 +8,29 @@
 #include <atomic>
 #include <cmath>
 #include <cstdint>
-#include <cstdlib>
 #include <memory>
-#include <mutex>
-#include <new>
 #include <utility>
 
 #include "etalon/core/colour.h"
 #include "etalon/core/geometry2d.h"
 #include "etalon/renderer/bvh.h"
+#include "etalon/renderer/frame_pool.h"
 #include "etalon/renderer/texture.h"
+#include "huge_pages.h"
 #include "ray_tree.h"
-
-#if defined(__linux__)
-#include <sys/mman.h>
-#endif
 
 namespace etalon {
 namespace {
 
 constexpr int kTile = 16;
 
-// Frame buffers. A render writes its outputs once, into fresh memory; with 4 KiB pages the first-touch
-// faults of a 1024² frame's 31 MB cost as much as tracing it (13 µs per fault under virtualisation). The
-// outputs are therefore allocated by a pool: blocks of whole 2 MiB huge pages (transparent huge pages,
-// advised), returned to the pool when the last cv::Mat using them goes, and reused by the next render of
-// the same size. At most kPoolBytes stay cached. Small buffers use OpenCV's allocator.
-class FramePool final : public cv::MatAllocator {
- public:
-  cv::UMatData* allocate(int dims, const int* sizes, int type, void* data0, size_t* step, cv::AccessFlag,
-                         cv::UMatUsageFlags) const override {
-    size_t total = CV_ELEM_SIZE(type);
-    for (int i = dims - 1; i >= 0; --i) {
-      if (step) {
-        if (data0 && step[i] != cv::Mat::AUTO_STEP)
-          total = step[i];
-        else
-          step[i] = total;
-      }
-      total *= static_cast<size_t>(sizes[i]);
-    }
-    auto* u = new cv::UMatData(this);
-    u->size = total;
-    if (data0) {
-      u->data = u->origdata = static_cast<uchar*>(data0);
-      u->flags |= cv::UMatData::USER_ALLOCATED;
-    } else {
-      u->data = u->origdata = Take(total);
-    }
-    return u;
-  }
-  bool allocate(cv::UMatData* u, cv::AccessFlag, cv::UMatUsageFlags) const override { return u != nullptr; }
-  void deallocate(cv::UMatData* u) const override {
-    if (!u) return;
-    if (!(u->flags & cv::UMatData::USER_ALLOCATED)) Give(u->origdata, u->size);
-    delete u;
-  }
-
- private:
-  static constexpr size_t kHuge = size_t{2} << 20;
-  static constexpr size_t kPoolBytes = size_t{256} << 20;
-  static size_t Capacity(size_t bytes) { return (bytes + kHuge - 1) / kHuge * kHuge; }
-
-  uchar* Take(size_t bytes) const {
-    if (bytes < kHuge) return static_cast<uchar*>(cv::fastMalloc(bytes));
-    const size_t cap = Capacity(bytes);
-    {
-      const std::lock_guard<std::mutex> lock(mutex_);
-      for (size_t i = 0; i < free_.size(); ++i)
-        if (free_[i].second == cap) {
-          uchar* p = free_[i].first;
-          cached_ -= cap;
-          free_.erase(free_.begin() + static_cast<std::ptrdiff_t>(i));
-          return p;
-        }
-    }
-    void* p = nullptr;
-    if (posix_memalign(&p, kHuge, cap) != 0 || !p) throw std::bad_alloc();
-#if defined(MADV_HUGEPAGE)
-    madvise(p, cap, MADV_HUGEPAGE);
-#endif
-    return static_cast<uchar*>(p);
-  }
-  void Give(uchar* p, size_t bytes) const {
-    if (bytes < kHuge) {
-      cv::fastFree(p);
-      return;
-    }
-    const size_t cap = Capacity(bytes);
-    const std::lock_guard<std::mutex> lock(mutex_);
-    free_.emplace_back(p, cap);
-    cached_ += cap;
-    while (cached_ > kPoolBytes) {  // drop the oldest
-      cached_ -= free_.front().second;
-      std::free(free_.front().first);
-      free_.erase(free_.begin());
-    }
-  }
-
-  mutable std::mutex mutex_;
-  mutable std::vector<std::pair<uchar*, size_t>> free_;
-  mutable size_t cached_ = 0;
-};
-
-cv::Mat FrameBuffer(int rows, int cols, int type) {
-  static FramePool* const pool = new FramePool;  // never destroyed: frames may outlive static destruction
-  cv::Mat m;
-  m.allocator = pool;
-  m.create(rows, cols, type);
+// A frame-sized output image: from the caller's pool, else fresh memory with huge pages advised
+// (frame_pool.h).
+cv::Mat FrameBuffer(FramePool* pool, int rows, int cols, int type) {
+  if (pool) return pool->Allocate(rows, cols, type);
+  cv::Mat m(rows, cols, type);
+  detail::AdviseHugePages(m.data, m.total() * m.elemSize());
   return m;
-}
-
-// Advises transparent huge pages for the 2 MiB-aligned interior of a buffer about to be written.
-void AdviseHugePages(const void* p, size_t bytes) {
-#if defined(MADV_HUGEPAGE)
-  constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
-  const auto begin = reinterpret_cast<std::uintptr_t>(p);
-  const std::uintptr_t a = (begin + kHuge - 1) & ~(kHuge - 1), b = (begin + bytes) & ~(kHuge - 1);
-  if (b > a) madvise(reinterpret_cast<void*>(a), b - a, MADV_HUGEPAGE);
-#else
-  (void)p;
-  (void)bytes;
-#endif
 }
 
 // Screen-space shell of an object (§5.3 "working receptors"): the window-output pixel rectangle that
@@ -961,7 +862,7 @@ VisibleSurfaces TraceVisible(const Scene& scene, const RenderWindow& window, con
   const size_t perPixel = static_cast<size_t>(vs.samplesPerSide * vs.samplesPerSide);
   const size_t count = static_cast<size_t>(vs.width) * static_cast<size_t>(vs.height) * perPixel;
   vs.samples.reserve(count);
-  AdviseHugePages(vs.samples.data(), count * sizeof(SurfaceSample));
+  detail::AdviseHugePages(vs.samples.data(), count * sizeof(SurfaceSample));
   vs.samples.resize(count);
   std::atomic<std::int64_t> counters[4] = {0, 0, 0, 0};
   ParallelTiles(vs.width, vs.height, options.threads, [&](int x0, int y0, int x1, int y1) {
@@ -982,8 +883,8 @@ ShadedImage Shade(const Scene& scene, const Lighting& lighting, const VisibleSur
                   const RenderOptions& options) {
   const Shader shader(scene, lighting);
   ShadedImage img;
-  img.radiance = FrameBuffer(vs.height, vs.width, CV_32FC3);
-  img.shadow = FrameBuffer(vs.height, vs.width, CV_8U);
+  img.radiance = FrameBuffer(options.framePool, vs.height, vs.width, CV_32FC3);
+  img.shadow = FrameBuffer(options.framePool, vs.height, vs.width, CV_8U);
   const int perPixel = vs.samplesPerSide * vs.samplesPerSide;
   std::atomic<std::int64_t> counters[4] = {0, 0, 0, 0};
   ParallelTiles(vs.width, vs.height, options.threads, [&](int x0, int y0, int x1, int y1) {
@@ -1007,11 +908,11 @@ RenderOutput Render(const Scene& scene, const RenderWindow& window, const Render
   const int n = tracer.SamplesPerSide();
   const int perPixel = n * n, aov = perPixel / 2;
   RenderOutput out;
-  out.radiance = FrameBuffer(H, W, CV_32FC3);
-  out.shadow = FrameBuffer(H, W, CV_8U);
-  out.id = FrameBuffer(H, W, CV_16U);
-  out.depth = FrameBuffer(H, W, CV_32F);
-  out.normal = FrameBuffer(H, W, CV_32FC3);
+  out.radiance = FrameBuffer(options.framePool, H, W, CV_32FC3);
+  out.shadow = FrameBuffer(options.framePool, H, W, CV_8U);
+  out.id = FrameBuffer(options.framePool, H, W, CV_16U);
+  out.depth = FrameBuffer(options.framePool, H, W, CV_32F);
+  out.normal = FrameBuffer(options.framePool, H, W, CV_32FC3);
   std::atomic<std::int64_t> traced[4] = {0, 0, 0, 0}, shaded[4] = {0, 0, 0, 0};
   ParallelTiles(W, H, options.threads, [&](int x0, int y0, int x1, int y1) {
     const int tw = x1 - x0;

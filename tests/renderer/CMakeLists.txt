@@ -2,6 +2,7 @@ etalon_add_test(NAME renderer_tests
   SOURCES
     camera_test.cpp
     csg_test.cpp
+    frame_pool_test.cpp
     primitive_test.cpp
     render_test.cpp
     patch_test.cpp
