@@ -15,6 +15,7 @@ etalon_add_module(NAME renderer
     src/scene.cpp
     src/scene_io.cpp
     src/shapes.cpp
+    src/shells.cpp
     src/span.cpp
     src/sun_from_json.cpp
     src/sun_position.cpp

@@ -12,12 +12,12 @@
 #include <utility>
 
 #include "etalon/core/colour.h"
-#include "etalon/core/geometry2d.h"
 #include "etalon/renderer/bvh.h"
 #include "etalon/renderer/frame_pool.h"
 #include "etalon/renderer/texture.h"
 #include "huge_pages.h"
 #include "ray_tree.h"
+#include "shells.h"
 
 namespace etalon {
 namespace {
@@ -33,125 +33,15 @@ cv::Mat FrameBuffer(FramePool* pool, int rows, int cols, int type) {
   return m;
 }
 
-// Screen-space shell of an object (§5.3 "working receptors"): the window-output pixel rectangle that
-// contains the projection of its box. Receptors outside it never trace the object.
-struct ScreenShell {
-  int x0, y0, x1, y1;  // inclusive output-pixel bounds (may be empty)
-};
-
-ScreenShell ProjectShell(const Camera& cam, const RenderWindow& w, const Bounds3& b) {
-  const int W = w.OutWidth(), H = w.OutHeight();
-  if (!b.IsBounded() || !cam.CornerBoundedProjection()) return {0, 0, W - 1, H - 1};
-  double lx = kInf, ly = kInf, hx = -kInf, hy = -kInf;
-  for (int i = 0; i < 8; ++i) {
-    auto px = cam.Project(b.Corner(i));
-    if (!px) return {0, 0, W - 1, H - 1};  // the box reaches behind the camera: no cheap bound
-    lx = std::min(lx, px->x);
-    ly = std::min(ly, px->y);
-    hx = std::max(hx, px->x);
-    hy = std::max(hy, px->y);
-  }
-  // Camera pixel → output pixel, padded by one output pixel and the sub-sample footprint.
-  auto toOut = [&](double v, int origin) { return (v - origin - 0.5 * (w.step - 1)) / w.step; };
-  const double pad = 1.0 + 0.5;
-  auto clampi = [](double v, int lo, int hi) {
-    if (!(v > lo)) return lo;
-    if (!(v < hi)) return hi;
-    return static_cast<int>(v);
-  };
-  ScreenShell s;
-  s.x0 = clampi(std::floor(toOut(lx, w.x0) - pad), 0, W);
-  s.y0 = clampi(std::floor(toOut(ly, w.y0) - pad), 0, H);
-  s.x1 = clampi(std::ceil(toOut(hx, w.x0) + pad), -1, W - 1);
-  s.y1 = clampi(std::ceil(toOut(hy, w.y0) + pad), -1, H - 1);
-  if (toOut(hx, w.x0) + pad < 0) s.x1 = -1;
-  if (toOut(hy, w.y0) + pad < 0) s.y1 = -1;
-  return s;
-}
-
-// Shadow shell (§5.3): the object's box and its projection along the sun onto the ground, as a convex
-// polygon on the ground plane. A ground point outside every object's shadow shell is lit without a ray.
-// More generally, projecting along the sun maps a whole sun ray to one ground point, π(o) = o_xy −
-// u_xy (o_z − g)/u_z: a sun ray from any point o can only meet the objects whose shell holds π(o) and
-// whose box reaches above o. The hull is kept as normalised edge lines (inside: m·p + c ≥ −pad on every
-// edge) behind a box test.
-struct ShadowShell {
-  std::vector<Vec3> edges;  // (m.x, m.y, c) per hull edge
-  Vec2 lo{kInf, kInf}, hi{-kInf, -kInf};
-  double top = kInf;  // the box's highest z
-  bool everywhere = false;
-
-  bool Inside(const Vec2& p, double pad) const {
-    if (p.x < lo.x - pad || p.x > hi.x + pad || p.y < lo.y - pad || p.y > hi.y + pad) return false;
-    if (edges.size() < 3) return false;
-    for (const Vec3& e : edges)
-      if (e.x * p.x + e.y * p.y + e.z < -pad) return false;
-    return true;
-  }
-  bool Overlaps(const Vec2& qlo, const Vec2& qhi, double pad) const {
-    return !(qhi.x < lo.x - pad || qlo.x > hi.x + pad || qhi.y < lo.y - pad || qlo.y > hi.y + pad);
-  }
-};
-
-ShadowShell MakeShadowShell(const Bounds3& b, const Vec3& toSun, double groundZ) {
-  ShadowShell s;
-  if (!b.IsBounded() || !(toSun.z > 1e-6)) {
-    s.everywhere = true;
-    return s;
-  }
-  std::vector<Vec2> pts;
-  for (int i = 0; i < 8; ++i) {
-    const Vec3 c = b.Corner(i);
-    pts.emplace_back(c.x, c.y);
-    const double h = std::max(0.0, c.z - groundZ);
-    pts.emplace_back(c.x - toSun.x * h / toSun.z, c.y - toSun.y * h / toSun.z);
-  }
-  s.top = b.hi.z;
-  const std::vector<Vec2> hull = ConvexHull(pts);  // counter-clockwise: inside is on the left
-  for (size_t i = 0; i < hull.size(); ++i) {
-    const Vec2& a = hull[i];
-    const Vec2 e = hull[(i + 1) % hull.size()] - a;
-    const double len = glm::length(e);
-    if (!(len > 0.0)) continue;
-    const Vec2 m(-e.y / len, e.x / len);
-    s.edges.emplace_back(m.x, m.y, -glm::dot(m, a));
-    s.lo = glm::min(s.lo, a);
-    s.hi = glm::max(s.hi, a);
-  }
-  return s;
-}
-
+using detail::Cover;
+using detail::MakeShadowShell;
+using detail::NeverReentered;
 using detail::ObjectIndex;
-
-// What a primary ray is traced against: a whole object, or one top-level part of an object that is a
-// union seen from outside its box (its first surface point is then the nearest first point of any part,
-// so the parts can be searched — and culled on the screen — one by one).
-struct PrimaryItem {
-  int object;
-  std::int32_t node;  // the CSG node (the tree's root for a whole object)
-  bool whole;
-  Bounds3 box;
-};
-
-std::vector<PrimaryItem> PrimaryItems(const Scene& scene, bool splitUnions) {
-  std::vector<PrimaryItem> items;
-  const Vec3 eye = scene.camera.position();
-  for (size_t k = 0; k < scene.objects().size(); ++k) {
-    const SceneObject& o = scene.objects()[k];
-    const CsgNode& root = o.csg.nodes()[static_cast<size_t>(o.csg.root())];
-    bool split = splitUnions && scene.camera.SingleCentre() && root.op == CsgOp::kUnion && !root.empty &&
-                 o.bounds.IsBounded() && !o.bounds.Expanded(scene.OffsetAt(eye) + scene.joinGap()).Contains(eye);
-    if (split)
-      for (std::int32_t c : root.children) split = split && o.csg.nodes()[static_cast<size_t>(c)].bounds.IsBounded();
-    if (!split) {
-      items.push_back({static_cast<int>(k), o.csg.root(), true, o.bounds});
-      continue;
-    }
-    for (std::int32_t c : root.children)
-      items.push_back({static_cast<int>(k), c, false, o.csg.nodes()[static_cast<size_t>(c)].bounds});
-  }
-  return items;
-}
+using detail::PrimaryItem;
+using detail::PrimaryItems;
+using detail::ProjectShell;
+using detail::ScreenShell;
+using detail::ShadowShell;
 
 struct TraceContext {
   const Scene& scene;
@@ -434,60 +324,6 @@ class Tracer {
   std::vector<std::vector<int>> tileItems_;  // per output tile: the items whose screen shell overlaps it
   int n_ = 1;
 };
-
-// The primitives whose union contains a CSG node's solid (nullopt: none bounded, e.g. a complement): a
-// union's parts together, an intersection's smallest cover, a difference's first operand.
-std::optional<std::vector<int>> Cover(const CsgTree& tree, const std::vector<Primitive>& prims, std::int32_t ni) {
-  const CsgNode& n = tree.nodes()[static_cast<size_t>(ni)];
-  if (n.empty) return std::vector<int>{};
-  switch (n.op) {
-    case CsgOp::kPrimitive:
-      if (!prims[static_cast<size_t>(n.prim)].bounds.IsBounded()) return std::nullopt;
-      return std::vector<int>{n.prim};
-    case CsgOp::kUnion: {
-      std::vector<int> all;
-      for (std::int32_t c : n.children) {
-        auto cc = Cover(tree, prims, c);
-        if (!cc) return std::nullopt;
-        all.insert(all.end(), cc->begin(), cc->end());
-      }
-      return all;
-    }
-    case CsgOp::kIntersection: {
-      std::optional<std::vector<int>> best;
-      for (std::int32_t c : n.children) {
-        auto cc = Cover(tree, prims, c);
-        if (cc && (!best || cc->size() < best->size())) best = std::move(cc);
-      }
-      return best;
-    }
-    case CsgOp::kDifference:
-      return Cover(tree, prims, n.children[0]);
-    case CsgOp::kComplement:
-      return std::nullopt;
-  }
-  return std::nullopt;
-}
-
-// True when a sun ray leaving the primitive's own surface outwards can never re-enter it: a convex
-// primitive (a polyhedron; a quadric with f concave, A negative semidefinite: ellipsoids, cylinders) or a
-// polygon (a ray leaving its plane does not return).
-bool NeverReentered(const Primitive& p) {
-  if (p.kind == PrimitiveKind::kPatch) return false;  // a curved free-form surface may fold back
-  if (p.kind != PrimitiveKind::kQuadric) return true;
-  const Mat3& A = p.quadric.A;
-  double scale = 0.0;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) scale = std::max(scale, std::fabs(A[i][j]));
-  const double tol = 1e-9 * scale;
-  // −A positive semidefinite: every principal minor ≥ 0.
-  for (int i = 0; i < 3; ++i)
-    if (-A[i][i] < -tol) return false;
-  for (int i = 0; i < 3; ++i)
-    for (int j = i + 1; j < 3; ++j)
-      if (A[i][i] * A[j][j] - A[i][j] * A[j][i] < -tol * scale) return false;
-  return -glm::determinant(A) >= -tol * scale * scale;
-}
 
 // Lighting of visible points, tile by tile (shared by Shade and the fused Render).
 class Shader final : public detail::LocalShading {
