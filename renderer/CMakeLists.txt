@@ -14,6 +14,7 @@ etalon_add_module(NAME renderer
     src/render.cpp
     src/scene.cpp
     src/scene_io.cpp
+    src/shadow_rays.cpp
     src/shapes.cpp
     src/shells.cpp
     src/span.cpp

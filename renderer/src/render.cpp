@@ -17,6 +17,7 @@
 #include "etalon/renderer/texture.h"
 #include "huge_pages.h"
 #include "ray_tree.h"
+#include "shadow_rays.h"
 #include "shells.h"
 
 namespace etalon {
@@ -33,10 +34,13 @@ cv::Mat FrameBuffer(FramePool* pool, int rows, int cols, int type) {
   return m;
 }
 
+using detail::Caster;
 using detail::Cover;
 using detail::MakeShadowShell;
 using detail::NeverReentered;
 using detail::ObjectIndex;
+using detail::Occluded;
+using detail::OccludedBy;
 using detail::PrimaryItem;
 using detail::PrimaryItems;
 using detail::ProjectShell;
@@ -117,73 +121,6 @@ void TraceOne(const TraceContext& ctx, const Ray& ray, const int* cand, int nCan
   // Face the viewer: exact for solids seen from outside, the adaptive normal of §3.4.1 for thin polygons.
   if (glm::dot(n, ray.d) > 0.0) n = -n;
   s.n = glm::vec3(n);
-}
-
-// Shadow ray (§3.3.3): true when any object lies on the ray within (0, tMax). `lastHit` is the object that
-// occluded the previous ray of this tile (−1: none), tried first: neighbouring points are usually shadowed
-// by the same object. The answer does not depend on it.
-bool Occluded(const Scene& scene, const ObjectIndex& index, const Vec3& origin, const Vec3& dir, double tMax,
-              double gap, int& lastHit, RenderStats& st) {
-  ++st.shadowRays;
-  const Ray ray{origin, dir};
-  const RayInv ri(ray);
-  const std::vector<SceneObject>& objects = scene.objects();
-  const std::vector<Primitive>& prims = scene.primitives();
-  auto hits = [&](int k, bool boxTested) {
-    const SceneObject& obj = objects[static_cast<size_t>(k)];
-    double a = 0.0, b = tMax;
-    if (!boxTested && !ClipToBox(obj.bounds, ri, a, b)) return false;
-    return obj.csg.AnyHit(prims, ray, ri, 0.0, tMax, gap, /*boxTested=*/true);  // obj.bounds is the tree's box
-  };
-  if (lastHit >= 0 && hits(lastHit, false)) return true;
-  for (int k : index.unbounded)
-    if (k != lastHit && hits(k, false)) {
-      lastHit = k;
-      return true;
-    }
-  bool hit = false;
-  double tm = tMax;
-  index.bvh.Traverse(ri, 0.0, tm, [&](std::int32_t item, double&, bool boxTested) {
-    const int k = index.items[static_cast<size_t>(item)];
-    if (k != lastHit && hits(k, boxTested)) {
-      hit = true;
-      lastHit = k;
-    }
-    return !hit;
-  });
-  return hit;
-}
-
-// A part of an object that a sun ray must be tested against: a subtree of its CSG tree.
-struct Caster {
-  int object;
-  std::int32_t node;
-  bool operator==(const Caster& o) const { return object == o.object && node == o.node; }
-};
-
-// A sun ray tested against only the parts whose shadow shells hold its ground projection (the others
-// cannot meet it): no hierarchy to traverse. `lastHit` is the part that occluded the previous ray of the
-// tile, tried first; the answer does not depend on it.
-bool OccludedBy(const Scene& scene, const Caster* casters, int nCasters, const Vec3& origin, const Vec3& dir,
-                double gap, Caster& lastHit, RenderStats& st) {
-  ++st.shadowRays;
-  const Ray ray{origin, dir};
-  const RayInv ri(ray);
-  auto hits = [&](const Caster& c) {
-    const CsgTree& tree = scene.objects()[static_cast<size_t>(c.object)].csg;
-    double a = 0.0, b = kInf;
-    return ClipToBox(tree.nodes()[static_cast<size_t>(c.node)].bounds, ri, a, b) &&
-           tree.SubtreeAnyHit(scene.primitives(), c.node, ray, ri, 0.0, kInf, gap, true);
-  };
-  bool lastIsCaster = false;
-  for (int i = 0; i < nCasters; ++i) lastIsCaster = lastIsCaster || casters[i] == lastHit;
-  if (lastIsCaster && hits(lastHit)) return true;
-  for (int i = 0; i < nCasters; ++i)
-    if (!(casters[i] == lastHit) && hits(casters[i])) {
-      lastHit = casters[i];
-      return true;
-    }
-  return false;
 }
 
 template <class Body>
