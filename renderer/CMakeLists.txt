@@ -14,6 +14,7 @@ etalon_add_module(NAME renderer
     src/render.cpp
     src/scene.cpp
     src/scene_io.cpp
+    src/shader.cpp
     src/shadow_rays.cpp
     src/shapes.cpp
     src/shells.cpp
@@ -21,4 +22,5 @@ etalon_add_module(NAME renderer
     src/sun_from_json.cpp
     src/sun_position.cpp
     src/texture.cpp
+    src/tracer.cpp
   DEPS etalon::core glm::glm fmt::fmt TBB::tbb opencv_core)
