@@ -73,27 +73,30 @@ void Primitive::Intersect(const Ray& rayIn, double t0, double t1, SpanList& out)
   IntersectScaled(rayIn, t0, t1, out);
 }
 
-void Primitive::IntersectScaled(const Ray& ray, double t0, double t1, SpanList& out) const {
-  if (kind == PrimitiveKind::kPolygon) {
-    const double denom = glm::dot(support.n, ray.d);
-    if (denom == 0.0) return;  // parallel to, or lying in, the polygon's plane: a miss
-    const double t = -support.Eval(ray.o) / denom;
-    if (!(t >= t0 && t <= t1)) return;
-    const Vec3 p = ray.At(t);
-    for (const Plane& e : planes)
-      if (e.Eval(p) < 0.0) return;
-    const SpanEnd end{t, index, 0, 0, 1};
-    out.push_back(Span{end, end});
-    return;
-  }
+namespace {
 
-  // Clip by the bounding planes: entering where f increases along the ray, leaving where it decreases.
+// A ray through a polygon (a thin sheet): a one-point span where it crosses the plane inside the edges.
+void IntersectPolygon(const Primitive& prim, const Ray& ray, double t0, double t1, SpanList& out) {
+  const double denom = glm::dot(prim.support.n, ray.d);
+  if (denom == 0.0) return;  // parallel to, or lying in, the polygon's plane: a miss
+  const double t = -prim.support.Eval(ray.o) / denom;
+  if (!(t >= t0 && t <= t1)) return;
+  const Vec3 p = ray.At(t);
+  for (const Plane& e : prim.planes)
+    if (e.Eval(p) < 0.0) return;
+  const SpanEnd end{t, prim.index, 0, 0, 1};
+  out.push_back(Span{end, end});
+}
+
+// Clips [t0, t1] by the bounding planes: entering where f increases along the ray, leaving where it
+// decreases. False when nothing is left; else the ends (kClipped where the window bounds them).
+bool ClipByPlanes(const Primitive& prim, const Ray& ray, double t0, double t1, SpanEnd& planeIn, SpanEnd& planeOut) {
   double lo = t0, hi = t1;
   std::int32_t inPrim = kClipped, outPrim = kClipped;
   std::int16_t inSurf = 0, outSurf = 0;
-  const int nPlanes = static_cast<int>(planes.size());
+  const int nPlanes = static_cast<int>(prim.planes.size());
   for (int k = 0; k < nPlanes; ++k) {
-    const Plane& pl = planes[static_cast<size_t>(k)];
+    const Plane& pl = prim.planes[static_cast<size_t>(k)];
     const double denom = glm::dot(pl.n, ray.d);
     const double num = pl.Eval(ray.o);
     if (denom == 0.0) {
@@ -102,40 +105,44 @@ void Primitive::IntersectScaled(const Ray& ray, double t0, double t1, SpanList& 
       // keeps rasterised triangles from sharing pixels): a ray in the shared face plane of two cubes
       // unioned face to face then hits one of them instead of passing between both (a see-through crack
       // along that line of pixels), and A ∩ B of two abutting solids still shows no phantom face.
-      if (num < 0.0 || (num == 0.0 && !PositiveSide(pl.n))) return;
+      if (num < 0.0 || (num == 0.0 && !PositiveSide(pl.n))) return false;
       continue;
     }
     const double t = -num / denom;
     if (denom > 0.0) {
       if (t > lo) {
         lo = t;
-        inPrim = index;
+        inPrim = prim.index;
         inSurf = static_cast<std::int16_t>(k);
       }
     } else {
       if (t < hi) {
         hi = t;
-        outPrim = index;
+        outPrim = prim.index;
         outSurf = static_cast<std::int16_t>(k);
       }
     }
-    if (!(lo < hi)) return;
+    if (!(lo < hi)) return false;
   }
-  const SpanEnd planeIn{lo, inPrim, inSurf, 0, 0};
-  const SpanEnd planeOut{hi, outPrim, outSurf, 0, 0};
-  if (kind == PrimitiveKind::kPolyhedron) {
-    out.push_back(Span{planeIn, planeOut});
-    return;
-  }
+  planeIn = SpanEnd{lo, inPrim, inSurf, 0, 0};
+  planeOut = SpanEnd{hi, outPrim, outSurf, 0, 0};
+  return true;
+}
 
-  // The quadric along the ray (§3.4.3), in its own frame, as q(tq + s) = a s² + 2 b s + c expanded about
-  // a point of the ray near the surface rather than about the ray origin. About a far-away origin (a
-  // camera at distance D from a part of size r) c would cancel ~D²/r² of its digits (Haines et al.,
-  // "Precision improvements for ray/sphere intersection", Ray Tracing Gems, 2019). First the point closest
-  // to the quadric's origin (never farther than the ray origin); then, when b² − ac still cancels, the
-  // vertex of q along the ray (b = 0 there, c = −disc/a): for an anisotropic quadric (a flat ellipsoid,
-  // a long thin cylinder, a needle cone) the Euclidean closest point can be far from where q is small,
-  // and b² − ac would lose ~(size/thickness)² of its digits.
+// The quadric along a ray: q(tq + s) = a s² + 2 b s + c.
+struct QuadricAlongRay {
+  double tq, a, b, c;
+};
+
+// The quadric along the ray (§3.4.3), in its own frame, expanded about a point of the ray near the surface
+// rather than about the ray origin. About a far-away origin (a camera at distance D from a part of size r)
+// c would cancel ~D²/r² of its digits (Haines et al., "Precision improvements for ray/sphere intersection",
+// Ray Tracing Gems, 2019). First the point closest to the quadric's origin (never farther than the ray
+// origin); then, when b² − ac still cancels, the vertex of q along the ray (b = 0 there, c = −disc/a): for
+// an anisotropic quadric (a flat ellipsoid, a long thin cylinder, a needle cone) the Euclidean closest
+// point can be far from where q is small, and b² − ac would lose ~(size/thickness)² of its digits.
+QuadricAlongRay ExpandAlongRay(const Primitive& prim, const Ray& ray) {
+  const Quadric& quadric = prim.quadric;
   const Vec3 x0 = quadric.Local(ray.o);
   const Vec3 dl = quadric.frame * ray.d;
   const double dd = glm::dot(dl, dl);
@@ -150,7 +157,7 @@ void Primitive::IntersectScaled(const Ray& ray, double t0, double t1, SpanList& 
     // closest point (world units; rounding there is then no worse). A far vertex (a ≈ 0: a ray along a
     // cylinder's axis or a cone's generator) would cancel the near root instead.
     const double tv = -b / a;
-    const double size = bounds.IsBounded() ? MaxAbsComponent(bounds.Diagonal()) : 0.0;
+    const double size = prim.bounds.IsBounded() ? MaxAbsComponent(prim.bounds.Diagonal()) : 0.0;
     const Vec3 closeOffset = ray.o + tq * ray.d - quadric.origin;
     if (MaxAbsComponent(closeOffset + tv * ray.d) <= MaxAbsComponent(closeOffset) + size) {
       xq += tv * dl;
@@ -160,11 +167,19 @@ void Primitive::IntersectScaled(const Ray& ray, double t0, double t1, SpanList& 
       c = glm::dot(xq, Axb) + glm::dot(quadric.b, xq) + quadric.c;
     }
   }
-  const auto qs = static_cast<std::int16_t>(QuadricSurface());
+  return {tq, a, b, c};
+}
+
+// The inside-spans of the quadric along the ray within the planes' span [planeIn, planeOut].
+void QuadricSpans(const Primitive& prim, const QuadricAlongRay& q, const SpanEnd& planeIn, const SpanEnd& planeOut,
+                  SpanList& out) {
+  const double lo = planeIn.t, hi = planeOut.t;
+  const double tq = q.tq, a = q.a, b = q.b, c = q.c;
+  const auto qs = static_cast<std::int16_t>(prim.QuadricSurface());
   auto emit = [&](double sIn, bool quadIn, double sOut, bool quadOut) {
     SpanEnd in = planeIn, outEnd = planeOut;
-    if (quadIn && sIn > lo) in = SpanEnd{sIn, index, qs, 0, 0};
-    if (quadOut && sOut < hi) outEnd = SpanEnd{sOut, index, qs, 0, 0};
+    if (quadIn && sIn > lo) in = SpanEnd{sIn, prim.index, qs, 0, 0};
+    if (quadOut && sOut < hi) outEnd = SpanEnd{sOut, prim.index, qs, 0, 0};
     if (in.t < outEnd.t) out.push_back(Span{in, outEnd});
   };
 
@@ -201,6 +216,22 @@ void Primitive::IntersectScaled(const Ray& ray, double t0, double t1, SpanList& 
     emit(0, false, r0, true);  // inside outside the roots (two nappes, hyperboloid-like)
     emit(r1, true, 0, false);
   }
+}
+
+}  // namespace
+
+void Primitive::IntersectScaled(const Ray& ray, double t0, double t1, SpanList& out) const {
+  if (kind == PrimitiveKind::kPolygon) {
+    IntersectPolygon(*this, ray, t0, t1, out);
+    return;
+  }
+  SpanEnd planeIn{}, planeOut{};
+  if (!ClipByPlanes(*this, ray, t0, t1, planeIn, planeOut)) return;
+  if (kind == PrimitiveKind::kPolyhedron) {
+    out.push_back(Span{planeIn, planeOut});
+    return;
+  }
+  QuadricSpans(*this, ExpandAlongRay(*this, ray), planeIn, planeOut, out);
 }
 
 Vec3 Primitive::OutwardNormal(int surf, const Vec3& p) const {
