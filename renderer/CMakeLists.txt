@@ -18,6 +18,7 @@ etalon_add_module(NAME renderer
     src/shadow_rays.cpp
     src/shapes.cpp
     src/shells.cpp
+    src/spa_series.cpp
     src/span.cpp
     src/sun_from_json.cpp
     src/sun_position.cpp
