@@ -73,20 +73,24 @@ class Shader final : public LocalShading {
   template <bool kExtras>
   void ShadeTileOf(int x0, int y0, int x1, int y1, const SampleGrid& grid, const SurfaceSample* samples, int aov,
                    Scratch& scratch, cv::Mat& radiance, cv::Mat& shadow, RenderStats& st) const;
-  void PrepareShadowRays(int x0, int y0, int x1, int y1, const SampleGrid& grid, const SurfaceSample* samples,
-                         bool byShells, Scratch& scratch) const;
+  // The steps of the tile loop are forced inline into it: they were one loop before they were split out,
+  // and called out of line they cost ~5 % of a frame (etalon_render_bench).
+  [[gnu::always_inline]] inline void PrepareShadowRays(int x0, int y0, int x1, int y1, const SampleGrid& grid,
+                                                       const SurfaceSample* samples, bool byShells,
+                                                       Scratch& scratch) const;
   template <bool kExtras>
-  Rgb ShadeSample(const SurfaceSample& smp, const ShadowPrep& prep, Scratch& scratch, TileState& tile, RenderStats& st,
-                  bool& inShadow) const;
+  [[gnu::always_inline]] inline Rgb ShadeSample(const SurfaceSample& smp, const ShadowPrep& prep, Scratch& scratch,
+                                                TileState& tile, RenderStats& st, bool& inShadow) const;
   template <bool kExtras>
-  Rgb SkySeen(const SurfaceSample& smp) const;
-  bool PrimarySunBlocked(const SurfaceSample& smp, const ShadowPrep& prep, const Vec3& u, Scratch& scratch,
-                         TileState& tile, RenderStats& st) const;
+  [[gnu::always_inline]] inline Rgb SkySeen(const SurfaceSample& smp) const;
+  [[gnu::always_inline]] inline bool PrimarySunBlocked(const SurfaceSample& smp, const ShadowPrep& prep, const Vec3& u,
+                                                       Scratch& scratch, TileState& tile, RenderStats& st) const;
   Rgb WithExtras(const SurfaceSample& smp, const Material& m, const Vec3& n, const Vec3& v, const Rgb& local,
                  RenderStats& st) const;
   template <bool kExtras, class SunBlocked>
-  Rgb Local(const Material& m, const Vec3& p, const Vec3& n, const Vec3& v, const Vec3& origin, double pad,
-            bool flatGround, SunBlocked&& sunBlocked, int& lastOccluder, RenderStats& st, bool& inShadow) const;
+  [[gnu::always_inline]] inline Rgb Local(const Material& m, const Vec3& p, const Vec3& n, const Vec3& v,
+                                          const Vec3& origin, double pad, bool flatGround, SunBlocked&& sunBlocked,
+                                          int& lastOccluder, RenderStats& st, bool& inShadow) const;
   void AddCasters(int k, const Vec3& origin, const Vec2& q, double pad, int self, bool selfOutward,
                   std::vector<Caster>& out) const;
 
