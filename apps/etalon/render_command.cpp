@@ -16,6 +16,7 @@
 #include "commands.h"
 #include "etalon/core/atomic_file.h"
 #include "etalon/core/image_io.h"
+#include "etalon/renderer/frame_pool.h"
 #include "etalon/renderer/render.h"
 #include "etalon/renderer/scene_io.h"
 
@@ -170,8 +171,11 @@ int RunRender(const RenderArgs& a) {
   }
   w.step = a.step;
   const auto t1 = std::chrono::steady_clock::now();
+  // A pool for one frame: its buffers are whole 2 MiB huge pages from the start (frame_pool.h).
+  FramePool pool;
   RenderOptions opt;
   opt.threads = a.threads;
+  opt.framePool = &pool;
   const RenderOutput r = Render(scene, w, opt);
   const auto t2 = std::chrono::steady_clock::now();
 
