@@ -6,20 +6,27 @@ etalon_add_module(NAME renderer
     src/camera_physics.cpp
     src/clouds.cpp
     src/csg.cpp
-    src/patch.cpp
-    src/primitive.cpp
+    src/frame_pool.cpp
+    src/huge_pages.cpp
     src/json_values.cpp
     src/material_io.cpp
     src/model_io.cpp
+    src/patch.cpp
+    src/primitive.cpp
     src/ray_tree.cpp
     src/render.cpp
     src/scene.cpp
     src/scene_io.cpp
     src/scene_lighting.cpp
+    src/shader.cpp
+    src/shadow_rays.cpp
     src/shapes.cpp
+    src/shells.cpp
+    src/spa_series.cpp
     src/span.cpp
     src/stage.cpp
     src/sun_from_json.cpp
     src/sun_position.cpp
     src/texture.cpp
+    src/tracer.cpp
   DEPS etalon::core glm::glm fmt::fmt TBB::tbb opencv_core)

@@ -7,6 +7,7 @@
 
 #include "etalon/core/colour.h"
 #include "etalon/core/gaussian.h"
+#include "etalon/renderer/render.h"
 #include "etalon/renderer/stage.h"
 
 namespace etalon {

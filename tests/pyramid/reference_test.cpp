@@ -4,6 +4,7 @@
 
 #include "etalon/core/colour.h"
 #include "etalon/pyramid/image_pyramid.h"
+#include "etalon/renderer/render.h"
 #include "etalon/renderer/scene_io.h"
 #include "etalon/renderer/stage.h"
 #include "pyramid/support/reference_conditions.h"
