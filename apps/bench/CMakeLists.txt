@@ -16,6 +16,6 @@ target_compile_definitions(etalon_bench PRIVATE
 
 # etalon_render_bench: the renderer against POV-Ray 3.7 (docs/benchmarks.md), with the exporter that the
 # cross-check tests and `etalon synth --povray` use (datasets_synth/povray_export.h).
-add_executable(etalon_render_bench render_bench.cpp)
+add_executable(etalon_render_bench render_bench/render_bench.cpp render_bench/bench_scene.cpp render_bench/kernel_bench.cpp)
 target_link_libraries(etalon_render_bench PRIVATE etalon::renderer etalon::datasets_synth CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
                       opencv_core etalon_options)

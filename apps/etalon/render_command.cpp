@@ -118,6 +118,44 @@ void CheckDistinctOutputs(const std::vector<std::pair<std::string, std::string>>
     }
 }
 
+// --width/--height: the camera resampled to the new size, keeping its field of view (the image is resampled,
+// not cropped).
+void ResizeCamera(const RenderArgs& a, CameraSpec& camera) {
+  // Keep the field of view: the image is resampled, not cropped.
+  const Camera original(camera);
+  const double hfov = Degrees(2.0 * std::atan(0.5 * original.width() / original.focal_px()));
+  const double vfovTan = 0.5 * original.height() / original.focal_px();
+  // The side not given follows the camera's aspect ratio; it must stay a valid size (a camera 1 px wide
+  // and 100 px high at --height 10 would be 0 px wide).
+  const double w = a.width > 0 ? a.width : std::round(original.width() * double(a.height) / original.height());
+  const double h = a.height > 0 ? a.height : std::round(original.height() * double(a.width) / original.width());
+  if (!(w >= 1 && h >= 1 && w <= 32768 && h <= 32768))
+    throw InputError("", a.width > 0 ? "--width" : "--height",
+                     fmt::format("keeping the camera's {}x{} aspect ratio gives a {}x{} image (each side must be 1 to "
+                                 "32768); give both --width and --height",
+                                 original.width(), original.height(), w, h));
+  camera.width = static_cast<int>(w);
+  camera.height = static_cast<int>(h);
+  camera.hfov_deg =
+      a.width > 0 || a.height == 0 ? hfov : Degrees(2.0 * std::atan(vfovTan * camera.width / camera.height));
+}
+
+// The rendered window: the whole image, or --roi x,y,w,h inside it.
+RenderWindow WindowOf(const RenderArgs& a, const Camera& camera) {
+  RenderWindow w = RenderWindow::Full(camera);
+  if (!a.roi.empty()) {
+    if (a.roi.size() != 4) throw InputError("", "--roi", "must be x,y,w,h");
+    w = RenderWindow{a.roi[0], a.roi[1], a.roi[2], a.roi[3], 1};
+    const std::string given = fmt::format("{},{},{},{}", w.x0, w.y0, w.width, w.height);
+    if (w.width <= 0 || w.height <= 0)
+      throw InputError("", "--roi", fmt::format("the width and height must be > 0, got {}", given));
+    if (w.x0 < 0 || w.y0 < 0 || w.width > camera.width() - w.x0 || w.height > camera.height() - w.y0)
+      throw InputError("", "--roi",
+                       fmt::format("{} does not lie inside the {}x{} image", given, camera.width(), camera.height()));
+  }
+  return w;
+}
+
 int RunRender(const RenderArgs& a) {
   if (a.scene.empty()) throw InputError("", "scene", "needs a file name");
   // Check every output before the (possibly long) render, so bad paths fail fast and write nothing.
@@ -137,39 +175,9 @@ int RunRender(const RenderArgs& a) {
 
   const auto t0 = std::chrono::steady_clock::now();
   SceneDescription d = LoadSceneDescription(a.scene);
-  if (a.width > 0 || a.height > 0) {
-    // Keep the field of view: the image is resampled, not cropped.
-    const Camera original(d.camera);
-    const double hfov = Degrees(2.0 * std::atan(0.5 * original.width() / original.focal_px()));
-    const double vfovTan = 0.5 * original.height() / original.focal_px();
-    // The side not given follows the camera's aspect ratio; it must stay a valid size (a camera 1 px wide
-    // and 100 px high at --height 10 would be 0 px wide).
-    const double w = a.width > 0 ? a.width : std::round(original.width() * double(a.height) / original.height());
-    const double h = a.height > 0 ? a.height : std::round(original.height() * double(a.width) / original.width());
-    if (!(w >= 1 && h >= 1 && w <= 32768 && h <= 32768))
-      throw InputError(
-          "", a.width > 0 ? "--width" : "--height",
-          fmt::format("keeping the camera's {}x{} aspect ratio gives a {}x{} image (each side must be 1 to "
-                      "32768); give both --width and --height",
-                      original.width(), original.height(), w, h));
-    d.camera.width = static_cast<int>(w);
-    d.camera.height = static_cast<int>(h);
-    d.camera.hfov_deg =
-        a.width > 0 || a.height == 0 ? hfov : Degrees(2.0 * std::atan(vfovTan * d.camera.width / d.camera.height));
-  }
+  if (a.width > 0 || a.height > 0) ResizeCamera(a, d.camera);
   const Scene scene = BuildScene(d);
-  RenderWindow w = RenderWindow::Full(scene.camera);
-  if (!a.roi.empty()) {
-    if (a.roi.size() != 4) throw InputError("", "--roi", "must be x,y,w,h");
-    w = RenderWindow{a.roi[0], a.roi[1], a.roi[2], a.roi[3], 1};
-    const std::string given = fmt::format("{},{},{},{}", w.x0, w.y0, w.width, w.height);
-    if (w.width <= 0 || w.height <= 0)
-      throw InputError("", "--roi", fmt::format("the width and height must be > 0, got {}", given));
-    if (w.x0 < 0 || w.y0 < 0 || w.width > scene.camera.width() - w.x0 || w.height > scene.camera.height() - w.y0)
-      throw InputError(
-          "", "--roi",
-          fmt::format("{} does not lie inside the {}x{} image", given, scene.camera.width(), scene.camera.height()));
-  }
+  RenderWindow w = WindowOf(a, scene.camera);
   w.step = a.step;
   const auto t1 = std::chrono::steady_clock::now();
   // A pool for one frame: its buffers are whole 2 MiB huge pages from the start (frame_pool.h).
