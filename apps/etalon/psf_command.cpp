@@ -33,19 +33,19 @@ int RunPsf(const PsfArgs& a) {
   }
   const PsfEstimate e = EstimatePsf(GreyInPhotoUnits(photo), roi);
   nlohmann::json j;
-  j["psf"] = {{"model", e.psf.kind == PsfModel::Kind::Gaussian ? "gaussian" : "measured"},
+  j["psf"] = {{"model", e.psf.kind == PsfModel::Kind::kGaussian ? "gaussian" : "measured"},
               {"sigma_px", e.psf.sigma_px},
-              {"gaussian_sigma_px", e.gaussian_sigma_px},
-              {"fit_residual_gaussian", e.fit_residual_gaussian},
-              {"fit_residual_measured", e.fit_residual_measured}};
-  j["noise_sigma"] = e.noise_sigma;
-  j["edge_found"] = e.edge_found;
-  if (e.edge_found) {
-    j["edge"] = {{"roi", {e.edge_roi.x, e.edge_roi.y, e.edge_roi.width, e.edge_roi.height}},
-                 {"angle_deg", e.edge_angle_deg},
-                 {"contrast", e.edge_contrast}};
+              {"gaussian_sigma_px", e.gaussianSigma_px},
+              {"fit_residual_gaussian", e.fitResidualGaussian},
+              {"fit_residual_measured", e.fitResidualMeasured}};
+  j["noise_sigma"] = e.noiseSigma;
+  j["edge_found"] = e.edgeFound;
+  if (e.edgeFound) {
+    j["edge"] = {{"roi", {e.edgeRoi.x, e.edgeRoi.y, e.edgeRoi.width, e.edgeRoi.height}},
+                 {"angle_deg", e.edgeAngle_deg},
+                 {"contrast", e.edgeContrast}};
   }
-  j["flat_roi"] = {e.flat_roi.x, e.flat_roi.y, e.flat_roi.width, e.flat_roi.height};
+  j["flat_roi"] = {e.flatRoi.x, e.flatRoi.y, e.flatRoi.width, e.flatRoi.height};
   j["bit_depth"] = bits;
   std::cout << j.dump(2) << "\n";
   return 0;

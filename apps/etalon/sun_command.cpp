@@ -20,7 +20,7 @@ namespace {
 // Flags are taken as text and converted here, so a malformed number is an InputError naming the flag (exit 2)
 // like every other bad input, rather than a CLI11 conversion error.
 struct SunArgs {
-  std::string latitude, longitude, time, elevation, pressure, temperature, delta_t, delta_ut1;
+  std::string latitude, longitude, time, elevation, pressure, temperature, deltaT, delta_ut1;
   CLI::Option* latitude_opt = nullptr;
   CLI::Option* longitude_opt = nullptr;
   CLI::Option* time_opt = nullptr;
@@ -56,11 +56,11 @@ int RunSun(const SunArgs& a) {
   ValidateSunObserver(observer,
                       SunObserverNames{"--latitude", "--longitude", "--elevation", "--pressure", "--temperature"});
   const UtcTime t = ParseIso8601(a.time, "--time");
-  const std::optional<double> delta_t_s = ParseOptionalNumber(a.delta_t, "--delta-t");
-  const double delta_ut1_s = ParseOptionalNumber(a.delta_ut1, "--delta-ut1").value_or(0.0);
+  const std::optional<double> deltaT_s = ParseOptionalNumber(a.deltaT, "--delta-t");
+  const double deltaUt1_s = ParseOptionalNumber(a.delta_ut1, "--delta-ut1").value_or(0.0);
   const SunPosition p = [&] {
     try {
-      return ComputeSunPosition(t, observer, delta_t_s, delta_ut1_s);
+      return ComputeSunPosition(t, observer, deltaT_s, deltaUt1_s);
     } catch (const InputError& e) {
       // The library names its arguments; re-label them with the flags the user typed.
       const std::string& path = e.jsonPath();
@@ -79,13 +79,13 @@ int RunSun(const SunArgs& a) {
       << "  \"azimuth_deg\": " << p.azimuth_deg << ",\n"
       << "  \"elevation_deg\": " << p.elevation_deg << ",\n"
       << "  \"zenith_deg\": " << p.zenith_deg << ",\n"
-      << "  \"geometric_elevation_deg\": " << p.geometric_elevation_deg << ",\n"
-      << "  \"geometric_zenith_deg\": " << p.geometric_zenith_deg << ",\n"
+      << "  \"geometric_elevation_deg\": " << p.geometricElevation_deg << ",\n"
+      << "  \"geometric_zenith_deg\": " << p.geometricZenith_deg << ",\n"
       << "  \"direction\": [" << p.direction.x << ", " << p.direction.y << ", " << p.direction.z << "],\n"
-      << "  \"equation_of_time_min\": " << p.equation_of_time_min << ",\n"
-      << "  \"julian_day\": " << p.julian_day << ",\n"
-      << "  \"delta_t_s\": " << p.delta_t_s << ",\n"
-      << "  \"earth_sun_distance_au\": " << p.earth_sun_distance_au << "\n"
+      << "  \"equation_of_time_min\": " << p.equationOfTime_min << ",\n"
+      << "  \"julian_day\": " << p.julianDay << ",\n"
+      << "  \"delta_t_s\": " << p.deltaT_s << ",\n"
+      << "  \"earth_sun_distance_au\": " << p.earthSunDistance_au << "\n"
       << "}\n";
   std::cout << out.str();
   return 0;
@@ -111,7 +111,7 @@ void AddSunCommand(CLI::App& root, Action& action) {
   sub->add_option("--pressure", args->pressure, "Local air pressure, hPa (default 1013.25; 0 = no refraction)")
       ->type_name("HPA");
   sub->add_option("--temperature", args->temperature, "Air temperature, degrees C (default 15)")->type_name("C");
-  sub->add_option("--delta-t", args->delta_t, "TT - UT, s (default: Espenak & Meeus model)")->type_name("S");
+  sub->add_option("--delta-t", args->deltaT, "TT - UT, s (default: Espenak & Meeus model)")->type_name("S");
   sub->add_option("--delta-ut1", args->delta_ut1, "UT1 - UTC, s (default 0)")->type_name("S");
   sub->callback([args, &action]() { action = [args]() { return RunSun(*args); }; });
 }

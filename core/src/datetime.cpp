@@ -30,14 +30,13 @@ struct CivilDate {
 CivilDate CivilFromDays(std::int64_t days) {
   days += 719468;  // shift the epoch to 0000-03-01, so leap days fall at the end of the shifted year
   const std::int64_t era = FloorDiv(days, 146097);
-  const std::int64_t day_of_era = days - era * 146097;  // [0, 146096]
-  const std::int64_t year_of_era =
-      (day_of_era - day_of_era / 1460 + day_of_era / 36524 - day_of_era / 146096) / 365;  // [0, 399]
-  const std::int64_t day_of_year = day_of_era - (365 * year_of_era + year_of_era / 4 - year_of_era / 100);
-  const std::int64_t shifted_month = (5 * day_of_year + 2) / 153;  // 0 = March
-  const int day = static_cast<int>(day_of_year - (153 * shifted_month + 2) / 5 + 1);
-  const int month = static_cast<int>(shifted_month < 10 ? shifted_month + 3 : shifted_month - 9);
-  return {year_of_era + era * 400 + (month <= 2 ? 1 : 0), month, day};
+  const std::int64_t dayOfEra = days - era * 146097;  // [0, 146096]
+  const std::int64_t yearOfEra = (dayOfEra - dayOfEra / 1460 + dayOfEra / 36524 - dayOfEra / 146096) / 365;  // [0, 399]
+  const std::int64_t dayOfYear = dayOfEra - (365 * yearOfEra + yearOfEra / 4 - yearOfEra / 100);
+  const std::int64_t shiftedMonth = (5 * dayOfYear + 2) / 153;  // 0 = March
+  const int day = static_cast<int>(dayOfYear - (153 * shiftedMonth + 2) / 5 + 1);
+  const int month = static_cast<int>(shiftedMonth < 10 ? shiftedMonth + 3 : shiftedMonth - 9);
+  return {yearOfEra + era * 400 + (month <= 2 ? 1 : 0), month, day};
 }
 
 // A cursor over the text with the small grammar of the accepted ISO 8601 profile.
@@ -123,10 +122,10 @@ int DaysInMonth(int year, int month) {
 std::int64_t DaysFromCivil(std::int64_t year, int month, int day) {
   year -= month <= 2 ? 1 : 0;
   const std::int64_t era = FloorDiv(year, 400);
-  const std::int64_t year_of_era = year - era * 400;                                               // [0, 399]
-  const std::int64_t day_of_year = (153 * (month > 2 ? month - 3 : month + 9) + 2) / 5 + day - 1;  // [0, 365]
-  const std::int64_t day_of_era = year_of_era * 365 + year_of_era / 4 - year_of_era / 100 + day_of_year;
-  return era * 146097 + day_of_era - 719468;
+  const std::int64_t yearOfEra = year - era * 400;                                               // [0, 399]
+  const std::int64_t dayOfYear = (153 * (month > 2 ? month - 3 : month + 9) + 2) / 5 + day - 1;  // [0, 365]
+  const std::int64_t dayOfEra = yearOfEra * 365 + yearOfEra / 4 - yearOfEra / 100 + dayOfYear;
+  return era * 146097 + dayOfEra - 719468;
 }
 
 std::optional<UtcTime> TryParseIso8601(std::string_view text, std::string* problem) {
@@ -185,15 +184,15 @@ std::optional<UtcTime> TryParseIso8601(std::string_view text, std::string* probl
   } else if (p.Peek() == '+' || p.Peek() == '-') {
     const int sign = p.Peek() == '-' ? -1 : 1;
     p.Advance();
-    const auto off_h = p.Digits(2);
-    if (!off_h) return Fail(problem, text, "expected a 2-digit offset hour (format +hh:mm)");
+    const auto offH = p.Digits(2);
+    if (!offH) return Fail(problem, text, "expected a 2-digit offset hour (format +hh:mm)");
     if (!p.Accept(':')) return Fail(problem, text, "expected ':' in the UTC offset (format +hh:mm)");
-    const auto off_m = p.Digits(2);
-    if (!off_m) return Fail(problem, text, "expected 2-digit offset minutes (format +hh:mm)");
-    if (*off_m > 59) return Fail(problem, text, OutOfRange("offset minute", *off_m, 0, 59));
+    const auto offM = p.Digits(2);
+    if (!offM) return Fail(problem, text, "expected 2-digit offset minutes (format +hh:mm)");
+    if (*offM > 59) return Fail(problem, text, OutOfRange("offset minute", *offM, 0, 59));
     // Real zones span UTC-12:00 .. UTC+14:00; allow 14:00 both ways.
-    if (*off_h * 60 + *off_m > 14 * 60) return Fail(problem, text, "the UTC offset exceeds 14:00");
-    offset_s = sign * (*off_h * 3600 + *off_m * 60);
+    if (*offH * 60 + *offM > 14 * 60) return Fail(problem, text, "the UTC offset exceeds 14:00");
+    offset_s = sign * (*offH * 3600 + *offM * 60);
   } else {
     return Fail(problem, text,
                 std::string("unexpected character '") + p.Peek() + "' where the UTC offset ('Z' or +hh:mm) belongs");
@@ -203,30 +202,29 @@ std::optional<UtcTime> TryParseIso8601(std::string_view text, std::string* probl
   }
 
   UtcTime t;
-  t.unix_seconds =
-      DaysFromCivil(*year, *month, *day) * kSecondsPerDay + *hour * 3600 + *minute * 60 + second - offset_s;
+  t.unixSeconds = DaysFromCivil(*year, *month, *day) * kSecondsPerDay + *hour * 3600 + *minute * 60 + second - offset_s;
   if (fraction >= 1.0) {  // e.g. ".99999999999999999999" rounds to 1.0: carry into the seconds
     fraction = 0;
-    t.unix_seconds += 1;
+    t.unixSeconds += 1;
   }
   t.fraction_s = fraction;
   return t;
 }
 
-UtcTime ParseIso8601(std::string_view text, const std::string& json_path) {
+UtcTime ParseIso8601(std::string_view text, const std::string& jsonPath) {
   std::string problem;
   const auto t = TryParseIso8601(text, &problem);
-  if (!t) throw InputError("", json_path, problem);
+  if (!t) throw InputError("", jsonPath, problem);
   return *t;
 }
 
 std::string FormatIso8601Utc(const UtcTime& t) {
-  const std::int64_t days = FloorDiv(t.unix_seconds, kSecondsPerDay);
-  const std::int64_t second_of_day = t.unix_seconds - days * kSecondsPerDay;
+  const std::int64_t days = FloorDiv(t.unixSeconds, kSecondsPerDay);
+  const std::int64_t secondOfDay = t.unixSeconds - days * kSecondsPerDay;
   const CivilDate date = CivilFromDays(days);
   // Truncate (not round) so the printed second never becomes 60.
   const int micro = std::min(static_cast<int>(std::floor(std::clamp(t.fraction_s, 0.0, 1.0) * 1e6)), 999999);
-  const int second = static_cast<int>(second_of_day);  // [0, 86399]
+  const int second = static_cast<int>(secondOfDay);  // [0, 86399]
   char buffer[96];
   std::snprintf(buffer, sizeof buffer, "%04lld-%02d-%02dT%02d:%02d:%02d.%06dZ", static_cast<long long>(date.year),
                 date.month, date.day, second / 3600, second / 60 % 60, second % 60, micro);
@@ -235,10 +233,10 @@ std::string FormatIso8601Utc(const UtcTime& t) {
 
 double JulianDayUt(const UtcTime& t) {
   // Split into whole days (exact in double) and the day fraction, so the only rounding is the final add.
-  const std::int64_t days = FloorDiv(t.unix_seconds, kSecondsPerDay);
-  const std::int64_t second_of_day = t.unix_seconds - days * kSecondsPerDay;
-  const double day_fraction = (static_cast<double>(second_of_day) + t.fraction_s) / 86400.0;
-  return (kJulianDayOfUnixEpoch + static_cast<double>(days)) + day_fraction;
+  const std::int64_t days = FloorDiv(t.unixSeconds, kSecondsPerDay);
+  const std::int64_t secondOfDay = t.unixSeconds - days * kSecondsPerDay;
+  const double dayFraction = (static_cast<double>(secondOfDay) + t.fraction_s) / 86400.0;
+  return (kJulianDayOfUnixEpoch + static_cast<double>(days)) + dayFraction;
 }
 
 double DecimalYear(const UtcTime& t) {

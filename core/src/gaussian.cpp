@@ -48,11 +48,11 @@ cv::Mat GaussianKernel1D(double sigma_px) {
     return k;
   }
   // The width of the samples: widened below 1.5 px so that the discrete variance is sigma^2 (header).
-  const double s_use = sigma_px < 1.5 ? VarianceMatchedWidth(sigma_px) : sigma_px;
+  const double sUse = sigma_px < 1.5 ? VarianceMatchedWidth(sigma_px) : sigma_px;
   std::vector<double> v(static_cast<size_t>(2 * r + 1));
   double sum = 0;
   for (int i = -r; i <= r; ++i) {
-    const double e = std::exp(-0.5 * (i / s_use) * (i / s_use));
+    const double e = std::exp(-0.5 * (i / sUse) * (i / sUse));
     v[static_cast<size_t>(i + r)] = e;
     sum += e;
   }

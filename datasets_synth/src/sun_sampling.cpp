@@ -31,11 +31,11 @@ PlaceTimeSun DrawPlaceTimeSun(double target, Rng& rng) {
     SunObserver obs;
     obs.latitude_deg = std::round(rng.Uniform(-60.0, 60.0) * 1e4) / 1e4;
     obs.longitude_deg = std::round(rng.Uniform(-180.0, 180.0) * 1e4) / 1e4;
-    const int offset_h = std::clamp(static_cast<int>(std::lround(obs.longitude_deg / 15.0)), -12, 14);
+    const int offsetH = std::clamp(static_cast<int>(std::lround(obs.longitude_deg / 15.0)), -12, 14);
     const int year = rng.UniformInt(2000, 2035);
     const int month = rng.UniformInt(1, 12);
     const int day = rng.UniformInt(1, DaysInMonth(year, month));
-    const std::int64_t midnight = DaysFromCivil(year, month, day) * 86400 - std::int64_t{offset_h} * 3600;
+    const std::int64_t midnight = DaysFromCivil(year, month, day) * 86400 - std::int64_t{offsetH} * 3600;
     auto elevation = [&](std::int64_t t) { return ComputeSunPosition(UtcTime{t, 0.0}, obs).elevation_deg - target; };
     std::vector<double> e(kSamples + 1);
     for (int i = 0; i <= kSamples; ++i) e[static_cast<size_t>(i)] = elevation(midnight + std::int64_t{i} * kStep);
@@ -58,7 +58,7 @@ PlaceTimeSun DrawPlaceTimeSun(double target, Rng& rng) {
       }
     }
     const std::int64_t t = std::fabs(elo) <= std::fabs(elevation(hi)) ? lo : hi;
-    const std::int64_t local = t + std::int64_t{offset_h} * 3600;
+    const std::int64_t local = t + std::int64_t{offsetH} * 3600;
     const std::int64_t days = (local >= 0 ? local : local - 86399) / 86400;
     const std::int64_t sod = local - days * 86400;
     int y = 0, m = 0, d = 0;
@@ -67,7 +67,7 @@ PlaceTimeSun DrawPlaceTimeSun(double target, Rng& rng) {
     s.latitude_deg = obs.latitude_deg;
     s.longitude_deg = obs.longitude_deg;
     s.time = fmt::format("{:04d}-{:02d}-{:02d}T{:02d}:{:02d}:{:02d}{}{:02d}:00", y, m, d, sod / 3600, (sod / 60) % 60,
-                         sod % 60, offset_h < 0 ? '-' : '+', std::abs(offset_h));
+                         sod % 60, offsetH < 0 ? '-' : '+', std::abs(offsetH));
     const UtcTime parsed = ParseIso8601(s.time, "sun.time");
     ETALON_CHECK(parsed == (UtcTime{t, 0.0}), "formatted sun time does not parse back to the instant: " + s.time);
     const SunPosition p = ComputeSunPosition(parsed, obs);

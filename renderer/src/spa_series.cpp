@@ -217,12 +217,12 @@ constexpr Series kRSeries[] = {kR0, kR1, kR2, kR3, kR4};
 // Eqs. 9-11: X_i = sum_j A_j cos(B_j + C_j JME); X = (X_0 + X_1 JME + X_2 JME^2 + ...) / 1e8.
 double EvaluateEarthSeries(std::span<const Series> series, double jme) {
   double total = 0;
-  double jme_power = 1;
+  double jmePower = 1;
   for (const Series terms : series) {
     double sum = 0;
     for (const PeriodicTerm& t : terms) sum += t.a * std::cos(t.b + t.c * jme);
-    total += sum * jme_power;
-    jme_power *= jme;
+    total += sum * jmePower;
+    jmePower *= jme;
   }
   return total / 1e8;
 }
@@ -320,16 +320,16 @@ Nutation ComputeNutation(double jce) {
       93.27191 + 483202.017538 * jce - 0.0036825 * jce2 + jce3 / 327270.0,   // F, moon's argument of latitude (18)
       125.04452 - 1934.136261 * jce + 0.0020708 * jce2 + jce3 / 450000.0,    // Omega, moon's ascending node (19)
   };
-  double sum_psi = 0;
-  double sum_epsilon = 0;
+  double sumPsi = 0;
+  double sumEpsilon = 0;
   for (const NutationTerm& term : kNutation) {
     double arg_deg = 0;
     for (int j = 0; j < 5; ++j) arg_deg += x[j] * term.y[j];
     const double arg = Radians(arg_deg);
-    sum_psi += (term.a + term.b * jce) * std::sin(arg);
-    sum_epsilon += (term.c + term.d * jce) * std::cos(arg);
+    sumPsi += (term.a + term.b * jce) * std::sin(arg);
+    sumEpsilon += (term.c + term.d * jce) * std::cos(arg);
   }
-  return {sum_psi / 36000000.0, sum_epsilon / 36000000.0};  // eqs. 22-23: 0.0001" -> degrees
+  return {sumPsi / 36000000.0, sumEpsilon / 36000000.0};  // eqs. 22-23: 0.0001" -> degrees
 }
 
 }  // namespace etalon::detail

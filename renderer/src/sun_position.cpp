@@ -150,9 +150,9 @@ struct SpaTime {
   double jd, jc, jce, jme;
 };
 
-SpaTime TimeScales(const UtcTime& t, double delta_t, double delta_ut1_s) {
-  const double jd = JulianDayUt(t) + delta_ut1_s / 86400.0;
-  const double jde = jd + delta_t / 86400.0;       // (5)
+SpaTime TimeScales(const UtcTime& t, double deltaT, double deltaUt1_s) {
+  const double jd = JulianDayUt(t) + deltaUt1_s / 86400.0;
+  const double jde = jd + deltaT / 86400.0;        // (5)
   const double jc = (jd - 2451545.0) / 36525.0;    // (6)
   const double jce = (jde - 2451545.0) / 36525.0;  // (7)
   const double jme = jce / 10.0;                   // (8)
@@ -160,22 +160,21 @@ SpaTime TimeScales(const UtcTime& t, double delta_t, double delta_ut1_s) {
 }
 
 // Checks the inputs of ComputeSunPosition; returns the Delta T to use (TT − UT, seconds).
-double CheckedDeltaT(const UtcTime& t, const SunObserver& observer, std::optional<double> delta_t_s,
-                     double delta_ut1_s) {
+double CheckedDeltaT(const UtcTime& t, const SunObserver& observer, std::optional<double> deltaT_s, double deltaUt1_s) {
   ValidateSunObserver(observer, SunObserverNames{});
   Require(std::isfinite(t.fraction_s) && t.fraction_s >= 0 && t.fraction_s < 1, "time",
           "fraction of the second must be in [0, 1), got " + Number(t.fraction_s));
   // SPA's stated validity: years -2000..6000 (the Earth series and Delta T degrade beyond).
-  const double decimal_year = DecimalYear(t);
-  Require(decimal_year >= -2000.0 && decimal_year < 6001.0, "time",
-          "year " + Number(std::floor(decimal_year)) + " is outside SPA's validity range -2000..6000");
-  const double delta_t = delta_t_s ? *delta_t_s : DeltaTSeconds(decimal_year);
+  const double decimalYear = DecimalYear(t);
+  Require(decimalYear >= -2000.0 && decimalYear < 6001.0, "time",
+          "year " + Number(std::floor(decimalYear)) + " is outside SPA's validity range -2000..6000");
+  const double deltaT = deltaT_s ? *deltaT_s : DeltaTSeconds(decimalYear);
   // Not SPA's +-8000 s: the model itself exceeds it before ~400 and after ~2900 (47000 s at -2000), and the
   // value only shifts the ephemeris time. More than a day is surely a unit mistake.
-  RequireInRange(delta_t, -86400, 86400, "delta_t_s", "s");
-  Require(std::isfinite(delta_ut1_s) && delta_ut1_s > -1 && delta_ut1_s < 1, "delta_ut1_s",
-          "must be in (-1, 1) s, got " + Number(delta_ut1_s));
-  return delta_t;
+  RequireInRange(deltaT, -86400, 86400, "delta_t_s", "s");
+  Require(std::isfinite(deltaUt1_s) && deltaUt1_s > -1 && deltaUt1_s < 1, "delta_ut1_s",
+          "must be in (-1, 1) s, got " + Number(deltaUt1_s));
+  return deltaT;
 }
 
 // The sun seen from the Earth's centre (3.2-3.10).
@@ -223,8 +222,8 @@ GeocentricSun ComputeGeocentricSun(const SpaTime& time) {
 
 // The sun seen from the observer (3.11-3.15).
 struct TopocentricSun {
-  double delta_prime;  // declination, radians
-  double h_prime_deg;  // local hour angle
+  double deltaPrime;   // declination, radians
+  double hPrime_deg;   // local hour angle
   double e0_deg;       // elevation without refraction
   double e_deg;        // with refraction
   double azimuth_deg;  // from north
@@ -242,17 +241,17 @@ TopocentricSun ComputeTopocentricSun(const GeocentricSun& g, const SunObserver& 
   const double x = std::cos(u) + observer.elevation_m / 6378140.0 * std::cos(phi);               // (35)
   const double y = 0.99664719 * std::sin(u) + observer.elevation_m / 6378140.0 * std::sin(phi);  // (36)
   const double h = Rad(h_deg);
-  const double parallax_denominator = std::cos(delta) - x * std::sin(xi) * std::cos(h);
-  const double delta_alpha = std::atan2(-x * std::sin(xi) * std::sin(h), parallax_denominator);  // (37)
-  const double delta_prime =
-      std::atan2((std::sin(delta) - y * std::sin(xi)) * std::cos(delta_alpha), parallax_denominator);  // (39)
-  const double h_prime_deg = WrapDegrees(h_deg - Deg(delta_alpha));                                    // (40)
-  const double h_prime = Rad(h_prime_deg);
+  const double parallaxDenominator = std::cos(delta) - x * std::sin(xi) * std::cos(h);
+  const double deltaAlpha = std::atan2(-x * std::sin(xi) * std::sin(h), parallaxDenominator);  // (37)
+  const double deltaPrime =
+      std::atan2((std::sin(delta) - y * std::sin(xi)) * std::cos(deltaAlpha), parallaxDenominator);  // (39)
+  const double hPrime_deg = WrapDegrees(h_deg - Deg(deltaAlpha));                                    // (40)
+  const double hPrime = Rad(hPrime_deg);
 
   // 3.14, eqs. 41-44: elevation, then refraction (Bennett's formula with Saemundsson's pressure and
   // temperature scaling), only while the sun's upper limb may be above the refracted horizon.
-  const double e0_deg = Deg(std::asin(std::sin(phi) * std::sin(delta_prime) +
-                                      std::cos(phi) * std::cos(delta_prime) * std::cos(h_prime)));  // (41)
+  const double e0_deg = Deg(std::asin(std::sin(phi) * std::sin(deltaPrime) +
+                                      std::cos(phi) * std::cos(deltaPrime) * std::cos(hPrime)));  // (41)
   double refraction_deg = 0;
   if (observer.pressure_hpa > 0 && e0_deg >= -(kSpaSunRadiusDeg + kSpaHorizonRefractionDeg)) {
     refraction_deg = (observer.pressure_hpa / 1010.0) * (283.0 / (273.0 + observer.temperature_c)) * 1.02 /
@@ -261,10 +260,10 @@ TopocentricSun ComputeTopocentricSun(const GeocentricSun& g, const SunObserver& 
   const double e_deg = e0_deg + refraction_deg;  // (43)
 
   // 3.15, eqs. 45-46: azimuth, measured from north (SPA's Gamma is from south, hence + 180).
-  const double gamma_deg = Deg(std::atan2(
-      std::sin(h_prime), std::cos(h_prime) * std::sin(phi) - std::tan(delta_prime) * std::cos(phi)));  // (45)
-  const double azimuth_deg = WrapDegrees(gamma_deg + 180.0);                                           // (46)
-  return {delta_prime, h_prime_deg, e0_deg, e_deg, azimuth_deg};
+  const double gamma_deg = Deg(
+      std::atan2(std::sin(hPrime), std::cos(hPrime) * std::sin(phi) - std::tan(deltaPrime) * std::cos(phi)));  // (45)
+  const double azimuth_deg = WrapDegrees(gamma_deg + 180.0);                                                   // (46)
+  return {deltaPrime, hPrime_deg, e0_deg, e_deg, azimuth_deg};
 }
 
 // Appendix A.1, eq. A2: equation of time, degrees -> minutes (4 min per degree), wrapped to +-20 min.
@@ -279,10 +278,10 @@ double EquationOfTimeMin(double jme, const GeocentricSun& g) {
 
 }  // namespace
 
-SunPosition ComputeSunPosition(const UtcTime& t, const SunObserver& observer, std::optional<double> delta_t_s,
-                               double delta_ut1_s) {
-  const double delta_t = CheckedDeltaT(t, observer, delta_t_s, delta_ut1_s);
-  const SpaTime time = TimeScales(t, delta_t, delta_ut1_s);
+SunPosition ComputeSunPosition(const UtcTime& t, const SunObserver& observer, std::optional<double> deltaT_s,
+                               double deltaUt1_s) {
+  const double deltaT = CheckedDeltaT(t, observer, deltaT_s, deltaUt1_s);
+  const SpaTime time = TimeScales(t, deltaT, deltaUt1_s);
   const GeocentricSun g = ComputeGeocentricSun(time);
   const TopocentricSun s = ComputeTopocentricSun(g, observer);
 
@@ -290,17 +289,17 @@ SunPosition ComputeSunPosition(const UtcTime& t, const SunObserver& observer, st
   out.azimuth_deg = s.azimuth_deg;
   out.elevation_deg = s.e_deg;
   out.zenith_deg = 90.0 - s.e_deg;  // (44)
-  out.geometric_elevation_deg = s.e0_deg;
-  out.geometric_zenith_deg = 90.0 - s.e0_deg;
-  out.equation_of_time_min = EquationOfTimeMin(time.jme, g);
-  out.julian_day = time.jd;
+  out.geometricElevation_deg = s.e0_deg;
+  out.geometricZenith_deg = 90.0 - s.e0_deg;
+  out.equationOfTime_min = EquationOfTimeMin(time.jme, g);
+  out.julianDay = time.jd;
   const double a = Rad(s.azimuth_deg);
   const double el = Rad(s.e_deg);
   out.direction = glm::dvec3(std::sin(a) * std::cos(el), std::cos(a) * std::cos(el), std::sin(el));
-  out.earth_sun_distance_au = g.r_au;
-  out.topocentric_declination_deg = Deg(s.delta_prime);
-  out.topocentric_hour_angle_deg = s.h_prime_deg;
-  out.delta_t_s = delta_t;
+  out.earthSunDistance_au = g.r_au;
+  out.topocentricDeclination_deg = Deg(s.deltaPrime);
+  out.topocentricHourAngle_deg = s.hPrime_deg;
+  out.deltaT_s = deltaT;
   return out;
 }
 

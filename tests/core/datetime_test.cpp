@@ -31,7 +31,7 @@ TEST(DateTime, ParsesOffsetsToTheSameInstant) {
   EXPECT_EQ(Parse("2003-10-17T19:30:30-00:00"), utc);
   EXPECT_EQ(Parse("2003-10-17t19:30:30z"), utc);
   EXPECT_EQ(Parse("2003-10-17T09:30:30-10:00"), utc);
-  EXPECT_EQ(utc.unix_seconds, 1066419030);
+  EXPECT_EQ(utc.unixSeconds, 1066419030);
   EXPECT_EQ(utc.fraction_s, 0.0);
 }
 
@@ -46,19 +46,19 @@ TEST(DateTime, ParsesTheReferenceOffsets) {
 TEST(DateTime, SecondsAreOptionalAndFractionsKept) {
   EXPECT_EQ(Parse("2003-10-17T19:30Z"), Parse("2003-10-17T19:30:00Z"));
   const UtcTime t = Parse("2003-10-17T19:30:30.25Z");
-  EXPECT_EQ(t.unix_seconds, 1066419030);
+  EXPECT_EQ(t.unixSeconds, 1066419030);
   EXPECT_EQ(t.fraction_s, 0.25);
   EXPECT_EQ(Parse("2003-10-17T19:30:30,25Z"), t);  // ISO 8601 allows the comma
   EXPECT_EQ(Parse("2003-10-17T19:30:30.000001Z").fraction_s, 1e-6);
   // A digit string that rounds to 1.0 in double carries into the seconds instead of leaving fraction = 1.
   const UtcTime carried = Parse("2003-10-17T19:30:30.99999999999999999999Z");
-  EXPECT_EQ(carried.unix_seconds, 1066419031);
+  EXPECT_EQ(carried.unixSeconds, 1066419031);
   EXPECT_EQ(carried.fraction_s, 0.0);
 }
 
 TEST(DateTime, BeforeTheEpochUsesFloorSeconds) {
   const UtcTime t = Parse("1969-12-31T23:59:59.5Z");
-  EXPECT_EQ(t.unix_seconds, -1);
+  EXPECT_EQ(t.unixSeconds, -1);
   EXPECT_EQ(t.fraction_s, 0.5);
   EXPECT_EQ(FormatIso8601Utc(t), "1969-12-31T23:59:59.500000Z");
   EXPECT_EQ(FormatIso8601Utc(Parse("1900-03-01T00:00:00+01:00")), "1900-02-28T23:00:00.000000Z");
@@ -115,9 +115,9 @@ TEST(DateTime, LeapYears) {
   ExpectRejected("2100-02-29T12:00:00Z", "not a leap year");
   ExpectRejected("2003-02-29T12:00:00Z", "not a leap year");
   // The leap day really is a day: 2000-02-28 to 2000-03-01 spans 2 days, 1900 and 2100 only 1.
-  EXPECT_EQ(Parse("2000-03-01T00:00Z").unix_seconds - Parse("2000-02-28T00:00Z").unix_seconds, 2 * 86400);
-  EXPECT_EQ(Parse("1900-03-01T00:00Z").unix_seconds - Parse("1900-02-28T00:00Z").unix_seconds, 86400);
-  EXPECT_EQ(Parse("2100-03-01T00:00Z").unix_seconds - Parse("2100-02-28T00:00Z").unix_seconds, 86400);
+  EXPECT_EQ(Parse("2000-03-01T00:00Z").unixSeconds - Parse("2000-02-28T00:00Z").unixSeconds, 2 * 86400);
+  EXPECT_EQ(Parse("1900-03-01T00:00Z").unixSeconds - Parse("1900-02-28T00:00Z").unixSeconds, 86400);
+  EXPECT_EQ(Parse("2100-03-01T00:00Z").unixSeconds - Parse("2100-02-28T00:00Z").unixSeconds, 86400);
 }
 
 TEST(DateTime, ThrowingParserNamesTheInput) {
@@ -156,7 +156,7 @@ TEST(DateTime, DaysFromCivilRoundTripsThroughFormatting) {
   // Every 97th day over 0001..9999 survives Format(Parse(x)), covering all month/leap-year cases.
   for (std::int64_t days = DaysFromCivil(1, 1, 1); days < DaysFromCivil(9999, 12, 31); days += 97) {
     UtcTime t;
-    t.unix_seconds = days * 86400 + 3723;
+    t.unixSeconds = days * 86400 + 3723;
     const std::string text = FormatIso8601Utc(t);
     ASSERT_EQ(Parse(text), t) << text;
   }

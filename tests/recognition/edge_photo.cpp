@@ -85,15 +85,15 @@ std::string Describe(const EdgeSpec& s) {
   char buf[160];
   std::snprintf(buf, sizeof buf, "seed=%llu angle=%.1f sigma=%.2f noise=%.1f flip=%d dark=%.0f bright=%.0f %s",
                 static_cast<unsigned long long>(s.seed), s.angle_deg, s.sigma, s.noise, s.flip ? 1 : 0, s.dark,
-                s.bright, s.blur == Blur::Discrete ? "discrete" : "optical");
+                s.bright, s.blur == Blur::kDiscrete ? "discrete" : "optical");
   return buf;
 }
 
 cv::Mat RenderCoverage(int size, double angle_deg, double cx, double cy, bool flip, double sigma, Blur blur) {
   const double a = angle_deg * kPi / 180.0;
   const double nx = -std::sin(a) * (flip ? -1.0 : 1.0), ny = std::cos(a) * (flip ? -1.0 : 1.0);
-  return blur == Blur::Optical ? RenderOptical(size, nx, ny, cx, cy, sigma)
-                               : RenderDiscrete(size, nx, ny, cx, cy, sigma);
+  return blur == Blur::kOptical ? RenderOptical(size, nx, ny, cx, cy, sigma)
+                                : RenderDiscrete(size, nx, ny, cx, cy, sigma);
 }
 
 cv::Mat Quantise8(const cv::Mat& cov, double dark, double bright, double noise, std::mt19937_64& rng) {

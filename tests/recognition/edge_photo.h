@@ -15,7 +15,7 @@ namespace etalon::test {
 //            own kernel, core/gaussian.h, is the same from 1.5 px on and has the full variance below).
 //  Optical:  the blur acts before the pixel integrates: each of the 16x16 subsamples takes the
 //            analytically blurred step Phi(d / sigma), i.e. a continuous Gaussian optic, then the pixel.
-enum class Blur { Discrete, Optical };
+enum class Blur { kDiscrete, kOptical };
 
 struct EdgeSpec {
   double angle_deg = 5.0;  // direction of the edge line, from +x towards +y
@@ -25,7 +25,7 @@ struct EdgeSpec {
   std::uint64_t seed = 1;
   double dark = 60.0, bright = 190.0;
   int size = 256;
-  Blur blur = Blur::Discrete;
+  Blur blur = Blur::kDiscrete;
 };
 
 // The spec in one line, for SCOPED_TRACE.
@@ -35,7 +35,7 @@ std::string Describe(const EdgeSpec& s);
 // (cx, cy), supersampled 16x16, blurred as `blur` says (Discrete: on a padded canvas so that the blur sees
 // the edge continue past the photo's border, then cropped).
 cv::Mat RenderCoverage(int size, double angle_deg, double cx, double cy, bool flip, double sigma,
-                       Blur blur = Blur::Discrete);
+                       Blur blur = Blur::kDiscrete);
 
 // Levels + noise, rounded and saturated to 8 bits (CV_8U).
 cv::Mat Quantise8(const cv::Mat& cov, double dark, double bright, double noise, std::mt19937_64& rng);

@@ -47,7 +47,7 @@ TEST(Blur, ConstantImageStaysConstant) {
     cv::minMaxLoc(out, &mn, &mx);
     EXPECT_NEAR(mn, 123.25, 1e-3);
     EXPECT_NEAR(mx, 123.25, 1e-3);
-    m.kind = etalon::PsfModel::Kind::Measured;
+    m.kind = etalon::PsfModel::Kind::kMeasured;
     m.kernel = etalon::KernelFromRadialProfile({1.0, 0.9, 0.5, 0.2, 0.05}, 0.7);
   }
 }
@@ -58,7 +58,7 @@ TEST(Blur, SeparableMatchesFullKernelAndConvolutionOrientation) {
   rng.fill(img, cv::RNG::UNIFORM, 0.0, 255.0);
   const etalon::PsfModel g = etalon::MakeGaussianPsf(1.7);
   etalon::PsfModel full = g;
-  full.kind = etalon::PsfModel::Kind::Measured;
+  full.kind = etalon::PsfModel::Kind::kMeasured;
   const cv::Mat a = etalon::BlurWithPsf(img, g), b = etalon::BlurWithPsf(img, full);
   double maxdiff;
   cv::minMaxLoc(cv::abs(a - b), nullptr, &maxdiff);
@@ -67,7 +67,7 @@ TEST(Blur, SeparableMatchesFullKernelAndConvolutionOrientation) {
   cv::Mat delta = cv::Mat::zeros(15, 15, CV_32F);
   delta.at<float>(7, 7) = 1.0f;
   etalon::PsfModel asym;
-  asym.kind = etalon::PsfModel::Kind::Measured;
+  asym.kind = etalon::PsfModel::Kind::kMeasured;
   asym.kernel = (cv::Mat_<float>(3, 3) << 0.0f, 0.5f, 0.0f, 0.0f, 0.2f, 0.3f, 0.0f, 0.0f, 0.0f);
   const cv::Mat out = etalon::BlurWithPsf(delta, asym);
   EXPECT_NEAR(static_cast<double>(out.at<float>(6, 7)), 0.5, 1e-6);

@@ -32,12 +32,12 @@ double AngleError(double a, double b) {
 }
 
 void ExpectFinite(const etalon::PsfEstimate& e) {
-  EXPECT_TRUE(std::isfinite(e.gaussian_sigma_px));
-  EXPECT_TRUE(std::isfinite(e.fit_residual_gaussian));
-  EXPECT_TRUE(std::isfinite(e.fit_residual_measured));
-  EXPECT_TRUE(std::isfinite(e.noise_sigma));
-  EXPECT_TRUE(std::isfinite(e.edge_angle_deg));
-  EXPECT_TRUE(std::isfinite(e.edge_contrast));
+  EXPECT_TRUE(std::isfinite(e.gaussianSigma_px));
+  EXPECT_TRUE(std::isfinite(e.fitResidualGaussian));
+  EXPECT_TRUE(std::isfinite(e.fitResidualMeasured));
+  EXPECT_TRUE(std::isfinite(e.noiseSigma));
+  EXPECT_TRUE(std::isfinite(e.edgeAngle_deg));
+  EXPECT_TRUE(std::isfinite(e.edgeContrast));
   EXPECT_TRUE(std::isfinite(e.psf.sigma_px));
   ASSERT_FALSE(e.psf.kernel.empty());
   EXPECT_EQ(e.psf.kernel.type(), CV_32F);
@@ -51,9 +51,9 @@ cv::Mat Outer(const cv::Mat& k) { return k * k.t(); }
 
 // max |measured kernel - Gaussian kernel of the true sigma| / Gaussian peak, over the common support.
 double MeasuredDeviation(const etalon::PsfEstimate& est, double sigma) {
-  if (est.measured_kernel.empty()) return -1.0;
+  if (est.measuredKernel.empty()) return -1.0;
   const cv::Mat g = Outer(etalon::MakeGaussianKernel(sigma));
-  const cv::Mat& m = est.measured_kernel;
+  const cv::Mat& m = est.measuredKernel;
   const int r = std::min(g.rows, m.rows) / 2;
   const cv::Mat a = m(cv::Rect(m.cols / 2 - r, m.rows / 2 - r, 2 * r + 1, 2 * r + 1));
   const cv::Mat b = g(cv::Rect(g.cols / 2 - r, g.rows / 2 - r, 2 * r + 1, 2 * r + 1));
@@ -91,43 +91,43 @@ void RunAccuracyTable(Blur blur, std::uint64_t seed) {
   std::printf(
       "\n%s blur\n angle  sigma noise flip | sigma_est  err%%  | noise_est  err%%  | angle_err  kind      res_g   "
       "res_m  meas_dev\n",
-      blur == Blur::Discrete ? "Discrete (antialiased step, then cv::GaussianBlur)"
-                             : "Optical (continuous Gaussian, then 16x16 pixel integration)");
+      blur == Blur::kDiscrete ? "Discrete (antialiased step, then cv::GaussianBlur)"
+                              : "Optical (continuous Gaussian, then 16x16 pixel integration)");
   double worst_s = 0, worst_n = 0;
   for (const auto& r : rows) {
-    const double es = 100.0 * (r.est.gaussian_sigma_px - r.spec.sigma) / r.spec.sigma;
-    const double en = 100.0 * (r.est.noise_sigma - r.spec.noise) / r.spec.noise;
+    const double es = 100.0 * (r.est.gaussianSigma_px - r.spec.sigma) / r.spec.sigma;
+    const double en = 100.0 * (r.est.noiseSigma - r.spec.noise) / r.spec.noise;
     worst_s = std::max(worst_s, std::abs(es));
     worst_n = std::max(worst_n, std::abs(en));
     std::printf("%6.1f %6.2f %5.1f %4d | %8.4f %+6.2f | %8.4f %+6.2f | %8.3f  %-8s %7.3f %7.3f %7.3f\n",
-                r.spec.angle_deg, r.spec.sigma, r.spec.noise, r.spec.flip ? 1 : 0, r.est.gaussian_sigma_px, es,
-                r.est.noise_sigma, en, AngleError(r.est.edge_angle_deg, r.spec.angle_deg),
-                r.est.psf.kind == etalon::PsfModel::Kind::Gaussian ? "Gaussian" : "Measured",
-                r.est.fit_residual_gaussian, r.est.fit_residual_measured, MeasuredDeviation(r.est, r.spec.sigma));
+                r.spec.angle_deg, r.spec.sigma, r.spec.noise, r.spec.flip ? 1 : 0, r.est.gaussianSigma_px, es,
+                r.est.noiseSigma, en, AngleError(r.est.edgeAngle_deg, r.spec.angle_deg),
+                r.est.psf.kind == etalon::PsfModel::Kind::kGaussian ? "Gaussian" : "Measured",
+                r.est.fitResidualGaussian, r.est.fitResidualMeasured, MeasuredDeviation(r.est, r.spec.sigma));
   }
   std::printf("worst |sigma error| = %.2f%%, worst |noise error| = %.2f%%\n", worst_s, worst_n);
   for (const auto& r : rows) {
     SCOPED_TRACE(Describe(r.spec));
-    ASSERT_TRUE(r.est.edge_found);
+    ASSERT_TRUE(r.est.edgeFound);
     ExpectFinite(r.est);
-    ASSERT_LE(std::abs(r.est.gaussian_sigma_px - r.spec.sigma), 0.10 * r.spec.sigma);
-    ASSERT_LE(std::abs(r.est.noise_sigma - r.spec.noise), 0.15 * r.spec.noise);
-    EXPECT_LE(AngleError(r.est.edge_angle_deg, r.spec.angle_deg), 0.3);
-    EXPECT_NEAR(r.est.edge_contrast, r.spec.bright - r.spec.dark, 3.0);
+    ASSERT_LE(std::abs(r.est.gaussianSigma_px - r.spec.sigma), 0.10 * r.spec.sigma);
+    ASSERT_LE(std::abs(r.est.noiseSigma - r.spec.noise), 0.15 * r.spec.noise);
+    EXPECT_LE(AngleError(r.est.edgeAngle_deg, r.spec.angle_deg), 0.3);
+    EXPECT_NEAR(r.est.edgeContrast, r.spec.bright - r.spec.dark, 3.0);
     // A Gaussian blur must be recognised as Gaussian.
-    EXPECT_EQ(r.est.psf.kind, etalon::PsfModel::Kind::Gaussian);
-    EXPECT_NEAR(r.est.psf.sigma_px, r.est.gaussian_sigma_px, 1e-12);
-    EXPECT_FALSE(r.est.edge_roi.empty());
-    EXPECT_FALSE(r.est.flat_roi.empty());
+    EXPECT_EQ(r.est.psf.kind, etalon::PsfModel::Kind::kGaussian);
+    EXPECT_NEAR(r.est.psf.sigma_px, r.est.gaussianSigma_px, 1e-12);
+    EXPECT_FALSE(r.est.edgeRoi.empty());
+    EXPECT_FALSE(r.est.flatRoi.empty());
   }
 }
 
-TEST(PsfEstimate, SlantedEdgeAccuracyTableDiscreteBlur) { RunAccuracyTable(Blur::Discrete, 20240601); }
-TEST(PsfEstimate, SlantedEdgeAccuracyTableOpticalBlur) { RunAccuracyTable(Blur::Optical, 20250601); }
+TEST(PsfEstimate, SlantedEdgeAccuracyTableDiscreteBlur) { RunAccuracyTable(Blur::kDiscrete, 20240601); }
+TEST(PsfEstimate, SlantedEdgeAccuracyTableOpticalBlur) { RunAccuracyTable(Blur::kOptical, 20250601); }
 
 // Exactly axis-aligned edges give no sub-pixel phase diversity (only 1 of 4 bins fills) but must still work.
 TEST(PsfEstimate, AxisAlignedEdges) {
-  for (Blur blur : {Blur::Discrete, Blur::Optical})
+  for (Blur blur : {Blur::kDiscrete, Blur::kOptical})
     for (double a : {0.0, 90.0}) {
       for (double s : {0.7, 1.5}) {
         EdgeSpec spec;
@@ -138,16 +138,16 @@ TEST(PsfEstimate, AxisAlignedEdges) {
         spec.seed = 77 + static_cast<std::uint64_t>(a + 10 * s);
         SCOPED_TRACE(Describe(spec));
         const auto est = etalon::EstimatePsf(RenderEdge(spec));
-        ASSERT_TRUE(est.edge_found);
+        ASSERT_TRUE(est.edgeFound);
         ExpectFinite(est);
         // Discrete blur of an exactly axis-aligned edge: the ESF is seen at one sub-pixel phase only, where the
         // grid blur's piecewise-linear ESF and a continuous one differ; allow 20% at 0.7 px there.
-        const double tol = blur == Blur::Discrete && s < 1.0 ? 0.20 : 0.10;
-        EXPECT_LE(std::abs(est.gaussian_sigma_px - s), tol * s) << est.gaussian_sigma_px;
-        EXPECT_LE(AngleError(est.edge_angle_deg, a), 0.3);
+        const double tol = blur == Blur::kDiscrete && s < 1.0 ? 0.20 : 0.10;
+        EXPECT_LE(std::abs(est.gaussianSigma_px - s), tol * s) << est.gaussianSigma_px;
+        EXPECT_LE(AngleError(est.edgeAngle_deg, a), 0.3);
         std::printf("axis-aligned %s angle %.0f sigma %.2f -> %.4f (%+.1f%%)\n",
-                    blur == Blur::Discrete ? "discrete" : "optical", a, s, est.gaussian_sigma_px,
-                    100.0 * (est.gaussian_sigma_px - s) / s);
+                    blur == Blur::kDiscrete ? "discrete" : "optical", a, s, est.gaussianSigma_px,
+                    100.0 * (est.gaussianSigma_px - s) / s);
       }
     }
 }
@@ -160,14 +160,14 @@ TEST(PsfEstimate, TinyAndHugeSigma) {
     spec.noise = 1.0;
     spec.seed = 301;
     // Optical: a sampled 0.3 px Gaussian on the pixel grid would only blur by 0.09 px (see Kernels tests).
-    spec.blur = Blur::Optical;
+    spec.blur = Blur::kOptical;
     SCOPED_TRACE(Describe(spec));
     const auto est = etalon::EstimatePsf(RenderEdge(spec));
-    ASSERT_TRUE(est.edge_found);
+    ASSERT_TRUE(est.edgeFound);
     ExpectFinite(est);
     // Below half a pixel the ESF is dominated by the pixel aperture; sigma is still resolved.
-    EXPECT_LE(std::abs(est.gaussian_sigma_px - 0.3), 0.06) << est.gaussian_sigma_px;
-    std::printf("tiny: sigma 0.3 -> %.4f\n", est.gaussian_sigma_px);
+    EXPECT_LE(std::abs(est.gaussianSigma_px - 0.3), 0.06) << est.gaussianSigma_px;
+    std::printf("tiny: sigma 0.3 -> %.4f\n", est.gaussianSigma_px);
     EXPECT_LE(est.psf.kernel.rows, 5);
   }
   {
@@ -178,11 +178,11 @@ TEST(PsfEstimate, TinyAndHugeSigma) {
     spec.seed = 1001;
     SCOPED_TRACE(Describe(spec));
     const auto est = etalon::EstimatePsf(RenderEdge(spec));
-    ASSERT_TRUE(est.edge_found);
+    ASSERT_TRUE(est.edgeFound);
     ExpectFinite(est);
-    EXPECT_LE(std::abs(est.gaussian_sigma_px - 10.0), 0.5) << est.gaussian_sigma_px;
-    std::printf("huge: sigma 10 -> %.4f\n", est.gaussian_sigma_px);
-    EXPECT_LE(std::abs(est.noise_sigma - 2.0), 0.3);
+    EXPECT_LE(std::abs(est.gaussianSigma_px - 10.0), 0.5) << est.gaussianSigma_px;
+    std::printf("huge: sigma 10 -> %.4f\n", est.gaussianSigma_px);
+    EXPECT_LE(std::abs(est.noiseSigma - 2.0), 0.3);
   }
 }
 
@@ -192,18 +192,18 @@ TEST(PsfEstimate, NoEdgeGivesNoEdge) {
   cv::Mat flat(200, 240, CV_32F, cv::Scalar(120.0));
   const cv::Mat noisy = Quantise8(cv::Mat::zeros(200, 240, CV_32F), 120.0, 120.0, 3.0, rng);
   auto est = etalon::EstimatePsf(noisy);
-  EXPECT_FALSE(est.edge_found);
+  EXPECT_FALSE(est.edgeFound);
   ExpectFinite(est);
-  EXPECT_NEAR(est.noise_sigma, 3.0, 0.45);
-  EXPECT_EQ(est.gaussian_sigma_px, 0.0);
+  EXPECT_NEAR(est.noiseSigma, 3.0, 0.45);
+  EXPECT_EQ(est.gaussianSigma_px, 0.0);
   // A smooth illumination ramp with noise is not an edge either.
   cv::Mat ramp(200, 240, CV_32F);
   for (int y = 0; y < ramp.rows; ++y)
     for (int x = 0; x < ramp.cols; ++x) ramp.at<float>(y, x) = static_cast<float>(x) / 239.0f;
   est = etalon::EstimatePsf(Quantise8(ramp, 80.0, 160.0, 2.0, rng));
-  EXPECT_FALSE(est.edge_found);
+  EXPECT_FALSE(est.edgeFound);
   ExpectFinite(est);
-  EXPECT_NEAR(est.noise_sigma, 2.0, 0.3);
+  EXPECT_NEAR(est.noiseSigma, 2.0, 0.3);
 }
 
 TEST(PsfEstimate, FlatPhoto) {
@@ -211,9 +211,9 @@ TEST(PsfEstimate, FlatPhoto) {
     SCOPED_TRACE(type);
     const cv::Mat flat(128, 160, type, cv::Scalar::all(100));
     const auto est = etalon::EstimatePsf(flat);
-    EXPECT_FALSE(est.edge_found);
+    EXPECT_FALSE(est.edgeFound);
     ExpectFinite(est);
-    EXPECT_EQ(est.noise_sigma, 0.0);
+    EXPECT_EQ(est.noiseSigma, 0.0);
     EXPECT_EQ(etalon::EstimateNoiseSigma(flat), 0.0);
   }
 }
@@ -230,13 +230,13 @@ TEST(PsfEstimate, SaturatedEdge) {
     spec.seed = 555 + static_cast<std::uint64_t>(bright);
     SCOPED_TRACE(Describe(spec));
     const auto est = etalon::EstimatePsf(RenderEdge(spec));
-    ASSERT_TRUE(est.edge_found);
+    ASSERT_TRUE(est.edgeFound);
     ExpectFinite(est);
-    EXPECT_LE(std::abs(est.gaussian_sigma_px - 1.5), 0.15) << est.gaussian_sigma_px;
-    EXPECT_LE(AngleError(est.edge_angle_deg, 7.0), 0.3);
-    EXPECT_LE(std::abs(est.noise_sigma - 2.0), 0.3) << est.noise_sigma;
+    EXPECT_LE(std::abs(est.gaussianSigma_px - 1.5), 0.15) << est.gaussianSigma_px;
+    EXPECT_LE(AngleError(est.edgeAngle_deg, 7.0), 0.3);
+    EXPECT_LE(std::abs(est.noiseSigma - 2.0), 0.3) << est.noiseSigma;
     std::printf("saturated %.0f/%.0f: sigma 1.5 -> %.4f, noise 2 -> %.4f\n", spec.dark, spec.bright,
-                est.gaussian_sigma_px, est.noise_sigma);
+                est.gaussianSigma_px, est.noiseSigma);
   }
 }
 
@@ -258,14 +258,14 @@ TEST(PsfEstimate, DepthsAndChannels) {
   const auto e32 = etalon::EstimatePsf(p32);
   const auto ec = etalon::EstimatePsf(pc);
   for (const auto* e : {&e8, &e16, &e32, &ec}) {
-    ASSERT_TRUE(e->edge_found);
+    ASSERT_TRUE(e->edgeFound);
     ExpectFinite(*e);
-    EXPECT_NEAR(e->gaussian_sigma_px, e8.gaussian_sigma_px, 1e-3);
-    EXPECT_LE(std::abs(e->gaussian_sigma_px - 1.6), 0.16);
+    EXPECT_NEAR(e->gaussianSigma_px, e8.gaussianSigma_px, 1e-3);
+    EXPECT_LE(std::abs(e->gaussianSigma_px - 1.6), 0.16);
   }
-  EXPECT_NEAR(e16.noise_sigma, 257.0 * e8.noise_sigma, 1e-3 * e16.noise_sigma);
-  EXPECT_NEAR(e32.noise_sigma, e8.noise_sigma / 255.0, 1e-3 * e32.noise_sigma);
-  EXPECT_NEAR(ec.noise_sigma, e8.noise_sigma, 1e-3 * e8.noise_sigma);
+  EXPECT_NEAR(e16.noiseSigma, 257.0 * e8.noiseSigma, 1e-3 * e16.noiseSigma);
+  EXPECT_NEAR(e32.noiseSigma, e8.noiseSigma / 255.0, 1e-3 * e32.noiseSigma);
+  EXPECT_NEAR(ec.noiseSigma, e8.noiseSigma, 1e-3 * e8.noiseSigma);
 }
 
 // A bright rectangle: four edges. Automatic mode must pick one and stay clear of the others; an ROI
@@ -293,18 +293,18 @@ TEST(PsfEstimate, ObjectWithSeveralEdgesAndRoi) {
   cv::GaussianBlur(cov, blurred, cv::Size(13, 13), sigma, sigma, cv::BORDER_REPLICATE);
   const cv::Mat photo = Quantise8(blurred(cv::Rect(pad, pad, size, size)).clone(), 50.0, 200.0, 2.0, rng);
   const auto est = etalon::EstimatePsf(photo);
-  ASSERT_TRUE(est.edge_found);
+  ASSERT_TRUE(est.edgeFound);
   ExpectFinite(est);
-  EXPECT_LE(std::abs(est.gaussian_sigma_px - sigma), 0.10 * sigma) << est.gaussian_sigma_px;
-  EXPECT_TRUE(AngleError(est.edge_angle_deg, 4.0) < 0.5 || AngleError(est.edge_angle_deg, 94.0) < 0.5)
-      << est.edge_angle_deg;
+  EXPECT_LE(std::abs(est.gaussianSigma_px - sigma), 0.10 * sigma) << est.gaussianSigma_px;
+  EXPECT_TRUE(AngleError(est.edgeAngle_deg, 4.0) < 0.5 || AngleError(est.edgeAngle_deg, 94.0) < 0.5)
+      << est.edgeAngle_deg;
   // ROI around the left (near-vertical) side: x ~ 127.3 - 70 = 57.
   const auto er = etalon::EstimatePsf(photo, cv::Rect(35, 90, 45, 80));
-  ASSERT_TRUE(er.edge_found);
+  ASSERT_TRUE(er.edgeFound);
   ExpectFinite(er);
-  EXPECT_LE(std::abs(er.gaussian_sigma_px - sigma), 0.10 * sigma) << er.gaussian_sigma_px;
-  EXPECT_LT(AngleError(er.edge_angle_deg, 94.0), 0.7) << er.edge_angle_deg;
-  EXPECT_TRUE((er.edge_roi & cv::Rect(35, 90, 45, 80)) == er.edge_roi);
+  EXPECT_LE(std::abs(er.gaussianSigma_px - sigma), 0.10 * sigma) << er.gaussianSigma_px;
+  EXPECT_LT(AngleError(er.edgeAngle_deg, 94.0), 0.7) << er.edgeAngle_deg;
+  EXPECT_TRUE((er.edgeRoi & cv::Rect(35, 90, 45, 80)) == er.edgeRoi);
 }
 
 // A defocus (pillbox) blur is not Gaussian: the measured, Abel-inverted PSF must win and look like a disc.
@@ -334,10 +334,10 @@ TEST(PsfEstimate, PillboxBlurPicksMeasuredPsf) {
     }
   const cv::Mat photo = Quantise8(cov, 60.0, 190.0, 1.0, rng);
   const auto est = etalon::EstimatePsf(photo);
-  ASSERT_TRUE(est.edge_found);
+  ASSERT_TRUE(est.edgeFound);
   ExpectFinite(est);
-  EXPECT_EQ(est.psf.kind, etalon::PsfModel::Kind::Measured);
-  EXPECT_LT(est.fit_residual_measured, 0.5 * est.fit_residual_gaussian);
+  EXPECT_EQ(est.psf.kind, etalon::PsfModel::Kind::kMeasured);
+  EXPECT_LT(est.fitResidualMeasured, 0.5 * est.fitResidualGaussian);
   const cv::Mat& k = est.psf.kernel;
   const int c = k.rows / 2;
   double inside = 0;
@@ -357,8 +357,7 @@ TEST(PsfEstimate, PillboxBlurPicksMeasuredPsf) {
       if (std::hypot(i - c, j - c) > radius + 1.5) outside += static_cast<double>(k.at<float>(i, j));
   EXPECT_LT(outside, 0.03);
   std::printf("pillbox r=3: sigma_g=%.3f res_g=%.3f res_m=%.3f kernel %dx%d, k(2)/k(0)=%.3f, mass(r<=3.5)=%.3f\n",
-              est.gaussian_sigma_px, est.fit_residual_gaussian, est.fit_residual_measured, k.rows, k.cols, ratio,
-              inside);
+              est.gaussianSigma_px, est.fitResidualGaussian, est.fitResidualMeasured, k.rows, k.cols, ratio, inside);
 }
 
 // The measured PSF of a Gaussian edge (forced through the same code path as any PSF) must resemble the
@@ -369,18 +368,18 @@ TEST(PsfEstimate, MeasuredKernelOfGaussianEdgeResemblesGaussian) {
   spec.sigma = 2.0;
   spec.noise = 1.0;
   spec.seed = 4711;
-  spec.blur = Blur::Optical;
+  spec.blur = Blur::kOptical;
   SCOPED_TRACE(Describe(spec));
   const auto est = etalon::EstimatePsf(RenderEdge(spec));
-  ASSERT_TRUE(est.edge_found);
-  EXPECT_EQ(est.psf.kind, etalon::PsfModel::Kind::Gaussian);
+  ASSERT_TRUE(est.edgeFound);
+  EXPECT_EQ(est.psf.kind, etalon::PsfModel::Kind::kGaussian);
   // The measured model has more freedom: its residual is at most the Gaussian one, up to the smoothing.
-  EXPECT_LE(est.fit_residual_measured, est.fit_residual_gaussian * 1.2 + 0.05);
-  ASSERT_FALSE(est.measured_kernel.empty());
+  EXPECT_LE(est.fitResidualMeasured, est.fitResidualGaussian * 1.2 + 0.05);
+  ASSERT_FALSE(est.measuredKernel.empty());
   const cv::Mat g = Outer(etalon::MakeGaussianKernel(spec.sigma));
-  const int r = std::min(g.rows, est.measured_kernel.rows) / 2;
-  const cv::Mat a = est.measured_kernel(
-      cv::Rect(est.measured_kernel.cols / 2 - r, est.measured_kernel.rows / 2 - r, 2 * r + 1, 2 * r + 1));
+  const int r = std::min(g.rows, est.measuredKernel.rows) / 2;
+  const cv::Mat a = est.measuredKernel(
+      cv::Rect(est.measuredKernel.cols / 2 - r, est.measuredKernel.rows / 2 - r, 2 * r + 1, 2 * r + 1));
   const cv::Mat b = g(cv::Rect(g.cols / 2 - r, g.rows / 2 - r, 2 * r + 1, 2 * r + 1));
   double maxdiff = 0, peak = 0;
   cv::minMaxLoc(cv::abs(a - b), nullptr, &maxdiff);
@@ -397,7 +396,7 @@ TEST(PsfEstimate, RejectsBadInput) {
   const cv::Mat ok(64, 64, CV_8U, cv::Scalar(5));
   EXPECT_THROW(etalon::EstimatePsf(ok, cv::Rect(100, 100, 10, 10)), std::exception);
   const auto small = etalon::EstimatePsf(ok, cv::Rect(0, 0, 5, 5));
-  EXPECT_FALSE(small.edge_found);
+  EXPECT_FALSE(small.edgeFound);
   EXPECT_EQ(etalon::EstimateNoiseSigma(cv::Mat()), 0.0);
 }
 
@@ -422,9 +421,9 @@ TEST(PsfEstimate, TinyImagesAndNonFinitePixels) {
   f.at<float>(10, 10) = std::numeric_limits<float>::quiet_NaN();
   f.at<float>(200, 30) = std::numeric_limits<float>::infinity();
   const auto est = etalon::EstimatePsf(f);
-  ASSERT_TRUE(est.edge_found);
+  ASSERT_TRUE(est.edgeFound);
   ExpectFinite(est);
-  EXPECT_LE(std::abs(est.gaussian_sigma_px - 1.3), 0.13);
+  EXPECT_LE(std::abs(est.gaussianSigma_px - 1.3), 0.13);
 }
 
 }  // namespace

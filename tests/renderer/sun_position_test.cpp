@@ -61,7 +61,7 @@ TEST(SunPosition, NrelPublishedTestVector) {
   const double zenith_error = std::fabs(p.zenith_deg - expected.at("zenith_deg").get<double>());
   const double azimuth_error = std::fabs(AzimuthDifferenceDeg(p.azimuth_deg, expected.at("azimuth_deg")));
   const double elevation_error =
-      std::fabs(p.geometric_elevation_deg - expected.at("topocentric_elevation_no_refraction_deg").get<double>());
+      std::fabs(p.geometricElevation_deg - expected.at("topocentric_elevation_no_refraction_deg").get<double>());
   std::printf(
       "[ SPA ] zenith error %.2e deg, azimuth error %.2e deg, geometric elevation error %.2e deg "
       "(published values rounded to 1e-6)\n",
@@ -69,18 +69,18 @@ TEST(SunPosition, NrelPublishedTestVector) {
   RecordProperty("spa_zenith_error_deg", std::to_string(zenith_error));
   RecordProperty("spa_azimuth_error_deg", std::to_string(azimuth_error));
 
-  EXPECT_NEAR(p.julian_day, expected.at("julian_day").get<double>(), kPublishedRounding + 1e-9);
+  EXPECT_NEAR(p.julianDay, expected.at("julian_day").get<double>(), kPublishedRounding + 1e-9);
   EXPECT_LE(zenith_error, kSpaTolerance);
   EXPECT_LE(azimuth_error, kSpaTolerance);
   EXPECT_LE(elevation_error, kSpaTolerance);
   // Published to 2 decimals.
-  EXPECT_NEAR(p.equation_of_time_min, expected.at("equation_of_time_min").get<double>(), 0.005 + 1e-9);
+  EXPECT_NEAR(p.equationOfTime_min, expected.at("equation_of_time_min").get<double>(), 0.005 + 1e-9);
 
   // Intermediate results of the paper's worked example (R printed to 10 decimals, delta' to 6): they pin the
   // R tables and the parallax step separately from the final angles.
-  EXPECT_NEAR(p.earth_sun_distance_au, 0.9965422974, 5e-11);
-  EXPECT_NEAR(p.topocentric_declination_deg, -9.316179, kSpaTolerance);
-  EXPECT_EQ(p.delta_t_s, 67.0);
+  EXPECT_NEAR(p.earthSunDistance_au, 0.9965422974, 5e-11);
+  EXPECT_NEAR(p.topocentricDeclination_deg, -9.316179, kSpaTolerance);
+  EXPECT_EQ(p.deltaT_s, 67.0);
 }
 
 // ---------------------------------------------------------------------------------------------------------------
@@ -114,7 +114,7 @@ TEST(SunPosition, MatchesPyEphemReferenceTable) {
     const double ref_app_zenith = c.at("apparent").at("zenith_deg");
     const double ref_app_azimuth = c.at("apparent").at("azimuth_deg");
 
-    const double geo_zenith_error = std::fabs(p.geometric_zenith_deg - ref_geo_zenith);
+    const double geo_zenith_error = std::fabs(p.geometricZenith_deg - ref_geo_zenith);
     EXPECT_LE(geo_zenith_error, 0.001) << label;
     if (geo_zenith_error > max_geo_zenith) {
       max_geo_zenith = geo_zenith_error;
@@ -145,8 +145,8 @@ TEST(SunPosition, MatchesPyEphemReferenceTable) {
     SunObserver airless = obs;
     airless.pressure_hpa = 0;
     const SunPosition g = ComputeSunPosition(t, airless);
-    EXPECT_EQ(g.zenith_deg, p.geometric_zenith_deg) << label;
-    EXPECT_EQ(g.elevation_deg, g.geometric_elevation_deg) << label;
+    EXPECT_EQ(g.zenith_deg, p.geometricZenith_deg) << label;
+    EXPECT_EQ(g.elevation_deg, g.geometricElevation_deg) << label;
   }
   std::printf(
       "[ PyEphem ] %zu cases: geometric max |dzenith| %.2e deg (%s), max |dazimuth| %.2e deg; "
@@ -176,17 +176,17 @@ TEST(SunPosition, PolarDayAndPolarNight) {
       const SunPosition south_june = ComputeSunPosition(ParseIso8601(june), Observer(-89.9, longitude));
       const SunPosition north_dec = ComputeSunPosition(ParseIso8601(december), Observer(89.9, longitude));
       const SunPosition south_dec = ComputeSunPosition(ParseIso8601(december), Observer(-89.9, longitude));
-      EXPECT_GT(north_june.geometric_elevation_deg, 23.2) << june;
-      EXPECT_LT(north_june.geometric_elevation_deg, 23.6) << june;
+      EXPECT_GT(north_june.geometricElevation_deg, 23.2) << june;
+      EXPECT_LT(north_june.geometricElevation_deg, 23.6) << june;
       EXPECT_LT(south_june.elevation_deg, -23.2) << june;
-      EXPECT_GT(south_dec.geometric_elevation_deg, 23.2) << december;
+      EXPECT_GT(south_dec.geometricElevation_deg, 23.2) << december;
       EXPECT_LT(north_dec.elevation_deg, -23.2) << december;
     }
   }
   // At the pole itself the formulas stay finite (azimuth is then a convention, not a direction).
   const SunPosition pole = ComputeSunPosition(ParseIso8601("2021-06-21T12:00:00Z"), Observer(90.0, 0.0));
   EXPECT_TRUE(std::isfinite(pole.azimuth_deg));
-  EXPECT_NEAR(pole.geometric_elevation_deg, pole.topocentric_declination_deg, 1e-9);
+  EXPECT_NEAR(pole.geometricElevation_deg, pole.topocentricDeclination_deg, 1e-9);
 }
 
 TEST(SunPosition, DateLineLongitudesAgree) {
@@ -213,8 +213,8 @@ TEST(SunPosition, SameInstantWithDifferentOffsetsIsBitIdentical) {
     EXPECT_EQ(p->azimuth_deg, a.azimuth_deg);
     EXPECT_EQ(p->zenith_deg, a.zenith_deg);
     EXPECT_EQ(p->elevation_deg, a.elevation_deg);
-    EXPECT_EQ(p->julian_day, a.julian_day);
-    EXPECT_EQ(p->equation_of_time_min, a.equation_of_time_min);
+    EXPECT_EQ(p->julianDay, a.julianDay);
+    EXPECT_EQ(p->equationOfTime_min, a.equationOfTime_min);
     EXPECT_EQ(p->direction, a.direction);
   }
 }
@@ -228,13 +228,13 @@ TEST(SunPosition, DateLineOffsetsAndAutumnDstFallback) {
   const SunPosition utc = ComputeSunPosition(ParseIso8601("2021-06-21T12:00:00Z"), pacific);
   EXPECT_EQ(kiribati.zenith_deg, utc.zenith_deg);
   EXPECT_EQ(baker.azimuth_deg, utc.azimuth_deg);
-  EXPECT_EQ(baker.julian_day, kiribati.julian_day);
+  EXPECT_EQ(baker.julianDay, kiribati.julianDay);
   // The autumn DST fallback repeats 02:30 local time: CEST (+02:00) and CET (+01:00) are one hour apart.
   const SunObserver munich = Observer(48.1372, 11.5756);
   const SunPosition cest = ComputeSunPosition(ParseIso8601("2021-10-31T02:30:00+02:00"), munich);
   const SunPosition cet = ComputeSunPosition(ParseIso8601("2021-10-31T02:30:00+01:00"), munich);
-  EXPECT_NEAR((cet.julian_day - cest.julian_day) * 24.0, 1.0, 1e-7);  // the ulp of a Julian day is 5e-10 d
-  EXPECT_LT(cest.elevation_deg, 0.0);                                 // night either way
+  EXPECT_NEAR((cet.julianDay - cest.julianDay) * 24.0, 1.0, 1e-7);  // the ulp of a Julian day is 5e-10 d
+  EXPECT_LT(cest.elevation_deg, 0.0);                               // night either way
   EXPECT_LT(cet.elevation_deg, 0.0);
 }
 
@@ -247,15 +247,15 @@ TEST(SunPosition, LeapDaysAndTheEndsOf1900To2100) {
   for (const char* time :
        {"1900-03-21T12:07:00Z", "2100-03-20T12:07:00Z", "1900-09-23T11:52:00Z", "2100-09-22T11:52:00Z"}) {
     const SunPosition p = ComputeSunPosition(ParseIso8601(time), Observer(0, 0));
-    EXPECT_LT(p.geometric_zenith_deg, 0.6) << time;
-    EXPECT_GT(p.equation_of_time_min, -16.5) << time;
-    EXPECT_LT(p.equation_of_time_min, 16.5) << time;
+    EXPECT_LT(p.geometricZenith_deg, 0.6) << time;
+    EXPECT_GT(p.equationOfTime_min, -16.5) << time;
+    EXPECT_LT(p.equationOfTime_min, 16.5) << time;
   }
   // Solstices: declination at its extreme, +-23.44 deg (the obliquity drifts 0.013 deg per century).
   const SunPosition june1900 = ComputeSunPosition(ParseIso8601("1900-06-21T12:00:00Z"), Observer(0, 0));
   const SunPosition dec2100 = ComputeSunPosition(ParseIso8601("2100-12-21T12:00:00Z"), Observer(0, 0));
-  EXPECT_NEAR(june1900.topocentric_declination_deg, 23.45, 0.02);
-  EXPECT_NEAR(dec2100.topocentric_declination_deg, -23.43, 0.02);
+  EXPECT_NEAR(june1900.topocentricDeclination_deg, 23.45, 0.02);
+  EXPECT_NEAR(dec2100.topocentricDeclination_deg, -23.43, 0.02);
 }
 
 // Local apparent noon from the equation of time: hour angle 0 at UT = 12 h - longitude/15 - EoT(noon). The EoT
@@ -264,10 +264,10 @@ UtcTime ApparentNoon(const std::string& date, double longitude_deg) {
   const UtcTime midday = ParseIso8601(date + "T12:00:00Z");
   UtcTime t = midday;
   for (int iteration = 0; iteration < 3; ++iteration) {
-    const double eot_min = ComputeSunPosition(t, Observer(0, longitude_deg)).equation_of_time_min;
+    const double eot_min = ComputeSunPosition(t, Observer(0, longitude_deg)).equationOfTime_min;
     const double offset_s = -longitude_deg * 240.0 - eot_min * 60.0;
     t = midday;
-    t.unix_seconds += static_cast<std::int64_t>(std::floor(offset_s));
+    t.unixSeconds += static_cast<std::int64_t>(std::floor(offset_s));
     t.fraction_s = offset_s - std::floor(offset_s);
   }
   return t;
@@ -286,7 +286,7 @@ TEST(SunPosition, NoonSunIsNorthInTheSouthAndSouthInTheNorth) {
       const UtcTime noon = ApparentNoon(date, place.longitude_deg);
       const SunPosition p = ComputeSunPosition(noon, Observer(place.latitude_deg, place.longitude_deg));
       // Left over: the topocentric parallax in right ascension (eq. 37, < 0.0025 deg) and the EoT model.
-      EXPECT_NEAR(SignedDegrees(p.topocentric_hour_angle_deg), 0.0, 0.005) << date << " lat " << place.latitude_deg;
+      EXPECT_NEAR(SignedDegrees(p.topocentricHourAngle_deg), 0.0, 0.005) << date << " lat " << place.latitude_deg;
       // An hour-angle error dH moves the azimuth by ~dH cos(delta) / sin(zenith); zenith >= 10 deg here.
       EXPECT_NEAR(AzimuthDifferenceDeg(p.azimuth_deg, 0.0), 0.0, 0.05) << date << " lat " << place.latitude_deg;
       EXPECT_GT(p.direction.y, 0) << date;
@@ -318,15 +318,15 @@ TEST(SunPosition, RefractionFollowsSpa) {
   const UtcTime t = ParseIso8601("2003-10-17T12:30:30-07:00");
   const SunPosition standard = ComputeSunPosition(t, Observer(39.742476, -105.1786, 1830.14));
   const SunPosition none = ComputeSunPosition(t, Observer(39.742476, -105.1786, 1830.14, 0));
-  EXPECT_EQ(none.elevation_deg, none.geometric_elevation_deg);
-  EXPECT_EQ(standard.geometric_elevation_deg, none.geometric_elevation_deg);
+  EXPECT_EQ(none.elevation_deg, none.geometricElevation_deg);
+  EXPECT_EQ(standard.geometricElevation_deg, none.geometricElevation_deg);
   // Eq. 42 at e0 = 39.87 deg, 1013.25 hPa, 15 C: 0.0199 deg.
-  EXPECT_NEAR(standard.elevation_deg - standard.geometric_elevation_deg, 0.0199, 0.0002);
+  EXPECT_NEAR(standard.elevation_deg - standard.geometricElevation_deg, 0.0199, 0.0002);
   // Below -(0.26667 + 0.5667) deg no refraction is applied (SPA's test on the upper limb).
   const UtcTime night = ParseIso8601("2003-10-17T23:30:30-07:00");
   const SunPosition dark = ComputeSunPosition(night, Observer(39.742476, -105.1786));
-  ASSERT_LT(dark.geometric_elevation_deg, -(kSpaSunRadiusDeg + kSpaHorizonRefractionDeg));
-  EXPECT_EQ(dark.elevation_deg, dark.geometric_elevation_deg);
+  ASSERT_LT(dark.geometricElevation_deg, -(kSpaSunRadiusDeg + kSpaHorizonRefractionDeg));
+  EXPECT_EQ(dark.elevation_deg, dark.geometricElevation_deg);
 }
 
 TEST(SunPosition, NoNanAnywhereInRange) {
@@ -335,25 +335,25 @@ TEST(SunPosition, NoNanAnywhereInRange) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> latitude(-90, 90), longitude(-180, 180), elevation(-400, 9000),
       pressure(0, 5000), temperature(-100, 100);
-  std::uniform_int_distribution<std::int64_t> seconds(ParseIso8601("1900-01-01T00:00:00Z").unix_seconds,
-                                                      ParseIso8601("2100-12-31T23:59:59Z").unix_seconds);
+  std::uniform_int_distribution<std::int64_t> seconds(ParseIso8601("1900-01-01T00:00:00Z").unixSeconds,
+                                                      ParseIso8601("2100-12-31T23:59:59Z").unixSeconds);
   std::uniform_real_distribution<double> fraction(0, 1);
   auto check = [](const UtcTime& t, const SunObserver& obs) {
     const SunPosition p = ComputeSunPosition(t, obs);
-    const double values[] = {p.azimuth_deg,          p.elevation_deg,        p.zenith_deg, p.geometric_elevation_deg,
-                             p.geometric_zenith_deg, p.equation_of_time_min, p.julian_day, p.direction.x,
-                             p.direction.y,          p.direction.z};
+    const double values[] = {p.azimuth_deg,         p.elevation_deg,      p.zenith_deg, p.geometricElevation_deg,
+                             p.geometricZenith_deg, p.equationOfTime_min, p.julianDay,  p.direction.x,
+                             p.direction.y,         p.direction.z};
     for (double v : values) ASSERT_TRUE(std::isfinite(v)) << FormatIso8601Utc(t) << " lat " << obs.latitude_deg;
     ASSERT_GE(p.azimuth_deg, 0.0);
     ASSERT_LT(p.azimuth_deg, 360.0);
     ASSERT_LE(p.elevation_deg, 90.0);
     ASSERT_GE(p.elevation_deg, -90.0);
     ASSERT_NEAR(glm::length(p.direction), 1.0, 1e-14);
-    ASSERT_LE(std::fabs(p.equation_of_time_min), 20.0);
+    ASSERT_LE(std::fabs(p.equationOfTime_min), 20.0);
   };
   for (int i = 0; i < 20000; ++i) {
     UtcTime t;
-    t.unix_seconds = seconds(rng);
+    t.unixSeconds = seconds(rng);
     t.fraction_s = fraction(rng);
     check(t, Observer(latitude(rng), longitude(rng), elevation(rng), pressure(rng), temperature(rng)));
   }

@@ -1,12 +1,12 @@
 #include "bench_scene.h"
 
-#include "etalon/core/rng.h"
-
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
 #include <vector>
+
+#include "etalon/core/rng.h"
 
 namespace etalon::bench {
 namespace {

@@ -2,9 +2,8 @@
 // cones, prisms, spheres, with unions and differences), written in the scene file format.
 #pragma once
 
-#include <nlohmann/json.hpp>
-
 #include <cstdint>
+#include <nlohmann/json.hpp>
 
 namespace etalon::bench {
 

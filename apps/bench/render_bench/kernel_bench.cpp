@@ -1,7 +1,5 @@
 #include "kernel_bench.h"
 
-#include "etalon/renderer/render.h"
-
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -9,6 +7,8 @@
 #include <cmath>
 #include <iostream>
 #include <vector>
+
+#include "etalon/renderer/render.h"
 
 namespace etalon::bench {
 namespace {

@@ -3,9 +3,9 @@
 // rays against the same (converted) primitives.
 #pragma once
 
-#include "etalon/renderer/scene.h"
-
 #include <nlohmann/json.hpp>
+
+#include "etalon/renderer/scene.h"
 
 namespace etalon::bench {
 

@@ -7,8 +7,6 @@
 // in-process with etalon (all cores, best of N, then one thread) and with `povray` (same size, no AA, all
 // cores), and prints the times, their ratio and etalon's rays per second per core. `--kernels` times the
 // ray–primitive kernels in float and in double on the same rays (the precision decision).
-#include "bench_scene.h"
-#include "kernel_bench.h"
 #include <fmt/format.h>
 #include <time.h>
 
@@ -25,6 +23,7 @@
 #include <thread>
 #include <vector>
 
+#include "bench_scene.h"
 #include "etalon/core/atomic_file.h"
 #include "etalon/core/image_io.h"
 #include "etalon/core/json_interop.h"
@@ -33,6 +32,7 @@
 #include "etalon/renderer/render.h"
 #include "etalon/renderer/scene_io.h"
 #include "etalon/renderer/stage.h"
+#include "kernel_bench.h"
 
 namespace etalon::bench {
 namespace {

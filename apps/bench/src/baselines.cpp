@@ -32,7 +32,7 @@ double WrapPi(double a) {
 double PhotoPsfSigma(const cv::Mat& photo, const Conditions& cond) {
   if (cond.psfSigma_px) return *cond.psfSigma_px;
   const PsfEstimate est = EstimatePsf(GreyInPhotoUnits(photo));
-  return est.edge_found ? est.psf.sigma_px : 1.0;
+  return est.edgeFound ? est.psf.sigma_px : 1.0;
 }
 
 // Resizes a template by `scale` (area averaging when shrinking); its origin moves with it (pixel centres

@@ -29,13 +29,13 @@ std::vector<EdgePoint> EdgePoints(const cv::Mat& g, const cv::Rect& region, doub
   cv::magnitude(gx, gy, mag);
   const int w = region.width, h = region.height;
   constexpr int kBorder = 3;  // smoothing and Sobel see the replicated border there
-  double max_mag = 0.0;
+  double maxMag = 0.0;
   for (int y = kBorder; y < h - kBorder; ++y)
-    for (int x = kBorder; x < w - kBorder; ++x) max_mag = std::max(max_mag, Px(mag, y, x));
+    for (int x = kBorder; x < w - kBorder; ++x) maxMag = std::max(maxMag, Px(mag, y, x));
   // Std of one derivative component of white noise after Gaussian smoothing: noise / sqrt(8 pi s^4).
-  const double grad_noise = noise / std::sqrt(8.0 * kPi * std::pow(kSmooth, 4.0));
-  if (!(max_mag > 1e-9) || max_mag < 6.0 * grad_noise) return {};
-  const double thr = std::max(0.2 * max_mag, 4.0 * grad_noise);
+  const double gradNoise = noise / std::sqrt(8.0 * kPi * std::pow(kSmooth, 4.0));
+  if (!(maxMag > 1e-9) || maxMag < 6.0 * gradNoise) return {};
+  const double thr = std::max(0.2 * maxMag, 4.0 * gradNoise);
 
   std::vector<EdgePoint> pts;
   for (int y = kBorder; y < h - kBorder; ++y) {
@@ -146,10 +146,10 @@ std::optional<EdgeLine> HoughPeak(const Hough& hg) {
 // Points supporting the line n . p = rho: within 2 px of it, gradient within 10 deg of its normal.
 std::vector<const EdgePoint*> SupportingPoints(const std::vector<EdgePoint>& pts, const EdgeLine& line) {
   std::vector<const EdgePoint*> out;
-  const double cos_tol = std::cos(10.0 * kPi / 180.0);
+  const double cosTol = std::cos(10.0 * kPi / 180.0);
   for (const auto& pt : pts) {
     if (std::abs(line.nx * pt.x + line.ny * pt.y - line.rho) > 2.0) continue;
-    if (std::abs(pt.gx * line.nx + pt.gy * line.ny) < cos_tol * pt.mag) continue;
+    if (std::abs(pt.gx * line.nx + pt.gy * line.ny) < cosTol * pt.mag) continue;
     out.push_back(&pt);
   }
   return out;
@@ -158,14 +158,14 @@ std::vector<const EdgePoint*> SupportingPoints(const std::vector<EdgePoint>& pts
 // Longest run of the sorted positions ts with gaps of at most 4 px, as the indices of its first and last
 // element: one straight edge of one object, not two collinear ones.
 std::pair<size_t, size_t> LongestRun(const std::vector<double>& ts) {
-  size_t run_start = 0, best_start = 0, best_end = 0;
+  size_t runStart = 0, best_start = 0, best_end = 0;
   for (size_t i = 1; i <= ts.size(); ++i) {
     if (i == ts.size() || ts[i] - ts[i - 1] > 4.0) {
-      if (ts[i - 1] - ts[run_start] > ts[best_end] - ts[best_start]) {
-        best_start = run_start;
+      if (ts[i - 1] - ts[runStart] > ts[best_end] - ts[best_start]) {
+        best_start = runStart;
         best_end = i - 1;
       }
-      run_start = i;
+      runStart = i;
     }
   }
   return {best_start, best_end};
@@ -173,27 +173,27 @@ std::pair<size_t, size_t> LongestRun(const std::vector<double>& ts) {
 
 // ISO 12233 per-line centroids. Scan coordinate u (y for rows, x for columns), edge coordinate c (x for
 // rows, y for columns): on each scan line u crossing the segment, the centroid c of the Hamming-windowed
-// central-difference derivative within half_width (along the normal) of the line's crossing.
-void LineCentroids(const cv::Mat& g, const cv::Rect& region, const EdgeLine& line, double half_width,
+// central-difference derivative within halfWidth (along the normal) of the line's crossing.
+void LineCentroids(const cv::Mat& g, const cv::Rect& region, const EdgeLine& line, double halfWidth,
                    std::vector<double>& us, std::vector<double>& cs) {
   const bool rows = std::abs(line.nx) >= std::abs(line.ny);
   const double nu = rows ? line.ny : line.nx;  // component of n along the scan coordinate
   const double nc = rows ? line.nx : line.ny;  // component of n along the edge coordinate
   const double sgn = nc > 0 ? 1.0 : -1.0;      // brightness increases with c when nc > 0
   const double ex = -line.ny, ey = line.nx;
-  auto u_of_t = [&](double t) { return rows ? line.rho * line.ny + t * ey : line.rho * line.nx + t * ex; };
-  const double ua = u_of_t(line.t0), ub = u_of_t(line.t1);
-  const int u_lo_reg = rows ? region.y : region.x;
-  const int u_hi_reg = rows ? region.y + region.height - 1 : region.x + region.width - 1;
-  const int c_lo_reg = rows ? region.x : region.y;
-  const int c_hi_reg = rows ? region.x + region.width - 1 : region.y + region.height - 1;
-  const int u0 = std::max(u_lo_reg, static_cast<int>(std::ceil(std::min(ua, ub))));
-  const int u1 = std::min(u_hi_reg, static_cast<int>(std::floor(std::max(ua, ub))));
-  const double hw = half_width / std::abs(nc);
+  auto uOfT = [&](double t) { return rows ? line.rho * line.ny + t * ey : line.rho * line.nx + t * ex; };
+  const double ua = uOfT(line.t0), ub = uOfT(line.t1);
+  const int uLoReg = rows ? region.y : region.x;
+  const int uHiReg = rows ? region.y + region.height - 1 : region.x + region.width - 1;
+  const int cLoReg = rows ? region.x : region.y;
+  const int cHiReg = rows ? region.x + region.width - 1 : region.y + region.height - 1;
+  const int u0 = std::max(uLoReg, static_cast<int>(std::ceil(std::min(ua, ub))));
+  const int u1 = std::min(uHiReg, static_cast<int>(std::floor(std::max(ua, ub))));
+  const double hw = halfWidth / std::abs(nc);
   for (int u = u0; u <= u1; ++u) {
     const double cp = (line.rho - nu * u) / nc;
     const int lo = static_cast<int>(std::floor(cp - hw)), hi = static_cast<int>(std::ceil(cp + hw));
-    if (lo - 1 < c_lo_reg || hi + 1 > c_hi_reg) continue;  // a truncated window would bias the centroid
+    if (lo - 1 < cLoReg || hi + 1 > cHiReg) continue;  // a truncated window would bias the centroid
     double sw = 0.0, swc = 0.0;
     for (int c = lo; c <= hi; ++c) {
       const double vp = rows ? Px(g, u, c + 1) : Px(g, c + 1, u);
@@ -304,9 +304,9 @@ std::optional<Detection> DetectEdge(const cv::Mat& g, const cv::Rect& region, do
   return det;
 }
 
-int RefineLine(const cv::Mat& g, const cv::Rect& region, EdgeLine& line, double half_width) {
+int RefineLine(const cv::Mat& g, const cv::Rect& region, EdgeLine& line, double halfWidth) {
   std::vector<double> us, cs;
-  LineCentroids(g, region, line, half_width, us, cs);
+  LineCentroids(g, region, line, halfWidth, us, cs);
   if (us.size() < 10) return static_cast<int>(us.size());
   const auto [a, b] = FitRobustLine(us, cs);
   if (!std::isfinite(a) || !std::isfinite(b)) return 0;

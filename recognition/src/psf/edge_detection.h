@@ -37,8 +37,8 @@ struct Detection {
 std::optional<Detection> DetectEdge(const cv::Mat& g, const cv::Rect& region, double noise);
 
 // ISO 12233 per-line edge location: along each row (edge closer to vertical) or column, the centroid of
-// the Hamming-windowed derivative within half_width of the line; then a robust least-squares line through
+// the Hamming-windowed derivative within halfWidth of the line; then a robust least-squares line through
 // the centroids. Returns the number of lines used (the line is left unchanged when too few).
-int RefineLine(const cv::Mat& g, const cv::Rect& region, EdgeLine& line, double half_width);
+int RefineLine(const cv::Mat& g, const cv::Rect& region, EdgeLine& line, double halfWidth);
 
 }  // namespace etalon::psf

@@ -33,11 +33,11 @@ struct PixelBounds {
   int x0, x1, y0, y1;
 };
 
-PixelBounds BandBounds(const cv::Rect& region, const EdgeLine& line, double half_width) {
+PixelBounds BandBounds(const cv::Rect& region, const EdgeLine& line, double halfWidth) {
   const double ex = -line.ny, ey = line.nx;
   double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
   for (double t : {line.t0, line.t1})
-    for (double d : {-half_width, half_width}) {
+    for (double d : {-halfWidth, halfWidth}) {
       const double x = (line.rho + d) * line.nx + t * ex, y = (line.rho + d) * line.ny + t * ey;
       xmin = std::min(xmin, x);
       xmax = std::max(xmax, x);
@@ -53,21 +53,21 @@ PixelBounds BandBounds(const cv::Rect& region, const EdgeLine& line, double half
 
 }  // namespace
 
-Esf BuildEsf(const cv::Mat& g, const cv::Rect& region, const EdgeLine& line, double half_width) {
+Esf BuildEsf(const cv::Mat& g, const cv::Rect& region, const EdgeLine& line, double halfWidth) {
   Esf esf;
-  esf.half_width = half_width;
-  const auto [x0, x1, y0, y1] = BandBounds(region, line, half_width);
-  const int nbins = static_cast<int>(std::ceil(2.0 * half_width / kBin));
+  esf.halfWidth = halfWidth;
+  const auto [x0, x1, y0, y1] = BandBounds(region, line, halfWidth);
+  const int nbins = static_cast<int>(std::ceil(2.0 * halfWidth / kBin));
   std::vector<double> sv(static_cast<size_t>(nbins), 0.0), sd(sv), sn(sv);
   std::vector<double> vals;
   int bx0 = x1, bx1 = x0, by0 = y1, by1 = y0;
   for (int y = y0; y <= y1; ++y) {
     for (int x = x0; x <= x1; ++x) {
       const double d = line.D(x, y);
-      if (std::abs(d) >= half_width) continue;
+      if (std::abs(d) >= halfWidth) continue;
       const double t = line.T(x, y);
       if (t < line.t0 || t > line.t1) continue;
-      const int b = std::clamp(static_cast<int>(std::floor((d + half_width) / kBin)), 0, nbins - 1);
+      const int b = std::clamp(static_cast<int>(std::floor((d + halfWidth) / kBin)), 0, nbins - 1);
       const double v = Px(g, y, x);
       const size_t bs = static_cast<size_t>(b);
       sv[bs] += v;
@@ -95,9 +95,9 @@ Esf BuildEsf(const cv::Mat& g, const cv::Rect& region, const EdgeLine& line, dou
 std::vector<double> BinWeights(const Esf& esf, double noise, double contrast) {
   // Per-bin variance: noise / n plus a small model floor (0.02% of the contrast) so that a noise-free
   // photo does not make the fit infinitely picky about sub-per-mille modelling approximations.
-  const double floor_v = std::pow(2e-4 * std::max(contrast, 1e-9), 2.0);
+  const double floorV = std::pow(2e-4 * std::max(contrast, 1e-9), 2.0);
   std::vector<double> w(esf.n.size());
-  for (size_t i = 0; i < w.size(); ++i) w[i] = 1.0 / (noise * noise / esf.n[i] + floor_v);
+  for (size_t i = 0; i < w.size(); ++i) w[i] = 1.0 / (noise * noise / esf.n[i] + floorV);
   return w;
 }
 

@@ -18,12 +18,12 @@ struct Esf {
   std::vector<double> d, v, n;  // per bin: mean signed distance d = n . p - rho, mean value, pixel count
   Clip clip;                    // saturation seen in the band (Clip::s is left for the fit to set)
   cv::Rect bbox;                // bounding box of the pixels used
-  double half_width = 0.0;      // the band |d| < half_width
+  double halfWidth = 0.0;       // the band |d| < halfWidth
 };
 
-// The ESF of g (grey CV_32F) over the band |d| < half_width along the segment [t0, t1] of `line`, inside
+// The ESF of g (grey CV_32F) over the band |d| < halfWidth along the segment [t0, t1] of `line`, inside
 // `region`. Empty (no bins) when the band holds no pixel.
-Esf BuildEsf(const cv::Mat& g, const cv::Rect& region, const EdgeLine& line, double half_width);
+Esf BuildEsf(const cv::Mat& g, const cv::Rect& region, const EdgeLine& line, double halfWidth);
 
 // Weights 1 / variance of the bins' means for a photo of noise sigma `noise` and edge contrast `contrast`.
 std::vector<double> BinWeights(const Esf& esf, double noise, double contrast);

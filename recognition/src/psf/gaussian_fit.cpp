@@ -20,7 +20,7 @@ struct StartValues {
 // missing or the plateaus do not differ.
 std::optional<StartValues> StartFromPlateaus(const Esf& esf) {
   const size_t nb = esf.d.size();
-  const double hw = esf.half_width;
+  const double hw = esf.halfWidth;
   double sa = 0, na = 0, sb = 0, nbr = 0;
   for (size_t i = 0; i < nb; ++i) {
     if (esf.d[i] < -hw / 3) {
@@ -93,7 +93,7 @@ void NormalEquations(const EsfModel& model, const Params& p, const Params& steps
 // iterations, stopping when no damped step improves or the relative improvement falls below 1e-10.
 // Updates p and returns its cost.
 double LevenbergMarquardt(const EsfModel& model, Params& p, double smin, double smax) {
-  const double hw = model.esf.half_width;
+  const double hw = model.esf.halfWidth;
   const double c0 = p[1];  // the starting contrast sets the Jacobian's steps for the levels
   double f = model.Cost(p);
   double lambda = 1e-3;
@@ -143,7 +143,7 @@ GaussFit FitGaussian(const Esf& esf, const Aperture& ap, double noise) {
   const double c0 = st->c0;
   EsfModel model{esf, ap, esf.clip, BinWeights(esf, noise, std::abs(c0))};
   model.clip.s = std::max(noise, 1e-3 * std::abs(c0));
-  const double smin = 0.02, smax = 2.0 * esf.half_width;
+  const double smin = 0.02, smax = 2.0 * esf.halfWidth;
   for (double start : {st->s0, 0.5 * st->s0, 2.0 * st->s0}) {
     Params p{st->a0, c0, st->xm, std::log(std::clamp(start, smin, smax))};
     const double f = LevenbergMarquardt(model, p, smin, smax);

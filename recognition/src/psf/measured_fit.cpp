@@ -199,7 +199,7 @@ Eigen::VectorXd NonNegativeSolution(const RingSolver& solver, double lambda, std
 
 MeasuredFit FitMeasured(const Esf& esf, const Aperture& ap, double noise, const GaussFit& gf) {
   MeasuredFit out;
-  const double hw = esf.half_width;
+  const double hw = esf.halfWidth;
   const double rmax = std::min(hw - 1.0, std::max(3.0, 4.5 * gf.sigma + 2.0));
   if (rmax < 1.0) return out;
   // Rings finer than a quarter sigma resolve nothing the pixel grid can use and only add unknowns.

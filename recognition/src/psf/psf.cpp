@@ -39,24 +39,24 @@ std::optional<EdgeMeasurement> MeasureEdge(const cv::Mat& g, const cv::Rect& reg
                                            double noise) {
   EdgeMeasurement em;
   em.line = det.line;
-  double w_max = det.WMax(1.0);
-  double W = std::min(w_max, 12.0);
+  double wMax = det.WMax(1.0);
+  double W = std::min(wMax, 12.0);
   double wc = W;
-  int lines_used = 0;
+  int linesUsed = 0;
   for (int pass = 0; pass < 4; ++pass) {
-    for (int r = 0; r < 2; ++r) lines_used = psf::RefineLine(g, region, em.line, wc);
+    for (int r = 0; r < 2; ++r) linesUsed = psf::RefineLine(g, region, em.line, wc);
     em.ap = psf::MakeAperture(em.line.nx, em.line.ny);
     em.esf = psf::BuildEsf(g, region, em.line, W);
     em.gf = psf::FitGaussian(em.esf, em.ap, noise);
     if (!em.gf.ok) return std::nullopt;
-    w_max = det.WMax(em.gf.sigma);
-    const double w_need = std::clamp(6.0 * em.gf.sigma + 5.0, 10.0, w_max);
-    const double wc_need = std::clamp(3.0 * em.gf.sigma + 2.0, 3.0, w_need);
-    if (pass > 0 && std::abs(w_need - W) < 1.0 && std::abs(wc_need - wc) < 0.5) break;
-    W = w_need;
-    wc = wc_need;
+    wMax = det.WMax(em.gf.sigma);
+    const double wNeed = std::clamp(6.0 * em.gf.sigma + 5.0, 10.0, wMax);
+    const double wcNeed = std::clamp(3.0 * em.gf.sigma + 2.0, 3.0, wNeed);
+    if (pass > 0 && std::abs(wNeed - W) < 1.0 && std::abs(wcNeed - wc) < 0.5) break;
+    W = wNeed;
+    wc = wcNeed;
   }
-  if (lines_used < 10) return std::nullopt;
+  if (linesUsed < 10) return std::nullopt;
   return em;
 }
 
@@ -65,7 +65,7 @@ bool IsRealEdge(const EdgeMeasurement& em, double noise) {
   const psf::GaussFit& gf = em.gf;
   const double level = std::abs(gf.a) + std::abs(gf.a + gf.c);
   if (!(gf.c > 5.0 * noise) || !(gf.c > 1e-6 * level) || gf.c <= 0.0) return false;
-  return gf.sigma < em.esf.half_width / 3.0;
+  return gf.sigma < em.esf.halfWidth / 3.0;
 }
 
 // Direction e = (-ny, nx) of the edge line, degrees in [0, 180) from +x towards +y.
@@ -89,17 +89,17 @@ void ChooseModel(const EdgeMeasurement& em, double noise, PsfEstimate& est) {
   const std::vector<size_t>& rows = mf.ok ? mf.rows : all_rows;
   const std::vector<double> w = psf::BinWeights(esf, noise, gf.c);
   const psf::KernelFit kg = psf::FitKernelEsf(esf, rows, est.psf.kernel, em.line, gf.x0, em.ap, w);
-  est.fit_residual_gaussian = kg.ok ? kg.rms : gf.rms;
-  est.fit_residual_measured = est.fit_residual_gaussian;
+  est.fitResidualGaussian = kg.ok ? kg.rms : gf.rms;
+  est.fitResidualMeasured = est.fitResidualGaussian;
   if (!mf.ok) return;
-  est.measured_kernel = KernelFromRadialProfile(mf.h, mf.dr);
-  const psf::KernelFit km = psf::FitKernelEsf(esf, rows, est.measured_kernel, em.line, gf.x0, em.ap, w);
+  est.measuredKernel = KernelFromRadialProfile(mf.h, mf.dr);
+  const psf::KernelFit km = psf::FitKernelEsf(esf, rows, est.measuredKernel, em.line, gf.x0, em.ap, w);
   if (!km.ok || !kg.ok) return;
-  est.fit_residual_measured = km.rms;
-  const double red_g = kg.chi2 / std::max(1.0, static_cast<double>(rows.size()) - 4.0);
-  if (red_g > 2.0 && km.chi2 < 0.5 * kg.chi2) {
-    est.psf.kind = PsfModel::Kind::Measured;
-    est.psf.kernel = est.measured_kernel;
+  est.fitResidualMeasured = km.rms;
+  const double redG = kg.chi2 / std::max(1.0, static_cast<double>(rows.size()) - 4.0);
+  if (redG > 2.0 && km.chi2 < 0.5 * kg.chi2) {
+    est.psf.kind = PsfModel::Kind::kMeasured;
+    est.psf.kernel = est.measuredKernel;
   }
 }
 
@@ -115,19 +115,19 @@ PsfEstimate EstimatePsf(const cv::Mat& photo, std::optional<cv::Rect> roi) {
     region = *roi & full;
     if (region.empty()) throw InputError("", "", "PSF region lies outside the photo");
   }
-  est.noise_sigma = EstimateNoiseSigma(g, &est.flat_roi);
-  const double noise = est.noise_sigma;
+  est.noiseSigma = EstimateNoiseSigma(g, &est.flatRoi);
+  const double noise = est.noiseSigma;
 
   const auto det = psf::DetectEdge(g, region, noise);
   if (!det) return est;
   const auto em = MeasureEdge(g, region, *det, noise);
   if (!em || !IsRealEdge(*em, noise)) return est;
 
-  est.edge_found = true;
-  est.gaussian_sigma_px = em->gf.sigma;
-  est.edge_contrast = em->gf.c;
-  est.edge_roi = em->esf.bbox;
-  est.edge_angle_deg = EdgeAngleDeg(em->line);
+  est.edgeFound = true;
+  est.gaussianSigma_px = em->gf.sigma;
+  est.edgeContrast = em->gf.c;
+  est.edgeRoi = em->esf.bbox;
+  est.edgeAngle_deg = EdgeAngleDeg(em->line);
   ChooseModel(*em, noise, est);
   return est;
 }

@@ -49,7 +49,7 @@ cv::Mat MakeGaussianKernel(double sigma_px) {
 
 PsfModel MakeGaussianPsf(double sigma_px) {
   PsfModel m;
-  m.kind = PsfModel::Kind::Gaussian;
+  m.kind = PsfModel::Kind::kGaussian;
   m.sigma_px = std::isfinite(sigma_px) && sigma_px > 0 ? sigma_px : 0.0;
   const cv::Mat k = MakeGaussianKernel(m.sigma_px);
   m.kernel = k * k.t();
@@ -58,7 +58,7 @@ PsfModel MakeGaussianPsf(double sigma_px) {
 
 cv::Mat BlurWithPsf(const cv::Mat& image, const PsfModel& psf) {
   if (image.empty()) return cv::Mat();
-  if (psf.kind == PsfModel::Kind::Gaussian || psf.kernel.empty()) return GaussianBlur(image, psf.sigma_px);
+  if (psf.kind == PsfModel::Kind::kGaussian || psf.kernel.empty()) return GaussianBlur(image, psf.sigma_px);
   cv::Mat src;
   image.convertTo(src, CV_32F);
   cv::Mat k;

@@ -57,12 +57,12 @@ void Search::MeasurePhoto() {
   // The photo's optical quality (§6.2.4): a given PSF overrides the estimate.
   const auto tPsf = Clock::now();
   const PsfEstimate est = EstimatePsf(GreyInPhotoUnits(photo_));
-  result_.noiseSigma = est.noise_sigma;
+  result_.noiseSigma = est.noiseSigma;
   if (conditions_.psfSigma_px) {
     result_.psfSigma_px = *conditions_.psfSigma_px;
   } else {
     result_.psfEstimated = true;
-    result_.psfSigma_px = est.edge_found ? est.psf.sigma_px : 1.0;
+    result_.psfSigma_px = est.edgeFound ? est.psf.sigma_px : 1.0;
   }
   result_.timing.psf_ms = Ms(tPsf, Clock::now());
   psfSigma_px_ = options_.psfAdaptation ? result_.psfSigma_px : 0.0;

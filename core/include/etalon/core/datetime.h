@@ -22,8 +22,8 @@ namespace etalon {
 // the instant exact to ~1e-16 s whatever the year, so the same instant written with different offsets is
 // bit-identical; the Julian Day (a double near 2.4e6) is derived on demand with ~40 us resolution.
 struct UtcTime {
-  std::int64_t unix_seconds = 0;  // whole seconds since 1970-01-01T00:00:00Z (floor, also before 1970)
-  double fraction_s = 0;          // fraction of the second, in [0, 1)
+  std::int64_t unixSeconds = 0;  // whole seconds since 1970-01-01T00:00:00Z (floor, also before 1970)
+  double fraction_s = 0;         // fraction of the second, in [0, 1)
 
   friend bool operator==(const UtcTime&, const UtcTime&) = default;
 };
@@ -31,9 +31,9 @@ struct UtcTime {
 // Parses `text`; on failure returns nullopt and, when `problem` is not null, a one-line reason for the user.
 std::optional<UtcTime> TryParseIso8601(std::string_view text, std::string* problem = nullptr);
 
-// Parses `text` or throws InputError("", json_path, reason); json_path names the flag or JSON value
+// Parses `text` or throws InputError("", jsonPath, reason); jsonPath names the flag or JSON value
 // (e.g. "--time" or "sun.time") so the message points at the user's input.
-UtcTime ParseIso8601(std::string_view text, const std::string& json_path = "");
+UtcTime ParseIso8601(std::string_view text, const std::string& jsonPath = "");
 
 // The instant as "YYYY-MM-DDThh:mm:ss.ffffffZ" (microseconds, truncated).
 std::string FormatIso8601Utc(const UtcTime& t);

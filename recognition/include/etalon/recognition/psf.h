@@ -24,20 +24,20 @@
 namespace etalon {
 
 struct PsfEstimate {
-  PsfModel psf;                    // the chosen model (Gaussian unless the measured one fits clearly better)
-  double gaussian_sigma_px = 0.0;  // sigma of the Gaussian fitted to the ESF (0 when no edge)
+  PsfModel psf;                   // the chosen model (Gaussian unless the measured one fits clearly better)
+  double gaussianSigma_px = 0.0;  // sigma of the Gaussian fitted to the ESF (0 when no edge)
   // RMS residual (photo units) of the photo's oversampled ESF against the ESF that the model's *kernel*
   // produces when applied, as etalon applies it, to an antialiased rendering of the edge. The model with
   // the clearly smaller residual is chosen (the Gaussian unless it is statistically inadequate).
-  double fit_residual_gaussian = 0.0;
-  double fit_residual_measured = 0.0;
-  double noise_sigma = 0.0;     // noise standard deviation in photo units (0-255 for 8-bit)
-  cv::Rect edge_roi;            // bounding box of the pixels used for the ESF (empty when no edge)
-  cv::Rect flat_roi;            // tile used as representative of the flat background
-  double edge_angle_deg = 0.0;  // direction of the edge line, degrees in [0,180), from +x towards +y
-  double edge_contrast = 0.0;   // bright minus dark level across the edge (> 0), photo units
-  cv::Mat measured_kernel;      // the Abel-inverted PSF's kernel even when psf is Gaussian (else empty)
-  bool edge_found = false;      // false: no usable straight edge; psf is then the identity (sigma 0)
+  double fitResidualGaussian = 0.0;
+  double fitResidualMeasured = 0.0;
+  double noiseSigma = 0.0;     // noise standard deviation in photo units (0-255 for 8-bit)
+  cv::Rect edgeRoi;            // bounding box of the pixels used for the ESF (empty when no edge)
+  cv::Rect flatRoi;            // tile used as representative of the flat background
+  double edgeAngle_deg = 0.0;  // direction of the edge line, degrees in [0,180), from +x towards +y
+  double edgeContrast = 0.0;   // bright minus dark level across the edge (> 0), photo units
+  cv::Mat measuredKernel;      // the Abel-inverted PSF's kernel even when psf is Gaussian (else empty)
+  bool edgeFound = false;      // false: no usable straight edge; psf is then the identity (sigma 0)
 };
 
 // Measures the PSF from the dominant straight edge of `photo` (within `roi` when given) and the noise

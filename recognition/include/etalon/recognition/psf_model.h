@@ -11,8 +11,8 @@
 namespace etalon {
 
 struct PsfModel {
-  enum class Kind { Gaussian, Measured };
-  Kind kind = Kind::Gaussian;
+  enum class Kind { kGaussian, kMeasured };
+  Kind kind = Kind::kGaussian;
   // Gaussian: the sigma of the 2-D Gaussian (equal to the sigma of its LSF), in pixels.
   // Measured: the sigma of the best-fitting Gaussian, kept so that callers can always reason in sigma.
   double sigma_px = 0.0;

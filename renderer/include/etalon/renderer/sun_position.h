@@ -32,21 +32,21 @@ struct SunObserver {
 };
 
 struct SunPosition {
-  double azimuth_deg;              // clockwise from north, [0, 360)
-  double elevation_deg;            // topocentric, with refraction when pressure > 0
-  double zenith_deg;               // 90 - elevation_deg
-  double geometric_elevation_deg;  // topocentric, no refraction
-  double geometric_zenith_deg;
-  double equation_of_time_min;  // apparent minus mean solar time, [-20, 20] min (SPA appendix A.1)
-  double julian_day;            // UT, including delta_ut1
+  double azimuth_deg;             // clockwise from north, [0, 360)
+  double elevation_deg;           // topocentric, with refraction when pressure > 0
+  double zenith_deg;              // 90 - elevation_deg
+  double geometricElevation_deg;  // topocentric, no refraction
+  double geometricZenith_deg;
+  double equationOfTime_min;  // apparent minus mean solar time, [-20, 20] min (SPA appendix A.1)
+  double julianDay;           // UT, including delta_ut1
   // Unit vector towards the sun in the scene frame X east, Y north, Z up:
   // (sin A cos h, cos A cos h, sin h) with the apparent (refracted) elevation h.
   glm::dvec3 direction;
   // Intermediate results that callers may need (irradiance scales with 1/R^2) or want to check.
-  double earth_sun_distance_au;        // R, eq. 11 applied to the R terms
-  double topocentric_declination_deg;  // delta', eq. 39
-  double topocentric_hour_angle_deg;   // H', eq. 40, [0, 360)
-  double delta_t_s;                    // TT - UT actually used
+  double earthSunDistance_au;         // R, eq. 11 applied to the R terms
+  double topocentricDeclination_deg;  // delta', eq. 39
+  double topocentricHourAngle_deg;    // H', eq. 40, [0, 360)
+  double deltaT_s;                    // TT - UT actually used
 };
 
 // How the fields of SunObserver are named in error messages (a JSON path or a command-line flag).
@@ -66,19 +66,19 @@ void ValidateSunObserver(const SunObserver& observer, const SunObserverNames& na
 void ValidateSunObserver(const SunObserver& observer, std::string_view path_prefix);
 
 // The sun as seen by `observer` at instant `t` (UTC).
-//   delta_t_s: TT - UT in seconds; DeltaTSeconds(DecimalYear(t)) when not given. It only moves the
+//   deltaT_s: TT - UT in seconds; DeltaTSeconds(DecimalYear(t)) when not given. It only moves the
 //     ephemeris time, so 1 s of error moves the sun by ~1e-5 degrees.
-//   delta_ut1_s: UT1 - UTC in seconds (|x| < 0.9 s by the definition of UTC), published by the IERS;
+//   deltaUt1_s: UT1 - UTC in seconds (|x| < 0.9 s by the definition of UTC), published by the IERS;
 //     0 costs at most ~0.004 degrees of hour angle.
-// Validates the observer (names as ValidateSunObserver with an empty prefix), |delta_t_s| <= 86400 s,
-// |delta_ut1_s| < 1 s and the year range -2000..6000 of SPA; violations throw InputError.
+// Validates the observer (names as ValidateSunObserver with an empty prefix), |deltaT_s| <= 86400 s,
+// |deltaUt1_s| < 1 s and the year range -2000..6000 of SPA; violations throw InputError.
 SunPosition ComputeSunPosition(const UtcTime& t, const SunObserver& observer,
-                               std::optional<double> delta_t_s = std::nullopt, double delta_ut1_s = 0);
+                               std::optional<double> deltaT_s = std::nullopt, double deltaUt1_s = 0);
 
 // TT - UT in seconds for a fractional year: the polynomial model of F. Espenak and J. Meeus, "Five
 // Millennium Canon of Solar Eclipses: -1999 to +3000", NASA/TP-2006-214141 (also on NASA's eclipse web
 // site), with the long-term parabola -20 + 32 u^2 (u = (year - 1820) / 100) outside -500..2150.
-// Observed values differ from it by ~2-4 s in 2015-2025, irrelevant here (see delta_t_s above).
+// Observed values differ from it by ~2-4 s in 2015-2025, irrelevant here (see deltaT_s above).
 double DeltaTSeconds(double decimalYear);
 
 }  // namespace etalon
