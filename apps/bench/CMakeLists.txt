@@ -19,3 +19,10 @@ target_compile_definitions(etalon_bench PRIVATE
 add_executable(etalon_render_bench render_bench/render_bench.cpp render_bench/bench_scene.cpp render_bench/kernel_bench.cpp)
 target_link_libraries(etalon_render_bench PRIVATE etalon::renderer etalon::datasets_synth CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
                       opencv_core etalon_options)
+
+# etalon_stage_bench: what building the stage once per photo saves per reference (Google Benchmark).
+find_package(benchmark REQUIRED)
+add_executable(etalon_stage_bench stage_bench.cpp)
+target_link_libraries(etalon_stage_bench PRIVATE etalon::renderer benchmark::benchmark nlohmann_json::nlohmann_json
+                      etalon_options)
+target_compile_definitions(etalon_stage_bench PRIVATE ETALON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
