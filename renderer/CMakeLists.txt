@@ -18,6 +18,7 @@ etalon_add_module(NAME renderer
     src/scene.cpp
     src/scene_io.cpp
     src/scene_lighting.cpp
+    src/scene_writer.cpp
     src/shader.cpp
     src/shadow_rays.cpp
     src/shapes.cpp
@@ -27,6 +28,7 @@ etalon_add_module(NAME renderer
     src/stage.cpp
     src/sun_from_json.cpp
     src/sun_position.cpp
+    src/sun_spec.cpp
     src/texture.cpp
     src/tracer.cpp
   DEPS etalon::core glm::glm fmt::fmt TBB::tbb opencv_core)

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <filesystem>
 
 namespace etalon::detail {
 
@@ -67,6 +68,29 @@ std::vector<std::array<double, 4>> ParsePlanes(const JsonReader& j) {
     if (!(n > 0) || !std::isfinite(n)) p.Fail("a plane needs a non-zero (and finite) normal (a, b, c)");
   }
   return out;
+}
+
+void ForEachTextureImage(nlohmann::json& v, bool isTexture, const std::function<void(nlohmann::json& name)>& visit) {
+  auto image = [&](nlohmann::json& field) {
+    if (field.is_object() && field.contains("image") && field["image"].is_string()) visit(field["image"]);
+  };
+  if (isTexture) {
+    image(v);
+    if (v.is_object() && v.contains("bump")) image(v["bump"]);
+  } else if (v.is_array() || v.is_object()) {
+    for (auto& [key, member] : v.items()) ForEachTextureImage(member, v.is_object() && key == "texture", visit);
+  }
+}
+
+nlohmann::json SourceWithAbsoluteImages(const JsonReader& j, bool isTexture) {
+  nlohmann::json v = JsonValueOf(j);
+  const std::filesystem::path dir = std::filesystem::path(j.file()).parent_path();
+  ForEachTextureImage(v, isTexture, [&](nlohmann::json& name) {
+    std::filesystem::path p(name.get<std::string>());
+    if (p.is_relative()) p = dir / p;
+    name = std::filesystem::absolute(p).lexically_normal().string();
+  });
+  return v;
 }
 
 }  // namespace etalon::detail

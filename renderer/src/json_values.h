@@ -3,8 +3,11 @@
 #pragma once
 
 #include <array>
+#include <functional>
+#include <string>
 #include <vector>
 
+#include "etalon/core/json_interop.h"
 #include "etalon/core/json_reader.h"
 #include "etalon/renderer/primitive.h"
 
@@ -20,5 +23,12 @@ Vec2 SizeValue(const JsonReader& v);
 Vec2 Vec2Value(const JsonReader& v);
 // A list of planes [a, b, c, d] (inside where a·x + b·y + c·z + d ≥ 0), each with a non-zero normal.
 std::vector<std::array<double, 4>> ParsePlanes(const JsonReader& j);
+
+// Calls `visit` on every texture image file name in `v` (the "image" of a texture and of its "bump"): `v`
+// itself is the texture when `isTexture`, else every "texture" member nested in it (a model's materials).
+void ForEachTextureImage(nlohmann::json& v, bool isTexture, const std::function<void(nlohmann::json& name)>& visit);
+// The value j reads, with its texture image names resolved as the texture parser resolves them (against the
+// directory of j's file) and made absolute: the source text that Model::source and Texture::source keep.
+nlohmann::json SourceWithAbsoluteImages(const JsonReader& j, bool isTexture);
 
 }  // namespace etalon::detail

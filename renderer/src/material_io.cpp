@@ -167,6 +167,7 @@ std::shared_ptr<const Texture> ParseTexture(const JsonReader& j, bool ground, co
     }
     SetTextureTransform(*t, j.Has("transform") ? ParseTransform(j["transform"]) : Affine{});
   }
+  t->source = detail::SourceWithAbsoluteImages(j, true).dump();
   return t;
 }
 

@@ -310,12 +310,17 @@ Model ParseModel(const JsonReader& j) {
   probe.Finalize(m.primitives);
   m.bounds = probe.bounds();
   if (probe.nodes()[static_cast<size_t>(m.root)].empty) j["csg"].Fail("the solid is empty");
+  nlohmann::json source = detail::SourceWithAbsoluteImages(j, false);
+  if (!j.Has("name")) source["name"] = m.name;  // it came from the file name, which a copy does not share
+  m.source = source.dump();
   return m;
 }
 
 Model LoadModel(const std::string& file) {
   const JsonDocument doc = JsonDocument::Load(file);
-  return ParseModel(doc.Root());
+  Model m = ParseModel(doc.Root());
+  m.file = std::filesystem::absolute(file).lexically_normal().string();
+  return m;
 }
 
 }  // namespace etalon

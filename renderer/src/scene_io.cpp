@@ -26,22 +26,15 @@ std::optional<SunSpec> ParseSun(const JsonReader& j) {
       "azimuth_deg + elevation_deg, or direction, or latitude_deg + longitude_deg + time (or null for no sun)";
   if (int(angles) + int(direction) + int(place) > 1) j.Fail(fmt::format("give one of {}, not a mix", kForms));
   if (!angles && !direction && !place) j.Fail(fmt::format("empty; give {}", kForms));
-  SunSpec s;
   if (direction) {
     const Vec3 d = j["direction"].Vec3Value();
     if (!(glm::length(d) > 0) || !IsFinite(d / glm::length(d)))
       j["direction"].Fail("must be a non-zero vector (towards the sun)");
-    s.dirToSun = glm::normalize(d);
-    s.elevation_deg = Degrees(std::asin(std::clamp(s.dirToSun.z, -1.0, 1.0)));
-    s.azimuth_deg = std::fmod(Degrees(std::atan2(s.dirToSun.x, s.dirToSun.y)) + 360.0, 360.0);
-    return s;
+    return SunFromDirection(d);
   }
   if (place) return SunFromPlaceAndTime(j);
-  s.azimuth_deg = j["azimuth_deg"].Number();
-  s.elevation_deg = j["elevation_deg"].NumberIn(-90, 90);
-  const double A = Radians(s.azimuth_deg), h = Radians(s.elevation_deg);
-  s.dirToSun = Vec3(std::sin(A) * std::cos(h), std::cos(A) * std::cos(h), std::sin(h));
-  return s;
+  const double azimuth_deg = j["azimuth_deg"].Number();
+  return SunFromAngles(azimuth_deg, j["elevation_deg"].NumberIn(-90, 90));
 }
 
 namespace {

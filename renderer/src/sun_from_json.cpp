@@ -1,8 +1,5 @@
 #include "sun_from_json.h"
 
-#include <cmath>
-
-#include "etalon/core/datetime.h"
 #include "etalon/renderer/sun_position.h"
 
 namespace etalon {
@@ -17,14 +14,8 @@ SunSpec SunFromPlaceAndTime(const JsonReader& j) {
   obs.temperature_c = j.Number("temperature_c", 15.0);
   const std::string prefix = j.path().empty() ? "" : j.path() + ".";
   try {
-    ValidateSunObserver(obs, prefix);
-    const UtcTime t = ParseIso8601(j["time"].String(), prefix + "time");
-    const SunPosition p = ComputeSunPosition(t, obs);
-    SunSpec s;
-    s.dirToSun = glm::normalize(p.direction);
-    s.azimuth_deg = p.azimuth_deg;
-    s.elevation_deg = p.elevation_deg;
-    return s;
+    ValidateSunObserver(obs, prefix);  // before the time is read: the first problem is reported first
+    return SunFromPlaceAndTime(obs, j["time"].String(), prefix);
   } catch (const InputError& e) {
     if (!e.file().empty()) throw;
     throw InputError(j.file(), e.jsonPath(), e.problem());

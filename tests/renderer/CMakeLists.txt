@@ -33,7 +33,7 @@ etalon_add_test(NAME renderer_stress_tests LABELS stress
   DEPS etalon::renderer renderer_test_support)
 etalon_add_test(NAME renderer_povray_tests LABELS crosscheck SOURCES povray_crosscheck_test.cpp
   DEPS etalon::renderer etalon::datasets_synth opencv_imgproc nlohmann_json::nlohmann_json)
-etalon_add_test(NAME renderer_io_tests LABELS unit SOURCES scene_io_test.cpp DEPS etalon::renderer)
+etalon_add_test(NAME renderer_io_tests LABELS unit SOURCES scene_io_test.cpp scene_writer_test.cpp DEPS etalon::renderer)
 etalon_add_test(NAME renderer_texture_tests LABELS unit SOURCES texture_test.cpp DEPS etalon::renderer)
 etalon_add_test(NAME renderer_physics_tests LABELS unit SOURCES physics_test.cpp
   DEPS etalon::renderer nlohmann_json::nlohmann_json)

@@ -26,6 +26,12 @@ struct Model {
   std::vector<CsgNode> nodes;
   std::int32_t root = -1;
   Bounds3 bounds;  // model-frame box of the solid
+  // Where it came from, so that a scene writer (scene_writer.h) can say it again: `file` the model file it
+  // was loaded from (absolute, lexically normal; empty when it was inline in a scene file), `source` the
+  // model object as parsed (compact JSON) with its name made explicit and texture image names resolved to
+  // absolute paths. The compiled values above cannot be turned back into the CSG language.
+  std::string file;
+  std::string source;
 };
 
 struct Ground {

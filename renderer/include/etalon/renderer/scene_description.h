@@ -2,6 +2,7 @@
 // the stage of a photo and BuildScene into a scene.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -13,6 +14,7 @@
 #include "etalon/renderer/clouds.h"
 #include "etalon/renderer/lighting.h"
 #include "etalon/renderer/scene.h"
+#include "etalon/renderer/sun_position.h"
 
 namespace etalon {
 
@@ -20,7 +22,22 @@ namespace etalon {
 struct SunSpec {
   Vec3 dirToSun{0, 0, 1};
   double azimuth_deg = 0, elevation_deg = 90;
+  // How it was given, so that a writer (scene_writer.h) says it the same way: a place + time stays a place
+  // + time. kAngles: azimuth_deg, elevation_deg as given; kDirection: `direction` as given (dirToSun is it
+  // normalised); kPlaceTime: `observer` and `time`.
+  enum class Form : std::uint8_t { kAngles, kDirection, kPlaceTime };
+  Form form = Form::kAngles;
+  Vec3 direction{0, 0, 1};
+  SunObserver observer;  // latitude_deg, longitude_deg, elevation_m, pressure_hpa, temperature_c
+  std::string time;      // ISO 8601 with its UTC offset, as given
 };
+
+// The sun in each form, computed exactly as the parser computes it (so a description built in code reads
+// back equal from its file). Direction: a non-zero finite vector towards the sun. Place + time throws
+// InputError("", "<prefix>latitude_deg" / "<prefix>time" ..., problem) for an invalid observer or time.
+SunSpec SunFromAngles(double azimuth_deg, double elevation_deg);
+SunSpec SunFromDirection(const Vec3& towardsSun);
+SunSpec SunFromPlaceAndTime(const SunObserver& observer, const std::string& time, const std::string& prefix = "");
 
 // A model placed in a scene: rotated by azimuth_deg about +Z (counter-clockwise seen from above), then
 // moved to `position`.

@@ -84,6 +84,9 @@ struct Texture {
   std::optional<TextureField> bump;    // relief F(u, w) = bumpHeight · (Scalar − ½), metres along the normal
   double bumpHeight = 0;
   Rgb mean{0.5};  // the texture's mean albedo (the ground's reflected light uses it)
+  // The texture object as parsed (compact JSON), its image file names resolved to absolute paths: what a
+  // scene writer (scene_writer.h) writes back (the compiled frame and fields above cannot be).
+  std::string source;
 
   // (u, w) of a texture-frame point, and the gradients ∇u, ∇w (texture frame) there.
   Vec2 Map(const Vec3& q) const;
