@@ -1,5 +1,6 @@
-// The case generator: draws a conveyor-cell configuration, writes it as a conditions file, renders it from
-// that very file and simulates the photo (docs/datasets.md describes the distributions).
+// The case generator: draws a conveyor-cell configuration as the values of a conditions file, renders them
+// and simulates the photo, and writes the file with the scene writer, which reads back as the very values
+// rendered (docs/datasets.md describes the distributions).
 #include "etalon/datasets_synth/synth.h"
 
 #include <fmt/format.h>
@@ -26,6 +27,7 @@
 #include "etalon/renderer/frame_pool.h"
 #include "etalon/renderer/render.h"
 #include "etalon/renderer/scene_io.h"
+#include "etalon/renderer/scene_writer.h"
 #include "etalon/renderer/stage.h"
 #include "sun_sampling.h"
 
@@ -415,15 +417,17 @@ SynthCase SynthGenerator::Generate(int index) const {
   const double sunAzimuth = params.Uniform(0.0, 360.0);
   const bool placeTime = params.Uniform() < o.placeTimeSunFraction;
 
-  nlohmann::json sunJson;
+  // The sun exactly as the conditions file says it (place + time go through SPA).
+  SunSpec sun;
   if (placeTime) {
     const PlaceTimeSun s = DrawPlaceTimeSun(sunElevation, sunRng);
-    sunJson = {{"latitude_deg", s.latitude_deg}, {"longitude_deg", s.longitude_deg}, {"time", s.time}};
+    SunObserver observer;
+    observer.latitude_deg = s.latitude_deg;
+    observer.longitude_deg = s.longitude_deg;
+    sun = SunFromPlaceAndTime(observer, s.time, "sun.");
   } else {
-    sunJson = {{"azimuth_deg", WrapDeg(Quantize(sunAzimuth, 4))}, {"elevation_deg", Quantize(sunElevation, 4)}};
+    sun = SunFromAngles(WrapDeg(Quantize(sunAzimuth, 4)), Quantize(sunElevation, 4));
   }
-  // The sun exactly as the file will say it (place + time go through SPA).
-  const SunSpec sun = *ParseSun(ReadJson(sunJson, "", "sun"));
 
   const Framing fr = DrawFraming(o, model, azimuth, sun.dirToSun, geometry, index);
   CameraSpec camSpec = MakeCameraSpec(fr.eye, fr.aim, o.width, o.height, 1.0);
@@ -432,23 +436,26 @@ SynthCase SynthGenerator::Generate(int index) const {
   SynthCase c;
   c.index = index;
   c.id = CaseId(o, index);
-  nlohmann::json& cond = c.conditions;
-  cond["_generator"] = fmt::format("etalon synth, seed {}, case {} ({})", o.seed, index, c.id);
-  cond["camera"] = {{"position", Vec3Json(camSpec.position)},
-                    {"look_at", Vec3Json(camSpec.lookAt)},
-                    {"up", Vec3Json(camSpec.up)},
-                    {"width", o.width},
-                    {"height", o.height},
-                    {"hfov_deg", *camSpec.hfov_deg}};
-  cond["sun"] = sunJson;
-  cond["sky"] = {{"diffuse_ratio", diffuseRatio}};
-  cond["atmosphere"] = {{"tau0", tau0}};
-  cond["ground"] = {{"height", 0.0}, {"albedo", groundAlbedo}};
-  if (o.searchAzimuthStep_deg > 0) cond["search"] = {{"azimuth_step_deg", o.searchAzimuthStep_deg}};
+  SceneDescription& cond = c.conditions;
+  cond.file = c.id + ".conditions.json";
+  cond.camera = camSpec;
+  cond.sun = sun;
+  cond.diffuseRatio = diffuseRatio;
+  cond.tau0 = tau0;
+  Ground belt;
+  belt.height = 0.0;
+  belt.material.albedo = Rgb(groundAlbedo);
+  cond.ground = belt;
+  c.searchAzimuthStep_deg = o.searchAzimuthStep_deg;
+  SceneWriteOptions file;
+  file.extraMembers.emplace_back(
+      "_generator", nlohmann::json(fmt::format("etalon synth, seed {}, case {} ({})", o.seed, index, c.id)).dump());
+  if (o.searchAzimuthStep_deg > 0)
+    file.extraMembers.emplace_back("search", nlohmann::json{{"azimuth_step_deg", o.searchAzimuthStep_deg}}.dump());
+  c.conditionsJson = SceneDescriptionToJson(cond, file);
 
-  // Render from the conditions as written (dumped and parsed back), so the files reproduce the photo.
-  const nlohmann::json reread = ParseJsonText(cond.dump(), c.id + ".conditions.json");
-  SceneDescription d = ParseSceneDescription(ReadJson(reread, c.id + ".conditions.json", ""), {"search"}, false);
+  // Rendered from the values the file says (the writer reads them back bit for bit), with the part placed.
+  SceneDescription d = cond;
   const Camera camera(d.camera);
   if (!objectFree)
     d.objects.push_back(PlacedModel{bank_->models[static_cast<size_t>(modelIndex)], fr.position, azimuth});

@@ -17,7 +17,7 @@ void WriteJsonAtomic(const std::string& path, const nlohmann::json& j) { WriteFi
 void WriteCase(const SynthCase& c, const std::string& dir) {
   const std::filesystem::path d(dir);
   // The photo last: a complete PNG implies its JSON files are complete too.
-  WriteJsonAtomic((d / (c.id + ".conditions.json")).string(), c.conditions);
+  WriteFileAtomically((d / (c.id + ".conditions.json")).string(), c.conditionsJson);
   WriteJsonAtomic((d / (c.id + ".truth.json")).string(), c.truth);
   WriteImage((d / (c.id + ".png")).string(), c.photo);
 }

@@ -28,7 +28,7 @@ TEST(Synth, PovrayRadiosityPhotoOfTheSameCase) {
   const SynthCase e = GenerateCase(o, 0), q = GenerateCase(p, 0);
   EXPECT_EQ(q.truth["renderer"], "povray-radiosity");
   EXPECT_EQ(e.truth["renderer"], "etalon");
-  EXPECT_EQ(q.conditions.dump(), e.conditions.dump());
+  EXPECT_EQ(q.conditionsJson, e.conditionsJson);
   EXPECT_EQ(q.truth["position_px"].dump(), e.truth["position_px"].dump());
   ASSERT_EQ(q.clean.size(), e.clean.size());
   const double meanAbs = cv::norm(q.clean, e.clean, cv::NORM_L1) / static_cast<double>(e.clean.total() * 3);

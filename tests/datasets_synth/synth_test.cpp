@@ -19,6 +19,7 @@
 #include "etalon/renderer/scene_io.h"
 #include "etalon/renderer/stage.h"
 #include "support/image_compare.h"
+#include "support/scene_compare.h"
 #include "support/temp_dir.h"
 
 namespace etalon {
@@ -38,8 +39,11 @@ const std::vector<SynthCase>& SmallSet() {
   return set;
 }
 
+// The case's conditions file as JSON.
+nlohmann::json ConditionsFile(const SynthCase& c) { return ParseJsonText(c.conditionsJson, c.id + ".conditions.json"); }
+
 SceneDescription ParseConditions(const SynthCase& c) {
-  const nlohmann::json j = ParseJsonText(c.conditions.dump(2), c.id + ".conditions.json");
+  const nlohmann::json j = ConditionsFile(c);
   return ParseSceneDescription(ReadJson(j, c.id + ".conditions.json", ""), {"search", "psf", "camera_response"},
                                /*allowObjects=*/false);
 }
@@ -72,7 +76,7 @@ TEST(Synth, BitIdenticalWhateverTheThreadCountAndOrder) {
   ASSERT_EQ(serial.size(), reference.size());
   for (size_t i = 0; i < serial.size(); ++i) {
     EXPECT_TRUE(SameBits(serial[i].photo, reference[i].photo)) << serial[i].id;
-    EXPECT_EQ(serial[i].conditions.dump(), reference[i].conditions.dump());
+    EXPECT_EQ(serial[i].conditionsJson, reference[i].conditionsJson);
     EXPECT_EQ(serial[i].truth.dump(), reference[i].truth.dump());
   }
   // One case alone, in reverse order, and with other counts: the same bytes (a case depends on its own
@@ -96,12 +100,15 @@ TEST(Synth, BitIdenticalWhateverTheThreadCountAndOrder) {
 TEST(Synth, ConditionsAreARecognizeConditionsFile) {
   for (const SynthCase& c : SmallSet()) {
     SCOPED_TRACE(c.id);
-    EXPECT_FALSE(c.conditions.contains("objects"));
-    EXPECT_FALSE(c.conditions.contains("psf"));  // the recogniser must estimate it
-    ASSERT_TRUE(c.conditions.contains("search"));
-    EXPECT_EQ(c.conditions["search"]["azimuth_step_deg"].get<double>(), 5.0);
+    EXPECT_FALSE(ConditionsFile(c).contains("objects"));
+    EXPECT_FALSE(ConditionsFile(c).contains("psf"));  // the recogniser must estimate it
+    ASSERT_TRUE(ConditionsFile(c).contains("search"));
+    EXPECT_EQ(ConditionsFile(c)["search"]["azimuth_step_deg"].get<double>(), 5.0);
     SceneDescription d;
     ASSERT_NO_THROW(d = ParseConditions(c));
+    // The values the photo was rendered from are what the file says, bit for bit.
+    const std::vector<std::string> diff = test::SceneDifferences(d, c.conditions);
+    EXPECT_TRUE(diff.empty()) << diff.front();
     EXPECT_EQ(d.camera.width, 160);
     EXPECT_EQ(d.camera.height, 120);
     ASSERT_TRUE(d.sun.has_value());
@@ -114,8 +121,8 @@ TEST(Synth, ConditionsAreARecognizeConditionsFile) {
     EXPECT_DOUBLE_EQ(d.sun->elevation_deg, c.truth["sun_elevation_deg"].get<double>());
     EXPECT_DOUBLE_EQ(d.sun->azimuth_deg, c.truth["sun_azimuth_deg"].get<double>());
     const bool placeTime = c.truth["sun_given_as"] == "place_time";
-    EXPECT_EQ(c.conditions["sun"].contains("time"), placeTime);
-    EXPECT_EQ(c.conditions["sun"].contains("elevation_deg"), !placeTime);
+    EXPECT_EQ(ConditionsFile(c)["sun"].contains("time"), placeTime);
+    EXPECT_EQ(ConditionsFile(c)["sun"].contains("elevation_deg"), !placeTime);
   }
 }
 
@@ -129,7 +136,7 @@ TEST(Synth, SunGivenBothWays) {
   o.placeTimeSunFraction = 1.0;
   for (int i = 0; i < 4; ++i) {
     const SynthCase c = GenerateCase(o, i);
-    const nlohmann::json& sun = c.conditions["sun"];
+    const nlohmann::json sun = ConditionsFile(c)["sun"];
     ASSERT_TRUE(sun.contains("latitude_deg") && sun.contains("longitude_deg") && sun.contains("time")) << sun.dump();
     EXPECT_NO_THROW(ParseIso8601(sun["time"].get<std::string>()));
     const std::string t = sun["time"].get<std::string>();
@@ -140,8 +147,8 @@ TEST(Synth, SunGivenBothWays) {
   }
   o.placeTimeSunFraction = 0.0;
   const SynthCase c = GenerateCase(o, 0);
-  EXPECT_TRUE(c.conditions["sun"].contains("azimuth_deg"));
-  EXPECT_TRUE(c.conditions["sun"].contains("elevation_deg"));
+  EXPECT_TRUE(ConditionsFile(c)["sun"].contains("azimuth_deg"));
+  EXPECT_TRUE(ConditionsFile(c)["sun"].contains("elevation_deg"));
 }
 
 TEST(Synth, TruthPositionIsTheProjectionOfTheWorldPosition) {
@@ -225,7 +232,7 @@ TEST(Synth, RangesAreRespected) {
     EXPECT_LE(t["tau0"].get<double>(), 0.5);
     EXPECT_GE(t["ground_albedo"].get<double>(), 0.2);
     EXPECT_LE(t["ground_albedo"].get<double>(), 0.5);
-    const auto& cam = c.conditions["camera"];
+    const nlohmann::json cam = ConditionsFile(c)["camera"];
     const Vec3 eye(cam["position"][0].get<double>(), cam["position"][1].get<double>(),
                    cam["position"][2].get<double>());
     const Vec3 aim(cam["look_at"][0].get<double>(), cam["look_at"][1].get<double>(), cam["look_at"][2].get<double>());
@@ -287,7 +294,7 @@ TEST(Synth, NoiseAndBlurChangeNothingElse) {
     EXPECT_EQ(ca.truth["psf_sigma_px"].get<double>(), 0.5);
     EXPECT_EQ(cb.truth["noise_sigma"].get<double>(), 2.5);
     EXPECT_TRUE(SameBits(ca.clean, cb.clean));  // the noise level is drawn, but changes only the noise
-    EXPECT_EQ(ca.conditions["camera"].dump(), cc.conditions["camera"].dump());
+    EXPECT_EQ(ConditionsFile(ca)["camera"].dump(), ConditionsFile(cc)["camera"].dump());
     EXPECT_EQ(ca.truth["position_px"].dump(), cc.truth["position_px"].dump());
     // A wider PSF: less gradient energy in the clean image.
     auto energy = [](const cv::Mat& m) {
@@ -370,7 +377,7 @@ TEST(Synth, WriteCaseAndSet) {
   cv::Mat back8;
   back.convertTo(back8, CV_8UC3);
   EXPECT_TRUE(SameBits(back8, c.photo));
-  EXPECT_EQ(LoadJsonFile(base.string() + ".conditions.json"), c.conditions);
+  EXPECT_EQ(LoadJsonFile(base.string() + ".conditions.json"), ConditionsFile(c));
   EXPECT_EQ(LoadJsonFile(base.string() + ".truth.json"), c.truth);
   // The file as written is a valid conditions file.
   EXPECT_NO_THROW(

@@ -9,7 +9,7 @@
 #include "etalon/core/error.h"
 #include "etalon/core/json_interop.h"
 #include "etalon/datasets_synth/synth.h"
-#include "etalon/renderer/scene_io.h"
+#include "etalon/renderer/model_io.h"
 
 #ifndef ETALON_BENCH_LANDMARK_MODEL
 #define ETALON_BENCH_LANDMARK_MODEL "models/landmarks/bench_hangar.json"
@@ -26,7 +26,10 @@ BenchCase ToBenchCase(const SynthCase& c, const std::string& set, int bank) {
   c.photo.convertTo(b.photo, CV_32FC3);
   b.bitDepth = 8;
   const std::string where = set + "/" + c.id;
-  b.conditions = ParseConditions(ReadJson(c.conditions, where + ".conditions.json", ""));
+  // The conditions the case's file says, as values (no psf, the default camera response).
+  b.conditions.scene = c.conditions;
+  b.conditions.scene.file = where + ".conditions.json";
+  if (c.searchAzimuthStep_deg > 0) b.conditions.search.azimuthStep_deg = c.searchAzimuthStep_deg;
   b.truth = ParseTruth(ReadJson(c.truth, where + ".truth.json", ""));
   return b;
 }

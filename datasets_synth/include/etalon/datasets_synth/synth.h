@@ -19,6 +19,8 @@
 #include <string>
 #include <vector>
 
+#include "etalon/renderer/scene_description.h"
+
 namespace etalon {
 
 struct SynthOptions {
@@ -67,11 +69,16 @@ struct SynthOptions {
 
 struct SynthCase {
   int index = 0;
-  std::string id;             // "part_00042" (k-th part case) or "empty_00007" (k-th object-free case)
-  nlohmann::json conditions;  // a conditions file for `etalon recognize` (no "psf", no "objects")
-  nlohmann::json truth;       // see docs/datasets.md
-  cv::Mat photo;              // CV_8UC3, sRGB, channels in R, G, B order
-  cv::Mat clean;              // keepClean only: CV_32FC3, the sRGB-encoded photo (0-255) before noise and quantisation
+  std::string id;  // "part_00042" (k-th part case) or "empty_00007" (k-th object-free case)
+  // The capture conditions as values (no objects): what the photo was rendered from (with the part placed).
+  SceneDescription conditions;
+  double searchAzimuthStep_deg = 0;  // what the file suggests to the recogniser (SynthOptions); 0: nothing
+  // The conditions file for `etalon recognize` (no "psf", no "objects"): `conditions` and the search step,
+  // written by the scene writer (etalon/renderer/scene_writer.h), so it reads back as those very values.
+  std::string conditionsJson;
+  nlohmann::json truth;  // see docs/datasets.md
+  cv::Mat photo;         // CV_8UC3, sRGB, channels in R, G, B order
+  cv::Mat clean;         // keepClean only: CV_32FC3, the sRGB-encoded photo (0-255) before noise and quantisation
 };
 
 // Throws InputError("", <option>, problem) for the first inconsistent option (a negative count, an empty
