@@ -2,6 +2,7 @@
 etalon_add_module(NAME recognition
   SOURCES
     src/conditions.cpp
+    src/conditions_writer.cpp
     src/correlation.cpp
     src/evaluation.cpp
     src/photometry.cpp

@@ -1,0 +1,22 @@
+// Conditions files from values: Conditions → JSON, the inverse of ParseConditions (conditions.h). The scene
+// part is written by SceneDescriptionToJson (etalon/renderer/scene_writer.h, which says what is kept and
+// how); "search", "psf" and "camera_response" are written beside it, each key only when it differs from the
+// parser's default. ParseConditions of the text gives back `c` field by field, doubles bit for bit.
+// Conditions describe the capture, not the objects: c.scene.objects must be empty (ETALON_CHECK), and so must
+// an inconsistent SearchSpec::fullCircle (it is derived from the range when read).
+#pragma once
+
+#include <string>
+
+#include "etalon/recognition/conditions.h"
+#include "etalon/renderer/scene_writer.h"
+
+namespace etalon {
+
+std::string ConditionsToJson(const Conditions& c, const SceneWriteOptions& options = {});
+
+// Writes ConditionsToJson(c) to `path` through WriteFileAtomically; options.directory is the directory of
+// `path`.
+void WriteConditions(const std::string& path, const Conditions& c, SceneWriteOptions options = {});
+
+}  // namespace etalon
