@@ -14,6 +14,7 @@
 #include "etalon/core/error.h"
 #include "etalon/core/image_io.h"
 #include "etalon/datasets_synth/synth.h"
+#include "etalon/recognition/conditions_writer.h"
 #include "etalon/renderer/render.h"
 #include "etalon/renderer/stage.h"
 
@@ -35,23 +36,31 @@ constexpr double kCalibratedPsf_px = 0.8, kPsfScatter_px = 0.1, kNoiseMin = 1.0,
 constexpr double kExposureFlicker = 0.05;
 constexpr double kSearchStep_deg = 5;
 
-nlohmann::json CellConditions(const ConveyorOptions& o) {
+// The cell's capture conditions (written beside each photo with `pictures`).
+Conditions CellConditions(const ConveyorOptions& o) {
   const double focal_px = o.cameraHeight_m / (o.mmPerPx * 1e-3);
-  const double hfov = Degrees(2.0 * std::atan(0.5 * o.image_px / focal_px));
-  return {{"_comment", "etalon demo conveyor: the cell's capture conditions (camera straight down, x along the belt)"},
-          {"camera",
-           {{"position", {0.0, 0.0, o.cameraHeight_m}},
-            {"look_at", {0.0, 0.0, 0.0}},
-            {"up", {1.0, 0.0, 0.0}},
-            {"width", o.image_px},
-            {"height", o.image_px},
-            {"hfov_deg", hfov}}},
-          {"sun", {{"azimuth_deg", kLampAzimuth_deg}, {"elevation_deg", kLampElevation_deg}}},
-          {"sky", {{"diffuse_ratio", kDiffuseRatio}}},
-          {"ground", {{"height", 0.0}, {"albedo", kBeltAlbedo}}},
-          {"search", {{"azimuth_step_deg", kSearchStep_deg}}},
-          {"psf", {{"model", "gaussian"}, {"sigma_px", kCalibratedPsf_px}}}};
+  Conditions c;
+  c.scene.file = "conveyor.conditions.json";
+  CameraSpec& cam = c.scene.camera;
+  cam.position = Vec3(0.0, 0.0, o.cameraHeight_m);
+  cam.lookAt = Vec3(0.0);
+  cam.up = Vec3(1.0, 0.0, 0.0);
+  cam.width = cam.height = o.image_px;
+  cam.hfov_deg = Degrees(2.0 * std::atan(0.5 * o.image_px / focal_px));
+  c.scene.sun = SunFromAngles(kLampAzimuth_deg, kLampElevation_deg);
+  c.scene.diffuseRatio = kDiffuseRatio;
+  Ground belt;
+  belt.height = 0.0;
+  belt.material.albedo = Rgb(kBeltAlbedo);
+  c.scene.ground = belt;
+  c.search.azimuthStep_deg = kSearchStep_deg;
+  c.psfSigma_px = kCalibratedPsf_px;
+  return c;
 }
+
+// The "_comment" of the written conditions files, as JSON text.
+constexpr const char* kCellComment =
+    "\"etalon demo conveyor: the cell's capture conditions (camera straight down, x along the belt)\"";
 
 // The image point of belt point (x, y), rounded to a pixel for drawing.
 cv::Point ImageOf(const Camera& cam, double x, double y) {
@@ -131,8 +140,7 @@ ConveyorSummary RunConveyor(const ConveyorOptions& o, std::ostream& log) {
   const std::filesystem::path out(o.outDir);
   if (o.pictures) PrepareOutputDirectory((out / "photos").string());
 
-  const nlohmann::json condJson = CellConditions(o);
-  const Conditions cond = ConditionsFromJson(condJson, "conveyor.conditions.json");
+  const Conditions cond = CellConditions(o);
   const double exposure = AutoExposure(MakeLighting(cond.scene)) * SrgbDecode(kWhiteLevel / 255.0) / kWhiteAlbedo;
   log << fmt::format(
       "conveyor cell: camera {:.2f} m above the belt, {}x{} px, {:.2f} mm/px; {} part types; {} parts, seed {}\n",
@@ -220,7 +228,7 @@ ConveyorSummary RunConveyor(const ConveyorOptions& o, std::ostream& log) {
     if (o.pictures) {
       const std::string id = fmt::format("part_{:03d}", k);
       WriteImage((out / "photos" / (id + ".png")).string(), photo);
-      WriteJsonAtomic((out / "photos" / (id + ".conditions.json")).string(), condJson);
+      WriteConditions((out / "photos" / (id + ".conditions.json")).string(), cond, {{}, {{"_comment", kCellComment}}});
       const cv::Mat overlay = PartOverlay(photo, cond, found, p);
       WriteBgrPng((out / (id + ".png")).string(), overlay);
       tiles.push_back(overlay);

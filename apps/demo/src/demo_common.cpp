@@ -10,7 +10,6 @@
 #include "etalon/core/error.h"
 #include "etalon/core/gaussian.h"
 #include "etalon/core/image_io.h"
-#include "etalon/core/json_interop.h"
 #include "etalon/pyramid/reference.h"
 #include "etalon/renderer/render.h"
 #include "etalon/renderer/stage.h"
@@ -37,12 +36,6 @@ cv::Mat RecognizerInput(const cv::Mat& photo8) {
   cv::Mat f;
   photo8.convertTo(f, CV_32FC3);
   return f;
-}
-
-Conditions ConditionsFromJson(const nlohmann::json& j, const std::string& file) {
-  // Dumped and parsed back: exactly what the written conditions file says.
-  const nlohmann::json reread = ParseJsonText(j.dump(), file);
-  return ParseConditions(ReadJson(reread, file, ""));
 }
 
 cv::Mat DisplayBgr(const cv::Mat& photo8Rgb) {

@@ -30,9 +30,6 @@ cv::Mat SimulatePhoto(const SceneDescription& scene, const PhotoChain& chain, Rn
 // An 8-bit photo as `Recognize` takes it (what ReadImage returns for a PNG): CV_32FC3 in 0..255.
 cv::Mat RecognizerInput(const cv::Mat& photo8);
 
-// Conditions from their JSON form (the same parser as a conditions file), named `file` in messages.
-Conditions ConditionsFromJson(const nlohmann::json& j, const std::string& file);
-
 // The photo as an OpenCV BGR display image.
 cv::Mat DisplayBgr(const cv::Mat& photo8Rgb);
 

@@ -14,6 +14,7 @@
 #include "etalon/core/error.h"
 #include "etalon/core/image_io.h"
 #include "etalon/datasets_synth/synth.h"
+#include "etalon/recognition/conditions_writer.h"
 #include "etalon/renderer/render.h"
 #include "etalon/renderer/stage.h"
 
@@ -47,14 +48,15 @@ struct Geometry {
 };
 
 // The camera of a frame, at `position`, with the attitude that points it from `prior` at the aim point.
-nlohmann::json CameraJson(const Vec3& position, const Vec3& prior, const Vec3& aim, int W, int H, double hfov) {
-  const Vec3 look = position + (aim - prior);
-  return {{"position", {position.x, position.y, position.z}},
-          {"look_at", {look.x, look.y, look.z}},
-          {"up", {0.0, 0.0, 1.0}},
-          {"width", W},
-          {"height", H},
-          {"hfov_deg", hfov}};
+CameraSpec CameraAt(const Vec3& position, const Vec3& prior, const Vec3& aim, int W, int H, double hfov) {
+  CameraSpec c;
+  c.position = position;
+  c.lookAt = position + (aim - prior);
+  c.up = Vec3(0.0, 0.0, 1.0);
+  c.width = W;
+  c.height = H;
+  c.hfov_deg = hfov;
+  return c;
 }
 
 // Pixel bounds of the landmark origin's projections over the prior's error box (as seen by the prior
@@ -175,7 +177,10 @@ LandingSummary RunLanding(const LandingOptions& o, std::ostream& log) {
   const Vec3 landmark(o.landmarkX_m, o.landmarkY_m, 0.0);
   const Vec3 aim = landmark + kAimOffset;
   const double tanGlide = std::tan(Radians(o.glideSlope_deg));
-  const nlohmann::json sun = {{"latitude_deg", kLatitude_deg}, {"longitude_deg", kLongitude_deg}, {"time", kTime}};
+  SunObserver airfield;
+  airfield.latitude_deg = kLatitude_deg;
+  airfield.longitude_deg = kLongitude_deg;
+  const SunSpec sun = SunFromPlaceAndTime(airfield, kTime, "sun.");
   log << fmt::format(
       "landing approach: {} frames from {:.1f} to {:.1f} km, {:g} deg glide path; landmark {} at ({:g}, {:g}) m; "
       "sun at {:g} N {:g} E, {}\n",
@@ -206,25 +211,28 @@ LandingSummary RunLanding(const LandingOptions& o, std::ostream& log) {
     // fraction of the image; its attitude is known exactly.
     const double focal_px = o.landmarkSpan_px * W * glm::length(aim - prior) / kLandmarkWidth_m;
     const double hfov = Degrees(2.0 * std::atan(0.5 * W / focal_px));
-    nlohmann::json condJson = {
-        {"_comment", fmt::format("etalon demo landing, frame {}: the forecast conditions at the prior position", k)},
-        {"camera", CameraJson(prior, prior, aim, W, H, hfov)},
-        {"sun", sun},
-        {"atmosphere", {{"tau0", kForecastTau0}}},
-        {"ground", {{"height", 0.0}, {"albedo", kGroundAlbedo}}},
-        {"psf", {{"model", "gaussian"}, {"sigma_px", kNominalPsf_px}}}};
-    const Camera priorCam(ConditionsFromJson(condJson, "landing.conditions.json").scene.camera);
+    Conditions cond;
+    cond.scene.file = "landing.conditions.json";
+    cond.scene.camera = CameraAt(prior, prior, aim, W, H, hfov);
+    cond.scene.sun = sun;
+    cond.scene.tau0 = kForecastTau0;
+    Ground ground;
+    ground.height = 0.0;
+    ground.material.albedo = Rgb(kGroundAlbedo);
+    cond.scene.ground = ground;
+    cond.psfSigma_px = kNominalPsf_px;
+    const Camera priorCam(cond.scene.camera);
     const cv::Rect region =
         SearchRegion(priorCam, landmark, o.priorAlongError_m * 4.0 / 3.0, o.priorCrossError_m * 4.0 / 3.0);
-    condJson["search"] = {{"azimuth_range_deg", {0.0, 0.0}},
-                          {"region", {region.x, region.y, region.width, region.height}}};
-    const Conditions cond = ConditionsFromJson(condJson, "landing.conditions.json");
+    cond.search.azimuthFrom_deg = cond.search.azimuthTo_deg = 0.0;
+    cond.search.fullCircle = false;
+    cond.search.region = region;
 
     // 3. The photo: the true position, the real haze and optics.
-    nlohmann::json photoJson = condJson;
-    photoJson["camera"] = CameraJson(truth, prior, aim, W, H, hfov);
-    photoJson["atmosphere"] = {{"tau0", kActualTau0}};
-    SceneDescription scene = ConditionsFromJson(photoJson, "landing.photo.json").scene;
+    SceneDescription scene = cond.scene;
+    scene.file = "landing.photo.json";
+    scene.camera = CameraAt(truth, prior, aim, W, H, hfov);
+    scene.tau0 = kActualTau0;
     scene.objects.push_back(PlacedModel{models[0].model, landmark, 0.0});
     PhotoChain chain;
     chain.psfSigma_px = kActualPsf_px;
@@ -281,7 +289,10 @@ LandingSummary RunLanding(const LandingOptions& o, std::ostream& log) {
     if (o.pictures) {
       const std::string id = fmt::format("frame_{:02d}", k);
       WriteImage((out / "photos" / (id + ".png")).string(), photo);
-      WriteJsonAtomic((out / "photos" / (id + ".conditions.json")).string(), condJson);
+      const std::string comment =
+          fmt::format("etalon demo landing, frame {}: the forecast conditions at the prior position", k);
+      WriteConditions((out / "photos" / (id + ".conditions.json")).string(), cond,
+                      {{}, {{"_comment", nlohmann::json(comment).dump()}}});
       cv::Mat bgr = DisplayBgr(photo);
       cv::rectangle(bgr, region, cv::Scalar(0, 200, 255), 1);
       // Where the prior expects the landmark (orange) and where it was found (green).
