@@ -19,15 +19,12 @@ namespace etalon {
 namespace {
 
 SceneDescription Conditions(bool cieSky) {
-  nlohmann::json j = {{"camera",
-                       {{"position", {0.05, -0.45, 0.55}},
-                        {"look_at", {0, 0, 0}},
-                        {"width", 640},
-                        {"height", 480},
-                        {"hfov_deg", 40}}},
-                      {"sun", {{"azimuth_deg", 140}, {"elevation_deg", 45}}},
-                      {"atmosphere", {{"tau0", 0.3}}},
-                      {"ground", {{"height", 0}, {"albedo", 0.3}}}};
+  nlohmann::json j = {
+      {"camera",
+       {{"position", {0.05, -0.45, 0.55}}, {"look_at", {0, 0, 0}}, {"width", 640}, {"height", 480}, {"hfov_deg", 40}}},
+      {"sun", {{"azimuth_deg", 140}, {"elevation_deg", 45}}},
+      {"atmosphere", {{"tau0", 0.3}}},
+      {"ground", {{"height", 0}, {"albedo", 0.3}}}};
   if (cieSky)
     j["sky"] = {{"distribution", 12}};
   else
