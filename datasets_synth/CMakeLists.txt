@@ -1,6 +1,8 @@
 # Seeded synthetic photos with ground truth (docs/datasets.md).
 etalon_add_module(NAME datasets_synth
   SOURCES
+    src/case_render.cpp
+    src/framing.cpp
     src/photo_chain.cpp
     src/povray_export.cpp
     src/sun_sampling.cpp
