@@ -1,12 +1,11 @@
 // Rendering a synthetic case (private to datasets_synth): etalon in strips, or POV-Ray with radiosity.
 #pragma once
 
+#include <opencv2/core.hpp>
+#include <string>
+
 #include "etalon/renderer/render_output.h"
 #include "etalon/renderer/scene.h"
-
-#include <opencv2/core.hpp>
-
-#include <string>
 
 namespace etalon::synth {
 

@@ -1,9 +1,9 @@
 // Small helpers of the case generator (private to datasets_synth): values as the files write them.
 #pragma once
 
-#include "etalon/renderer/camera.h"
-
 #include <cmath>
+
+#include "etalon/renderer/camera.h"
 
 namespace etalon::synth {
 

@@ -47,7 +47,6 @@ double SilhouetteSpan(const Model& model, const Vec3& position, double azimuth_d
   return std::max(hx - lx + dx, hy - ly + dy);  // + one cell: the sampled extent under-estimates by ~a cell
 }
 
-
 // Where the ray through pixel (x, y) meets the belt (z = 0); nullopt when it does not go down.
 std::optional<Vec3> OnBelt(const Camera& cam, double x, double y) {
   const Vec3 d = cam.Direction(x, y);

@@ -9,8 +9,7 @@
 namespace etalon::search {
 
 void Search::ConfirmAt(Candidate& c, double radius_px) {
-  const Camera& camera = stage_.camera;
-  const auto g = GroundPointAt(camera, groundZ_, c.position_px);
+  const auto g = GroundPointAt(stage_.camera, groundZ_, c.position_px);
   if (!g) {
     c.score = -1;
     return;
@@ -29,16 +28,7 @@ void Search::ConfirmAt(Candidate& c, double radius_px) {
   counters_.references += 1;
   counters_.rays += synthesizer.raysTraced();
   counters_.raysSaved += synthesizer.raysSaved();
-  const cv::Rect2d around(c.position_px.x - radius_px, c.position_px.y - radius_px, 2 * radius_px, 2 * radius_px);
-  const std::vector<Match> m = MatchReference(ref, pyramid_[0], 0, around, 1, counters_);
-  if (m.empty()) {
-    c.score = -1;
-    return;
-  }
-  c.score = m[0].score;
-  c.position_px = m[0].origin_px;
-  const auto g2 = GroundPointAt(camera, groundZ_, c.position_px);
-  if (g2) c.ground = *g2;
+  MatchNear(c, ref, 0, radius_px);
 }
 
 }  // namespace etalon::search

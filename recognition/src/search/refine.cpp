@@ -21,13 +21,16 @@ void SortByScore(std::vector<Candidate>& v) {
 }  // namespace
 
 void Search::RefineAt(Candidate& c, int level, int samplesPerSide, double radius_px) {
-  const Camera& camera = stage_.camera;
-  const auto g = GroundPointAt(camera, groundZ_, c.position_px);
+  const auto g = GroundPointAt(stage_.camera, groundZ_, c.position_px);
   if (!g) {
     c.score = -1;
     return;
   }
   const Reference ref = RenderAt(c.model, Pose{*g, c.azimuth_deg}, level, samplesPerSide);
+  MatchNear(c, ref, level, radius_px);
+}
+
+void Search::MatchNear(Candidate& c, const Reference& ref, int level, double radius_px) {
   const cv::Rect2d around(c.position_px.x - radius_px, c.position_px.y - radius_px, 2 * radius_px, 2 * radius_px);
   const std::vector<Match> m = MatchReference(ref, pyramid_[static_cast<size_t>(level)], level, around, 1, counters_);
   if (m.empty()) {
@@ -36,8 +39,8 @@ void Search::RefineAt(Candidate& c, int level, int samplesPerSide, double radius
   }
   c.score = m[0].score;
   c.position_px = m[0].origin_px;
-  const auto g2 = GroundPointAt(camera, groundZ_, c.position_px);
-  if (g2) c.ground = *g2;
+  const auto g = GroundPointAt(stage_.camera, groundZ_, c.position_px);
+  if (g) c.ground = *g;
 }
 
 void Search::RefineLevels(std::vector<Candidate>& keep) {

@@ -58,6 +58,9 @@ class Search {
   Reference RenderAt(int model, const Pose& pose, int level, int samplesPerSide);
   // Re-renders the candidate at the ground point its match implies and re-matches it within radius_px.
   void RefineAt(Candidate& c, int level, int samplesPerSide, double radius_px);
+  // Matches `ref` (of `level`) within radius_px of the candidate and moves it to the best placement (score −1
+  // when there is none).
+  void MatchNear(Candidate& c, const Reference& ref, int level, double radius_px);
   // The full-resolution confirmation with sample reuse across levels (fig. 6.2.4a).
   void ConfirmAt(Candidate& c, double radius_px);
   // The level at which the azimuth is climbed: 1 for parts spanning ≥ 2·minObjectPx there, else 0.
