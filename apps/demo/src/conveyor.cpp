@@ -108,6 +108,215 @@ cv::Mat ContactSheet(const std::vector<cv::Mat>& tiles, const std::vector<bool>&
   return sheet;
 }
 
+// The part bank (the given model files, or the default bank); each part must be a finite solid.
+std::vector<LoadedModel> LoadPartBank(const ConveyorOptions& o) {
+  SynthOptions bankOptions;
+  bankOptions.modelFiles = o.modelFiles;
+  std::vector<LoadedModel> models;
+  for (const std::string& f : ResolveModelFiles(bankOptions)) {
+    auto m = std::make_shared<Model>(LoadModel(f));
+    if (!m->bounds.IsBounded() || m->bounds.IsEmpty())
+      throw InputError(f, "csg", "a conveyor part must be a finite solid");
+    models.push_back({f, std::move(m)});
+  }
+  return models;
+}
+
+// What stays fixed over a run: the part bank, the capture conditions and the camera's exposure.
+struct Cell {
+  std::vector<LoadedModel> models;
+  Conditions cond;
+  double exposure = 0;
+};
+
+// A part as it arrives: its truth, which model of the bank it is, and the camera chain of its photo.
+struct ArrivingPart {
+  ConveyorPart part;
+  size_t model = 0;
+  PhotoChain chain;
+};
+
+// The part's type, where it lies when the camera fires, how it is turned, and how this photo's optics,
+// noise and exposure scatter. The draws from `place` keep this order.
+ArrivingPart DrawArrivingPart(const ConveyorOptions& o, const Cell& cell, int k, Rng& place) {
+  ArrivingPart a;
+  ConveyorPart& p = a.part;
+  p.index = k;
+  a.model = static_cast<size_t>(place.UniformInt(0, static_cast<int>(cell.models.size()) - 1));
+  const Model& truth = *cell.models[a.model].model;
+  p.trueType = truth.name;
+  p.symmetry_deg = truth.symmetry_deg;
+  p.trueX_m = place.Uniform(-o.triggerJitter_m, o.triggerJitter_m);
+  p.trueY_m = place.Uniform(-o.lateralRange_m, o.lateralRange_m);
+  p.trueAzimuth_deg = place.Uniform(0.0, 360.0);
+  a.chain.psfSigma_px = kCalibratedPsf_px + place.Uniform(-kPsfScatter_px, kPsfScatter_px);
+  a.chain.sensor.noiseSigma = place.Uniform(kNoiseMin, kNoiseMax);
+  a.chain.sensor.exposure = cell.exposure * place.Uniform(1.0 - kExposureFlicker, 1.0 + kExposureFlicker);
+  return a;
+}
+
+// The camera fires: the photo is simulated (timed into the part's synth_ms).
+cv::Mat SimulatePartPhoto(const Cell& cell, ArrivingPart& a, Rng& noise) {
+  ConveyorPart& p = a.part;
+  const auto tSynth = Clock::now();
+  SceneDescription scene = cell.cond.scene;
+  scene.objects.push_back(PlacedModel{cell.models[a.model].model, Vec3(p.trueX_m, p.trueY_m, 0.0), p.trueAzimuth_deg});
+  const cv::Mat photo = SimulatePhoto(scene, a.chain, noise);
+  p.synth_ms = MsSince(tSynth);
+  return photo;
+}
+
+// The grasp command of a recognised part `found`: the found image position's ray meets the belt plane
+// (GroundPointAt), the azimuth is folded into the part's symmetry period.
+GraspCommand GraspFromResult(const RecognitionResult& r, const Conditions& cond, const Model& found) {
+  GraspCommand grasp;
+  const auto g = GroundPointAt(Camera(cond.scene.camera), cond.scene.ground->height, r.best.position_px);
+  grasp.type = r.best.type;
+  grasp.detected = r.detected && g.has_value();
+  if (g) {
+    grasp.x_m = g->x;
+    grasp.y_m = g->y;
+  }
+  grasp.azimuth_deg = FoldAzimuth(r.best.azimuth_deg, found.symmetry_deg);
+  grasp.score = r.best.score;
+  return grasp;
+}
+
+// Recognises the photo and fills in the grasp command and its latency (photo in, command out). Returns the
+// found part's model, or nullptr when there is no candidate.
+const Model* RecognizePart(const cv::Mat& photo, const Cell& cell, ConveyorPart& p) {
+  const auto tRec = Clock::now();
+  const RecognitionResult r = Recognize(RecognizerInput(photo), 8, cell.cond, cell.models);
+  const Model* found = r.candidates.empty() ? nullptr : cell.models[static_cast<size_t>(r.best.model)].model.get();
+  if (found) p.grasp = GraspFromResult(r, cell.cond, *found);
+  p.latency_ms = MsSince(tRec);
+  return found;
+}
+
+// Checks the grasp command against the truth: the type, and the azimuth and position within the tolerances.
+void ScoreGrasp(const ConveyorOptions& o, ConveyorPart& p) {
+  p.positionError_m = std::hypot(p.grasp.x_m - p.trueX_m, p.grasp.y_m - p.trueY_m);
+  p.azimuthError_deg = AzimuthError(p.grasp.azimuth_deg, p.trueAzimuth_deg, p.symmetry_deg);
+  p.correct = p.grasp.detected && p.grasp.type == p.trueType && p.azimuthError_deg <= o.azimuthTolerance_deg &&
+              p.positionError_m <= o.positionTolerance_m;
+}
+
+// The part's line of grasps.jsonl, newline included.
+std::string GraspLine(const ConveyorPart& p, const Model* found) {
+  const nlohmann::json line = {{"part", p.index},
+                               {"type", p.grasp.detected ? nlohmann::json(p.grasp.type) : nlohmann::json(nullptr)},
+                               {"position_belt_m", {p.grasp.x_m, p.grasp.y_m}},
+                               {"azimuth_deg", p.grasp.azimuth_deg},
+                               {"score", p.grasp.score},
+                               {"symmetry_deg", found ? found->symmetry_deg : 360.0},
+                               {"latency_ms", p.latency_ms},
+                               {"truth",
+                                {{"type", p.trueType},
+                                 {"position_belt_m", {p.trueX_m, p.trueY_m}},
+                                 {"azimuth_deg", FoldAzimuth(p.trueAzimuth_deg, p.symmetry_deg)}}},
+                               {"position_error_mm", p.positionError_m * 1e3},
+                               {"azimuth_error_deg", p.azimuthError_deg},
+                               {"correct", p.correct}};
+  return line.dump() + "\n";
+}
+
+void LogPart(std::ostream& log, const ConveyorPart& p) {
+  log << fmt::format(
+             "part {:3d}  {:<8} at ({:+.4f}, {:+.4f}) m az {:6.1f}  ->  grasp {:<8} at ({:+.4f}, {:+.4f}) m "
+             "az {:6.1f}  score {:.3f}  err {:.2f} mm {:.2f} deg  {:5.0f} ms  {}\n",
+             p.index, p.trueType, p.trueX_m, p.trueY_m, FoldAzimuth(p.trueAzimuth_deg, p.symmetry_deg), p.grasp.type,
+             p.grasp.x_m, p.grasp.y_m, p.grasp.azimuth_deg, p.grasp.score, p.positionError_m * 1e3, p.azimuthError_deg,
+             p.latency_ms, p.correct ? "OK" : "WRONG")
+      << std::flush;
+}
+
+// What a run writes besides the summary, gathered over the parts.
+struct ConveyorOutputs {
+  std::string grasps;          // grasps.jsonl
+  std::vector<cv::Mat> tiles;  // the overlays, for the contact sheet
+  std::vector<bool> tileOk;
+};
+
+// The photo and its conditions under photos/, and the part's overlay (kept for the contact sheet).
+void WritePartPictures(const std::filesystem::path& out, const cv::Mat& photo, const Conditions& cond,
+                       const Model* found, const ConveyorPart& p, ConveyorOutputs& outputs) {
+  const std::string id = fmt::format("part_{:03d}", p.index);
+  WriteImage((out / "photos" / (id + ".png")).string(), photo);
+  WriteConditions((out / "photos" / (id + ".conditions.json")).string(), cond, {{}, {{"_comment", kCellComment}}});
+  const cv::Mat overlay = PartOverlay(photo, cond, found, p);
+  WriteBgrPng((out / (id + ".png")).string(), overlay);
+  outputs.tiles.push_back(overlay);
+  outputs.tileOk.push_back(p.correct);
+}
+
+// One part through the cell: it arrives, the camera fires, the grasp command is found, checked and written.
+ConveyorPart RunPart(const ConveyorOptions& o, const Cell& cell, int k, const std::filesystem::path& out,
+                     ConveyorOutputs& outputs, std::ostream& log) {
+  Rng place(StreamSeed(o.seed, kConveyorKind, static_cast<std::uint64_t>(k), kPlacement));
+  Rng noise(StreamSeed(o.seed, kConveyorKind, static_cast<std::uint64_t>(k), kNoise));
+  ArrivingPart a = DrawArrivingPart(o, cell, k, place);
+  const cv::Mat photo = SimulatePartPhoto(cell, a, noise);
+  ConveyorPart& p = a.part;
+  const Model* found = RecognizePart(photo, cell, p);
+  ScoreGrasp(o, p);
+  outputs.grasps += GraspLine(p, found);
+  LogPart(log, p);
+  if (o.pictures) WritePartPictures(out, photo, cell.cond, found, p, outputs);
+  return std::move(a.part);
+}
+
+// The run's totals: accuracy, and throughput and latency of recognition alone.
+void Summarize(ConveyorSummary& s, int parts, double wall_ms) {
+  s.wall_s = wall_ms * 1e-3;
+  s.parts = parts;
+  for (const ConveyorPart& p : s.results) s.correct += p.correct ? 1 : 0;
+  s.accuracy = static_cast<double>(s.correct) / s.parts;
+  std::vector<double> lat;
+  double sum_ms = 0;
+  for (const ConveyorPart& p : s.results) {
+    lat.push_back(p.latency_ms);
+    sum_ms += p.latency_ms;
+    s.latencyMax_ms = std::max(s.latencyMax_ms, p.latency_ms);
+  }
+  s.latencyMedian_ms = Median(lat);
+  s.partsPerSecond = sum_ms > 0 ? s.parts / (sum_ms * 1e-3) : 0.0;
+}
+
+void WriteConveyorOutputs(const std::filesystem::path& out, const ConveyorOptions& o, const ConveyorSummary& s,
+                          const ConveyorOutputs& outputs) {
+  WriteFileAtomically((out / "grasps.jsonl").string(), outputs.grasps);
+  WriteJsonAtomic(
+      (out / "summary.json").string(),
+      {{"parts", s.parts},
+       {"correct", s.correct},
+       {"accuracy", s.accuracy},
+       {"parts_per_second", s.partsPerSecond},
+       {"latency_median_ms", s.latencyMedian_ms},
+       {"latency_max_ms", s.latencyMax_ms},
+       {"wall_s", s.wall_s},
+       {"seed", o.seed},
+       {"tolerances", {{"azimuth_deg", o.azimuthTolerance_deg}, {"position_mm", o.positionTolerance_m * 1e3}}}});
+  if (o.pictures) WriteBgrPng((out / "contact_sheet.png").string(), ContactSheet(outputs.tiles, outputs.tileOk));
+}
+
+void LogConveyorSummary(std::ostream& log, const ConveyorOptions& o, const ConveyorSummary& s,
+                        const std::filesystem::path& out) {
+  log << fmt::format(
+      "summary: {}/{} grasp commands correct ({:.1f} %; type, azimuth within {:g} deg modulo symmetry, "
+      "position within {:g} mm)\n",
+      s.correct, s.parts, 100.0 * s.accuracy, o.azimuthTolerance_deg, o.positionTolerance_m * 1e3);
+  log << fmt::format(
+      "throughput: {:.2f} parts/s (recognition), latency median {:.0f} ms, max {:.0f} ms; wall {:.1f} s "
+      "with the photo simulation\n",
+      s.partsPerSecond, s.latencyMedian_ms, s.latencyMax_ms, s.wall_s);
+  const std::string where = AbsoluteOutputDirectory(out);
+  log << fmt::format("results: {}/grasps.jsonl, {}/summary.json\n", where, where);
+  if (o.pictures)
+    log << fmt::format(
+        "pictures: {}/contact_sheet.png and {}/part_NNN.png (overlays); photos and conditions in {}/photos\n", where,
+        where, where);
+}
+
 }  // namespace
 
 void ValidateConveyorOptions(const ConveyorOptions& o) {
@@ -127,156 +336,22 @@ void ValidateConveyorOptions(const ConveyorOptions& o) {
 
 ConveyorSummary RunConveyor(const ConveyorOptions& o, std::ostream& log) {
   ValidateConveyorOptions(o);
-  SynthOptions bankOptions;
-  bankOptions.modelFiles = o.modelFiles;
-  std::vector<LoadedModel> models;
-  for (const std::string& f : ResolveModelFiles(bankOptions)) {
-    auto m = std::make_shared<Model>(LoadModel(f));
-    if (!m->bounds.IsBounded() || m->bounds.IsEmpty())
-      throw InputError(f, "csg", "a conveyor part must be a finite solid");
-    models.push_back({f, std::move(m)});
-  }
-  PrepareOutputDirectory(o.outDir);
-  const std::filesystem::path out(o.outDir);
-  if (o.pictures) PrepareOutputDirectory((out / "photos").string());
-
-  const Conditions cond = CellConditions(o);
-  const double exposure = AutoExposure(MakeLighting(cond.scene)) * SrgbDecode(kWhiteLevel / 255.0) / kWhiteAlbedo;
+  Cell cell;
+  cell.models = LoadPartBank(o);
+  const std::filesystem::path out = PrepareDemoOutputs(o.outDir, o.pictures);
+  cell.cond = CellConditions(o);
+  cell.exposure = ExposureForWhite(cell.cond.scene, kWhiteLevel, kWhiteAlbedo);
   log << fmt::format(
       "conveyor cell: camera {:.2f} m above the belt, {}x{} px, {:.2f} mm/px; {} part types; {} parts, seed {}\n",
-      o.cameraHeight_m, o.image_px, o.image_px, o.mmPerPx, models.size(), o.parts, o.seed);
+      o.cameraHeight_m, o.image_px, o.image_px, o.mmPerPx, cell.models.size(), o.parts, o.seed);
 
   ConveyorSummary s;
-  std::vector<cv::Mat> tiles;
-  std::vector<bool> tileOk;
-  std::string grasps;
+  ConveyorOutputs outputs;
   const auto tRun = Clock::now();
-  for (int k = 0; k < o.parts; ++k) {
-    ConveyorPart p;
-    p.index = k;
-    // 1. The part arrives: its type, where it lies when the camera fires, and how it is turned.
-    Rng place(StreamSeed(o.seed, kConveyorKind, static_cast<std::uint64_t>(k), kPlacement));
-    Rng noise(StreamSeed(o.seed, kConveyorKind, static_cast<std::uint64_t>(k), kNoise));
-    const int mi = place.UniformInt(0, static_cast<int>(models.size()) - 1);
-    const Model& truth = *models[static_cast<size_t>(mi)].model;
-    p.trueType = truth.name;
-    p.symmetry_deg = truth.symmetry_deg;
-    p.trueX_m = place.Uniform(-o.triggerJitter_m, o.triggerJitter_m);
-    p.trueY_m = place.Uniform(-o.lateralRange_m, o.lateralRange_m);
-    p.trueAzimuth_deg = place.Uniform(0.0, 360.0);
-    PhotoChain chain;
-    chain.psfSigma_px = kCalibratedPsf_px + place.Uniform(-kPsfScatter_px, kPsfScatter_px);
-    chain.sensor.noiseSigma = place.Uniform(kNoiseMin, kNoiseMax);
-    chain.sensor.exposure = exposure * place.Uniform(1.0 - kExposureFlicker, 1.0 + kExposureFlicker);
-
-    // 2. The camera fires: the photo is simulated.
-    const auto tSynth = Clock::now();
-    SceneDescription scene = cond.scene;
-    scene.objects.push_back(
-        PlacedModel{models[static_cast<size_t>(mi)].model, Vec3(p.trueX_m, p.trueY_m, 0.0), p.trueAzimuth_deg});
-    const cv::Mat photo = SimulatePhoto(scene, chain, noise);
-    p.synth_ms = MsSince(tSynth);
-
-    // 3. Recognition and the grasp command: the found image position's ray meets the belt plane
-    // (GroundPointAt), the azimuth is folded into the part's symmetry period.
-    const auto tRec = Clock::now();
-    const RecognitionResult r = Recognize(RecognizerInput(photo), 8, cond, models);
-    const Model* found = r.candidates.empty() ? nullptr : models[static_cast<size_t>(r.best.model)].model.get();
-    if (found) {
-      const auto g = GroundPointAt(Camera(cond.scene.camera), cond.scene.ground->height, r.best.position_px);
-      p.grasp.type = r.best.type;
-      p.grasp.detected = r.detected && g.has_value();
-      if (g) {
-        p.grasp.x_m = g->x;
-        p.grasp.y_m = g->y;
-      }
-      p.grasp.azimuth_deg = FoldAzimuth(r.best.azimuth_deg, found->symmetry_deg);
-      p.grasp.score = r.best.score;
-    }
-    p.latency_ms = MsSince(tRec);
-
-    // 4. Checked against the truth.
-    p.positionError_m = std::hypot(p.grasp.x_m - p.trueX_m, p.grasp.y_m - p.trueY_m);
-    p.azimuthError_deg = AzimuthError(p.grasp.azimuth_deg, p.trueAzimuth_deg, truth.symmetry_deg);
-    p.correct = p.grasp.detected && p.grasp.type == p.trueType && p.azimuthError_deg <= o.azimuthTolerance_deg &&
-                p.positionError_m <= o.positionTolerance_m;
-    s.correct += p.correct ? 1 : 0;
-
-    nlohmann::json line = {{"part", k},
-                           {"type", p.grasp.detected ? nlohmann::json(p.grasp.type) : nlohmann::json(nullptr)},
-                           {"position_belt_m", {p.grasp.x_m, p.grasp.y_m}},
-                           {"azimuth_deg", p.grasp.azimuth_deg},
-                           {"score", p.grasp.score},
-                           {"symmetry_deg", found ? found->symmetry_deg : 360.0},
-                           {"latency_ms", p.latency_ms},
-                           {"truth",
-                            {{"type", p.trueType},
-                             {"position_belt_m", {p.trueX_m, p.trueY_m}},
-                             {"azimuth_deg", FoldAzimuth(p.trueAzimuth_deg, truth.symmetry_deg)}}},
-                           {"position_error_mm", p.positionError_m * 1e3},
-                           {"azimuth_error_deg", p.azimuthError_deg},
-                           {"correct", p.correct}};
-    grasps += line.dump() + "\n";
-    log << fmt::format(
-               "part {:3d}  {:<8} at ({:+.4f}, {:+.4f}) m az {:6.1f}  ->  grasp {:<8} at ({:+.4f}, {:+.4f}) m "
-               "az {:6.1f}  score {:.3f}  err {:.2f} mm {:.2f} deg  {:5.0f} ms  {}\n",
-               k, p.trueType, p.trueX_m, p.trueY_m, FoldAzimuth(p.trueAzimuth_deg, truth.symmetry_deg), p.grasp.type,
-               p.grasp.x_m, p.grasp.y_m, p.grasp.azimuth_deg, p.grasp.score, p.positionError_m * 1e3,
-               p.azimuthError_deg, p.latency_ms, p.correct ? "OK" : "WRONG")
-        << std::flush;
-
-    if (o.pictures) {
-      const std::string id = fmt::format("part_{:03d}", k);
-      WriteImage((out / "photos" / (id + ".png")).string(), photo);
-      WriteConditions((out / "photos" / (id + ".conditions.json")).string(), cond, {{}, {{"_comment", kCellComment}}});
-      const cv::Mat overlay = PartOverlay(photo, cond, found, p);
-      WriteBgrPng((out / (id + ".png")).string(), overlay);
-      tiles.push_back(overlay);
-      tileOk.push_back(p.correct);
-    }
-    s.results.push_back(std::move(p));
-  }
-  s.wall_s = MsSince(tRun) * 1e-3;
-  s.parts = o.parts;
-  s.accuracy = static_cast<double>(s.correct) / s.parts;
-  std::vector<double> lat;
-  double sum_ms = 0;
-  for (const ConveyorPart& p : s.results) {
-    lat.push_back(p.latency_ms);
-    sum_ms += p.latency_ms;
-    s.latencyMax_ms = std::max(s.latencyMax_ms, p.latency_ms);
-  }
-  s.latencyMedian_ms = Median(lat);
-  s.partsPerSecond = sum_ms > 0 ? s.parts / (sum_ms * 1e-3) : 0.0;
-
-  WriteFileAtomically((out / "grasps.jsonl").string(), grasps);
-  WriteJsonAtomic(
-      (out / "summary.json").string(),
-      {{"parts", s.parts},
-       {"correct", s.correct},
-       {"accuracy", s.accuracy},
-       {"parts_per_second", s.partsPerSecond},
-       {"latency_median_ms", s.latencyMedian_ms},
-       {"latency_max_ms", s.latencyMax_ms},
-       {"wall_s", s.wall_s},
-       {"seed", o.seed},
-       {"tolerances", {{"azimuth_deg", o.azimuthTolerance_deg}, {"position_mm", o.positionTolerance_m * 1e3}}}});
-  if (o.pictures) WriteBgrPng((out / "contact_sheet.png").string(), ContactSheet(tiles, tileOk));
-
-  log << fmt::format(
-      "summary: {}/{} grasp commands correct ({:.1f} %; type, azimuth within {:g} deg modulo symmetry, "
-      "position within {:g} mm)\n",
-      s.correct, s.parts, 100.0 * s.accuracy, o.azimuthTolerance_deg, o.positionTolerance_m * 1e3);
-  log << fmt::format(
-      "throughput: {:.2f} parts/s (recognition), latency median {:.0f} ms, max {:.0f} ms; wall {:.1f} s "
-      "with the photo simulation\n",
-      s.partsPerSecond, s.latencyMedian_ms, s.latencyMax_ms, s.wall_s);
-  const std::string where = std::filesystem::absolute(out).lexically_normal().string();
-  log << fmt::format("results: {}/grasps.jsonl, {}/summary.json\n", where, where);
-  if (o.pictures)
-    log << fmt::format(
-        "pictures: {}/contact_sheet.png and {}/part_NNN.png (overlays); photos and conditions in {}/photos\n", where,
-        where, where);
+  for (int k = 0; k < o.parts; ++k) s.results.push_back(RunPart(o, cell, k, out, outputs, log));
+  Summarize(s, o.parts, MsSince(tRun));
+  WriteConveyorOutputs(out, o, s, outputs);
+  LogConveyorSummary(log, o, s, out);
   return s;
 }
 

@@ -7,6 +7,8 @@
 #include <fstream>
 #include <opencv2/imgproc.hpp>
 
+#include "etalon/core/atomic_file.h"
+#include "etalon/core/colour.h"
 #include "etalon/core/error.h"
 #include "etalon/core/gaussian.h"
 #include "etalon/core/image_io.h"
@@ -15,6 +17,21 @@
 #include "etalon/renderer/stage.h"
 
 namespace etalon::demo {
+
+std::filesystem::path PrepareDemoOutputs(const std::string& outDir, bool pictures) {
+  PrepareOutputDirectory(outDir);
+  const std::filesystem::path out(outDir);
+  if (pictures) PrepareOutputDirectory((out / "photos").string());
+  return out;
+}
+
+std::string AbsoluteOutputDirectory(const std::filesystem::path& out) {
+  return std::filesystem::absolute(out).lexically_normal().string();
+}
+
+double ExposureForWhite(const SceneDescription& scene, double whiteLevel, double albedo) {
+  return AutoExposure(MakeLighting(scene)) * SrgbDecode(whiteLevel / 255.0) / albedo;
+}
 
 cv::Mat SimulatePhoto(const SceneDescription& scene, const PhotoChain& chain, Rng& noise) {
   const int W = scene.camera.width, H = scene.camera.height;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <chrono>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <string>
@@ -21,6 +22,16 @@ struct PhotoChain {
   double psfSigma_px = 1;  // Gaussian PSF of the optics
   SensorParams sensor;     // exposure and read noise (8-bit units)
 };
+
+// Prepares the output directory `outDir` (and its photos/ when `pictures`) and returns it as a path.
+std::filesystem::path PrepareDemoOutputs(const std::string& outDir, bool pictures);
+
+// The output directory as the closing log lines name it: absolute and normalised.
+std::string AbsoluteOutputDirectory(const std::filesystem::path& out);
+
+// The camera's fixed exposure under the lighting of `scene`: a surface of albedo `albedo` facing the key
+// light reads `whiteLevel` of 255.
+double ExposureForWhite(const SceneDescription& scene, double whiteLevel, double albedo);
 
 // Renders `scene` (with its objects) through the chain: the image is rendered with a border of the PSF
 // kernel's radius so the blur sees real scene at the edges, blurred in linear radiance, then exposed,

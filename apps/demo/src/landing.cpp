@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <memory>
@@ -41,11 +42,6 @@ constexpr double kWhiteLevel = 200;
 const Vec3 kAimOffset(20.0, 35.0, 45.0);
 constexpr double kLandmarkWidth_m = 280;
 constexpr double kRegionMargin_px = 12;
-
-struct Geometry {
-  Vec3 truth, prior;
-  double altitude = 0;
-};
 
 // The camera of a frame, at `position`, with the attitude that points it from `prior` at the aim point.
 CameraSpec CameraAt(const Vec3& position, const Vec3& prior, const Vec3& aim, int W, int H, double hfov) {
@@ -131,6 +127,254 @@ cv::Mat FixErrorPlot(const std::vector<LandingFrame>& frames, double acceptanceP
   return img;
 }
 
+// The landmark alone is the bank; it must be a finite solid.
+std::vector<LoadedModel> LoadLandmark(const LandingOptions& o) {
+  const std::string landmarkFile = o.landmarkFile.empty() ? DefaultLandmarkFile() : o.landmarkFile;
+  std::vector<LoadedModel> models{{landmarkFile, std::make_shared<Model>(LoadModel(landmarkFile))}};
+  if (!models[0].model->bounds.IsBounded())
+    throw InputError(landmarkFile, "csg", "the landmark must be a finite solid");
+  return models;
+}
+
+// What stays fixed over the approach: the landmark, the image size, the aim point, the glide path, the sun.
+struct Approach {
+  std::vector<LoadedModel> models;  // the landmark
+  int W = 0, H = 0;
+  Vec3 landmark, aim;
+  double tanGlide = 0;
+  SunSpec sun;
+};
+
+Approach MakeApproach(const LandingOptions& o, std::vector<LoadedModel> models) {
+  Approach a;
+  a.models = std::move(models);
+  a.W = o.width_px;
+  a.H = o.width_px * 3 / 4;
+  a.landmark = Vec3(o.landmarkX_m, o.landmarkY_m, 0.0);
+  a.aim = a.landmark + kAimOffset;
+  a.tanGlide = std::tan(Radians(o.glideSlope_deg));
+  SunObserver airfield;
+  airfield.latitude_deg = kLatitude_deg;
+  airfield.longitude_deg = kLongitude_deg;
+  a.sun = SunFromPlaceAndTime(airfield, kTime, "sun.");
+  return a;
+}
+
+// The aircraft's true and prior positions in the runway frame (east, north, up).
+Vec3 TruePosition(const LandingFrame& f) { return Vec3(f.trueCross_m, -f.trueAlong_m, f.altitude_m); }
+Vec3 PriorPosition(const LandingFrame& f) { return Vec3(f.priorCross_m, -f.priorAlong_m, f.altitude_m); }
+
+// Where the aircraft really is, and where its navigation thinks it is (same known altitude). The draws
+// from `truthRng` keep this order.
+LandingFrame DrawFrameTruth(const LandingOptions& o, const Approach& a, int k, Rng& truthRng) {
+  LandingFrame f;
+  f.index = k;
+  f.distance_m =
+      o.frames == 1 ? o.fromDistance_m : o.fromDistance_m + (o.toDistance_m - o.fromDistance_m) * k / (o.frames - 1.0);
+  f.altitude_m = o.thresholdCrossingHeight_m + f.distance_m * a.tanGlide;
+  f.trueAlong_m = f.distance_m;
+  f.trueCross_m = truthRng.Uniform(-o.crossTrackSpread_m, o.crossTrackSpread_m);
+  f.priorAlong_m = f.trueAlong_m + truthRng.Uniform(-o.priorAlongError_m, o.priorAlongError_m);
+  f.priorCross_m = f.trueCross_m + truthRng.Uniform(-o.priorCrossError_m, o.priorCrossError_m);
+  f.slantRange_m = glm::length(a.landmark - TruePosition(f));
+  f.priorError_m = std::hypot(f.priorAlong_m - f.trueAlong_m, f.priorCross_m - f.trueCross_m);
+  return f;
+}
+
+// The zoom that makes the plant span the given fraction of the image, seen from the prior.
+double ZoomHfov_deg(const LandingOptions& o, const Approach& a, const Vec3& prior) {
+  const double focal_px = o.landmarkSpan_px * a.W * glm::length(a.aim - prior) / kLandmarkWidth_m;
+  return Degrees(2.0 * std::atan(0.5 * a.W / focal_px));
+}
+
+// The forecast conditions at the prior: the camera pointed at the landmark from there (its attitude is known
+// exactly), the forecast haze and nominal PSF, the azimuth fixed and the search region covering the prior's
+// error box.
+Conditions FrameConditions(const LandingOptions& o, const Approach& a, const Vec3& prior, double hfov_deg) {
+  Conditions cond;
+  cond.scene.file = "landing.conditions.json";
+  cond.scene.camera = CameraAt(prior, prior, a.aim, a.W, a.H, hfov_deg);
+  cond.scene.sun = a.sun;
+  cond.scene.tau0 = kForecastTau0;
+  Ground ground;
+  ground.height = 0.0;
+  ground.material.albedo = Rgb(kGroundAlbedo);
+  cond.scene.ground = ground;
+  cond.psfSigma_px = kNominalPsf_px;
+  const Camera priorCam(cond.scene.camera);
+  cond.search.azimuthFrom_deg = cond.search.azimuthTo_deg = 0.0;
+  cond.search.fullCircle = false;
+  cond.search.region =
+      SearchRegion(priorCam, a.landmark, o.priorAlongError_m * 4.0 / 3.0, o.priorCrossError_m * 4.0 / 3.0);
+  return cond;
+}
+
+// The photo: the true position, the real haze and optics.
+cv::Mat SimulateFramePhoto(const Conditions& cond, const Approach& a, const Vec3& truth, const Vec3& prior,
+                           double hfov_deg, Rng& noise) {
+  SceneDescription scene = cond.scene;
+  scene.file = "landing.photo.json";
+  scene.camera = CameraAt(truth, prior, a.aim, a.W, a.H, hfov_deg);
+  scene.tau0 = kActualTau0;
+  scene.objects.push_back(PlacedModel{a.models[0].model, a.landmark, 0.0});
+  PhotoChain chain;
+  chain.psfSigma_px = kActualPsf_px;
+  chain.sensor.noiseSigma = kReadNoise;
+  const double albedo = std::max(0.05, a.models[0].model->materials[0].albedo.g);
+  chain.sensor.exposure = ExposureForWhite(scene, kWhiteLevel, albedo);
+  return SimulatePhoto(scene, chain, noise);
+}
+
+// The fix from the found image position, under the prior camera's attitude, and its error against the truth.
+void FixFromResult(const RecognitionResult& r, const Conditions& cond, const Vec3& landmark, LandingFrame& f) {
+  std::optional<Vec3> fix;
+  if (!r.candidates.empty())
+    fix = FixFromBearing(Camera(cond.scene.camera), r.best.position_px, landmark, f.altitude_m);
+  f.score = r.candidates.empty() ? 0.0 : r.best.score;
+  f.found = r.detected && fix.has_value();
+  if (fix) {
+    f.fixAlong_m = -fix->y;
+    f.fixCross_m = fix->x;
+    f.fixError_m = std::hypot(f.fixAlong_m - f.trueAlong_m, f.fixCross_m - f.trueCross_m);
+    f.fixErrorPct = 100.0 * f.fixError_m / f.slantRange_m;
+  }
+}
+
+// Recognition with the azimuth fixed, then the fix; the latency covers both.
+RecognitionResult RecognizeFrame(const cv::Mat& photo, const Conditions& cond, const Approach& a, LandingFrame& f) {
+  const auto t0 = Clock::now();
+  const RecognitionResult r = Recognize(RecognizerInput(photo), 8, cond, a.models);
+  FixFromResult(r, cond, a.landmark, f);
+  f.latency_ms = MsSince(t0);
+  return r;
+}
+
+// The frame's line of fixes.jsonl, newline included.
+std::string FixLine(const LandingFrame& f, const RecognitionResult& r, const cv::Rect& region) {
+  const nlohmann::json line = {
+      {"frame", f.index},
+      {"distance_to_threshold_m", f.distance_m},
+      {"altitude_m", f.altitude_m},
+      {"slant_range_m", f.slantRange_m},
+      {"found", f.found},
+      {"score", f.score},
+      {"fix", {{"along_track_m", f.fixAlong_m}, {"cross_track_m", f.fixCross_m}}},
+      {"truth", {{"along_track_m", f.trueAlong_m}, {"cross_track_m", f.trueCross_m}}},
+      {"prior", {{"along_track_m", f.priorAlong_m}, {"cross_track_m", f.priorCross_m}}},
+      {"fix_error_m", f.found ? nlohmann::json(f.fixError_m) : nlohmann::json(nullptr)},
+      {"fix_error_pct_of_range", f.found ? nlohmann::json(f.fixErrorPct) : nlohmann::json(nullptr)},
+      {"prior_error_m", f.priorError_m},
+      {"position_px", {r.best.position_px.x, r.best.position_px.y}},
+      {"search_region_px", {region.x, region.y, region.width, region.height}},
+      {"latency_ms", f.latency_ms}};
+  return line.dump() + "\n";
+}
+
+void LogFrame(std::ostream& log, const LandingFrame& f) {
+  log << fmt::format(
+             "frame {:2d}  {:4.2f} km  alt {:5.1f} m  range {:6.0f} m  prior off {:5.1f} m  ->  fix along {:7.1f} "
+             "cross {:+6.1f} m  error {:5.2f} m = {:.3f} %  score {:.3f}  {:4.0f} ms{}\n",
+             f.index, f.distance_m * 1e-3, f.altitude_m, f.slantRange_m, f.priorError_m, f.fixAlong_m, f.fixCross_m,
+             f.fixError_m, f.fixErrorPct, f.score, f.latency_ms, f.found ? "" : "  NOT FOUND")
+      << std::flush;
+}
+
+// The photo and its conditions under photos/, and the frame's overlay with the search region.
+void WriteFramePictures(const std::filesystem::path& out, const cv::Mat& photo, const Conditions& cond,
+                        const Approach& a, const RecognitionResult& r, const LandingFrame& f) {
+  const std::string id = fmt::format("frame_{:02d}", f.index);
+  WriteImage((out / "photos" / (id + ".png")).string(), photo);
+  const std::string comment =
+      fmt::format("etalon demo landing, frame {}: the forecast conditions at the prior position", f.index);
+  WriteConditions((out / "photos" / (id + ".conditions.json")).string(), cond,
+                  {{}, {{"_comment", nlohmann::json(comment).dump()}}});
+  cv::Mat bgr = DisplayBgr(photo);
+  cv::rectangle(bgr, *cond.search.region, cv::Scalar(0, 200, 255), 1);
+  // Where the prior expects the landmark (orange) and where it was found (green).
+  DrawModelOutline(bgr, cond.scene, *a.models[0].model, a.landmark, 0.0, cv::Scalar(0, 140, 255));
+  if (!r.candidates.empty())
+    DrawModelOutline(bgr, cond.scene, *a.models[0].model, r.best.ground, 0.0,
+                     f.found ? cv::Scalar(60, 220, 60) : cv::Scalar(40, 40, 255));
+  const double scale = std::max(0.4, a.W / 1600.0);
+  DrawCaption(bgr,
+              fmt::format("{:.2f} km to threshold, alt {:.0f} m, range {:.0f} m", f.distance_m * 1e-3, f.altitude_m,
+                          f.slantRange_m),
+              0, scale);
+  DrawCaption(bgr,
+              fmt::format("prior off {:.1f} m (orange) -> fix error {:.2f} m = {:.3f} % (green), score {:.3f}",
+                          f.priorError_m, f.fixError_m, f.fixErrorPct, f.score),
+              1, scale);
+  WriteBgrPng((out / (id + ".png")).string(), bgr);
+}
+
+// One frame of the approach: the truth and the prior, the photo, the fix, its line and pictures.
+LandingFrame RunFrame(const LandingOptions& o, const Approach& a, int k, const std::filesystem::path& out,
+                      std::string& fixes, std::ostream& log) {
+  Rng truthRng(StreamSeed(o.seed, kLandingKind, static_cast<std::uint64_t>(k), kTruth));
+  Rng noise(StreamSeed(o.seed, kLandingKind, static_cast<std::uint64_t>(k), kNoise));
+  LandingFrame f = DrawFrameTruth(o, a, k, truthRng);
+  const Vec3 prior = PriorPosition(f);
+  const double hfov_deg = ZoomHfov_deg(o, a, prior);
+  const Conditions cond = FrameConditions(o, a, prior, hfov_deg);
+  const cv::Mat photo = SimulateFramePhoto(cond, a, TruePosition(f), prior, hfov_deg, noise);
+  const RecognitionResult r = RecognizeFrame(photo, cond, a, f);
+  fixes += FixLine(f, r, *cond.search.region);
+  LogFrame(log, f);
+  if (o.pictures) WriteFramePictures(out, photo, cond, a, r, f);
+  return f;
+}
+
+int FoundFrames(const LandingSummary& s) {
+  return static_cast<int>(
+      std::count_if(s.results.begin(), s.results.end(), [](const LandingFrame& f) { return f.found; }));
+}
+
+// The medians over the frames (the fix errors over the found ones) and the acceptance.
+void SummarizeLanding(LandingSummary& s, const LandingOptions& o) {
+  std::vector<double> errM, errPct, priorM;
+  for (const LandingFrame& f : s.results) {
+    if (f.found) {
+      errM.push_back(f.fixError_m);
+      errPct.push_back(f.fixErrorPct);
+      s.maxFixErrorPct = std::max(s.maxFixErrorPct, f.fixErrorPct);
+    }
+    priorM.push_back(f.priorError_m);
+  }
+  s.frames = o.frames;
+  s.medianFixError_m = Median(errM);
+  s.medianFixErrorPct = Median(errPct);
+  s.medianPriorError_m = Median(priorM);
+  s.accepted = FoundFrames(s) == s.frames && s.medianFixErrorPct <= o.acceptancePct;
+}
+
+void WriteLandingOutputs(const std::filesystem::path& out, const LandingOptions& o, const LandingSummary& s,
+                         const std::string& fixes) {
+  WriteFileAtomically((out / "fixes.jsonl").string(), fixes);
+  WriteJsonAtomic((out / "summary.json").string(), {{"frames", s.frames},
+                                                    {"found", FoundFrames(s)},
+                                                    {"median_fix_error_m", s.medianFixError_m},
+                                                    {"median_fix_error_pct_of_range", s.medianFixErrorPct},
+                                                    {"max_fix_error_pct_of_range", s.maxFixErrorPct},
+                                                    {"median_prior_error_m", s.medianPriorError_m},
+                                                    {"acceptance_pct_of_range", o.acceptancePct},
+                                                    {"seed", o.seed}});
+  if (o.pictures) WriteBgrPng((out / "fix_error.png").string(), FixErrorPlot(s.results, o.acceptancePct));
+}
+
+void LogLandingSummary(std::ostream& log, const LandingOptions& o, const LandingSummary& s,
+                       const std::filesystem::path& out) {
+  log << fmt::format(
+      "summary: {}/{} frames fixed; median fix error {:.2f} m = {:.3f} % of slant range (max {:.3f} %, "
+      "acceptance <= {:.1f} %: {}); the prior was off by {:.1f} m (median)\n",
+      FoundFrames(s), s.frames, s.medianFixError_m, s.medianFixErrorPct, s.maxFixErrorPct, o.acceptancePct,
+      s.accepted ? "met" : "NOT met", s.medianPriorError_m);
+  const std::string where = AbsoluteOutputDirectory(out);
+  log << fmt::format("results: {}/fixes.jsonl, {}/summary.json\n", where, where);
+  if (o.pictures)
+    log << fmt::format("pictures: {}/fix_error.png (fix error against distance) and {}/frame_NN.png (overlays)\n",
+                       where, where);
+}
+
 }  // namespace
 
 // The landmark's origin is seen at the pixel whose ray, under the known attitude, leaves the camera at
@@ -165,180 +409,21 @@ void ValidateLandingOptions(const LandingOptions& o) {
 
 LandingSummary RunLanding(const LandingOptions& o, std::ostream& log) {
   ValidateLandingOptions(o);
-  const std::string landmarkFile = o.landmarkFile.empty() ? DefaultLandmarkFile() : o.landmarkFile;
-  std::vector<LoadedModel> models{{landmarkFile, std::make_shared<Model>(LoadModel(landmarkFile))}};
-  if (!models[0].model->bounds.IsBounded())
-    throw InputError(landmarkFile, "csg", "the landmark must be a finite solid");
-  PrepareOutputDirectory(o.outDir);
-  const std::filesystem::path out(o.outDir);
-  if (o.pictures) PrepareOutputDirectory((out / "photos").string());
-
-  const int W = o.width_px, H = o.width_px * 3 / 4;
-  const Vec3 landmark(o.landmarkX_m, o.landmarkY_m, 0.0);
-  const Vec3 aim = landmark + kAimOffset;
-  const double tanGlide = std::tan(Radians(o.glideSlope_deg));
-  SunObserver airfield;
-  airfield.latitude_deg = kLatitude_deg;
-  airfield.longitude_deg = kLongitude_deg;
-  const SunSpec sun = SunFromPlaceAndTime(airfield, kTime, "sun.");
+  std::vector<LoadedModel> models = LoadLandmark(o);
+  const std::filesystem::path out = PrepareDemoOutputs(o.outDir, o.pictures);
+  const Approach a = MakeApproach(o, std::move(models));
   log << fmt::format(
       "landing approach: {} frames from {:.1f} to {:.1f} km, {:g} deg glide path; landmark {} at ({:g}, {:g}) m; "
       "sun at {:g} N {:g} E, {}\n",
-      o.frames, o.fromDistance_m * 1e-3, o.toDistance_m * 1e-3, o.glideSlope_deg, models[0].model->name, o.landmarkX_m,
-      o.landmarkY_m, kLatitude_deg, kLongitude_deg, kTime);
+      o.frames, o.fromDistance_m * 1e-3, o.toDistance_m * 1e-3, o.glideSlope_deg, a.models[0].model->name,
+      o.landmarkX_m, o.landmarkY_m, kLatitude_deg, kLongitude_deg, kTime);
 
   LandingSummary s;
   std::string fixes;
-  std::vector<double> errM, errPct, priorM;
-  for (int k = 0; k < o.frames; ++k) {
-    LandingFrame f;
-    f.index = k;
-    Rng truthRng(StreamSeed(o.seed, kLandingKind, static_cast<std::uint64_t>(k), kTruth));
-    Rng noise(StreamSeed(o.seed, kLandingKind, static_cast<std::uint64_t>(k), kNoise));
-    // 1. Where the aircraft really is, and where its navigation thinks it is (same known altitude).
-    f.distance_m = o.frames == 1 ? o.fromDistance_m
-                                 : o.fromDistance_m + (o.toDistance_m - o.fromDistance_m) * k / (o.frames - 1.0);
-    f.altitude_m = o.thresholdCrossingHeight_m + f.distance_m * tanGlide;
-    f.trueAlong_m = f.distance_m;
-    f.trueCross_m = truthRng.Uniform(-o.crossTrackSpread_m, o.crossTrackSpread_m);
-    f.priorAlong_m = f.trueAlong_m + truthRng.Uniform(-o.priorAlongError_m, o.priorAlongError_m);
-    f.priorCross_m = f.trueCross_m + truthRng.Uniform(-o.priorCrossError_m, o.priorCrossError_m);
-    const Vec3 truth(f.trueCross_m, -f.trueAlong_m, f.altitude_m), prior(f.priorCross_m, -f.priorAlong_m, f.altitude_m);
-    f.slantRange_m = glm::length(landmark - truth);
-    f.priorError_m = std::hypot(f.priorAlong_m - f.trueAlong_m, f.priorCross_m - f.trueCross_m);
-
-    // 2. The camera is pointed at the landmark from the prior and zoomed so the plant spans the given
-    // fraction of the image; its attitude is known exactly.
-    const double focal_px = o.landmarkSpan_px * W * glm::length(aim - prior) / kLandmarkWidth_m;
-    const double hfov = Degrees(2.0 * std::atan(0.5 * W / focal_px));
-    Conditions cond;
-    cond.scene.file = "landing.conditions.json";
-    cond.scene.camera = CameraAt(prior, prior, aim, W, H, hfov);
-    cond.scene.sun = sun;
-    cond.scene.tau0 = kForecastTau0;
-    Ground ground;
-    ground.height = 0.0;
-    ground.material.albedo = Rgb(kGroundAlbedo);
-    cond.scene.ground = ground;
-    cond.psfSigma_px = kNominalPsf_px;
-    const Camera priorCam(cond.scene.camera);
-    const cv::Rect region =
-        SearchRegion(priorCam, landmark, o.priorAlongError_m * 4.0 / 3.0, o.priorCrossError_m * 4.0 / 3.0);
-    cond.search.azimuthFrom_deg = cond.search.azimuthTo_deg = 0.0;
-    cond.search.fullCircle = false;
-    cond.search.region = region;
-
-    // 3. The photo: the true position, the real haze and optics.
-    SceneDescription scene = cond.scene;
-    scene.file = "landing.photo.json";
-    scene.camera = CameraAt(truth, prior, aim, W, H, hfov);
-    scene.tau0 = kActualTau0;
-    scene.objects.push_back(PlacedModel{models[0].model, landmark, 0.0});
-    PhotoChain chain;
-    chain.psfSigma_px = kActualPsf_px;
-    chain.sensor.noiseSigma = kReadNoise;
-    const double albedo = std::max(0.05, models[0].model->materials[0].albedo.g);
-    chain.sensor.exposure = AutoExposure(MakeLighting(scene)) * SrgbDecode(kWhiteLevel / 255.0) / albedo;
-    const cv::Mat photo = SimulatePhoto(scene, chain, noise);
-
-    // 4. Recognition with the azimuth fixed, then the fix from the found image position.
-    const auto t0 = Clock::now();
-    const RecognitionResult r = Recognize(RecognizerInput(photo), 8, cond, models);
-    std::optional<Vec3> fix;
-    if (!r.candidates.empty()) fix = FixFromBearing(priorCam, r.best.position_px, landmark, f.altitude_m);
-    f.latency_ms = MsSince(t0);
-    f.score = r.candidates.empty() ? 0.0 : r.best.score;
-    f.found = r.detected && fix.has_value();
-    if (fix) {
-      f.fixAlong_m = -fix->y;
-      f.fixCross_m = fix->x;
-      f.fixError_m = std::hypot(f.fixAlong_m - f.trueAlong_m, f.fixCross_m - f.trueCross_m);
-      f.fixErrorPct = 100.0 * f.fixError_m / f.slantRange_m;
-    }
-    if (f.found) {
-      errM.push_back(f.fixError_m);
-      errPct.push_back(f.fixErrorPct);
-      s.maxFixErrorPct = std::max(s.maxFixErrorPct, f.fixErrorPct);
-    }
-    priorM.push_back(f.priorError_m);
-
-    nlohmann::json line = {
-        {"frame", k},
-        {"distance_to_threshold_m", f.distance_m},
-        {"altitude_m", f.altitude_m},
-        {"slant_range_m", f.slantRange_m},
-        {"found", f.found},
-        {"score", f.score},
-        {"fix", {{"along_track_m", f.fixAlong_m}, {"cross_track_m", f.fixCross_m}}},
-        {"truth", {{"along_track_m", f.trueAlong_m}, {"cross_track_m", f.trueCross_m}}},
-        {"prior", {{"along_track_m", f.priorAlong_m}, {"cross_track_m", f.priorCross_m}}},
-        {"fix_error_m", f.found ? nlohmann::json(f.fixError_m) : nlohmann::json(nullptr)},
-        {"fix_error_pct_of_range", f.found ? nlohmann::json(f.fixErrorPct) : nlohmann::json(nullptr)},
-        {"prior_error_m", f.priorError_m},
-        {"position_px", {r.best.position_px.x, r.best.position_px.y}},
-        {"search_region_px", {region.x, region.y, region.width, region.height}},
-        {"latency_ms", f.latency_ms}};
-    fixes += line.dump() + "\n";
-    log << fmt::format(
-               "frame {:2d}  {:4.2f} km  alt {:5.1f} m  range {:6.0f} m  prior off {:5.1f} m  ->  fix along {:7.1f} "
-               "cross {:+6.1f} m  error {:5.2f} m = {:.3f} %  score {:.3f}  {:4.0f} ms{}\n",
-               k, f.distance_m * 1e-3, f.altitude_m, f.slantRange_m, f.priorError_m, f.fixAlong_m, f.fixCross_m,
-               f.fixError_m, f.fixErrorPct, f.score, f.latency_ms, f.found ? "" : "  NOT FOUND")
-        << std::flush;
-
-    if (o.pictures) {
-      const std::string id = fmt::format("frame_{:02d}", k);
-      WriteImage((out / "photos" / (id + ".png")).string(), photo);
-      const std::string comment =
-          fmt::format("etalon demo landing, frame {}: the forecast conditions at the prior position", k);
-      WriteConditions((out / "photos" / (id + ".conditions.json")).string(), cond,
-                      {{}, {{"_comment", nlohmann::json(comment).dump()}}});
-      cv::Mat bgr = DisplayBgr(photo);
-      cv::rectangle(bgr, region, cv::Scalar(0, 200, 255), 1);
-      // Where the prior expects the landmark (orange) and where it was found (green).
-      DrawModelOutline(bgr, cond.scene, *models[0].model, landmark, 0.0, cv::Scalar(0, 140, 255));
-      if (!r.candidates.empty())
-        DrawModelOutline(bgr, cond.scene, *models[0].model, r.best.ground, 0.0,
-                         f.found ? cv::Scalar(60, 220, 60) : cv::Scalar(40, 40, 255));
-      const double scale = std::max(0.4, W / 1600.0);
-      DrawCaption(bgr,
-                  fmt::format("{:.2f} km to threshold, alt {:.0f} m, range {:.0f} m", f.distance_m * 1e-3, f.altitude_m,
-                              f.slantRange_m),
-                  0, scale);
-      DrawCaption(bgr,
-                  fmt::format("prior off {:.1f} m (orange) -> fix error {:.2f} m = {:.3f} % (green), score {:.3f}",
-                              f.priorError_m, f.fixError_m, f.fixErrorPct, f.score),
-                  1, scale);
-      WriteBgrPng((out / (id + ".png")).string(), bgr);
-    }
-    s.results.push_back(f);
-  }
-  s.frames = o.frames;
-  s.medianFixError_m = Median(errM);
-  s.medianFixErrorPct = Median(errPct);
-  s.medianPriorError_m = Median(priorM);
-  const int found = static_cast<int>(errPct.size());
-  s.accepted = found == s.frames && s.medianFixErrorPct <= o.acceptancePct;
-  WriteFileAtomically((out / "fixes.jsonl").string(), fixes);
-  WriteJsonAtomic((out / "summary.json").string(), {{"frames", s.frames},
-                                                    {"found", found},
-                                                    {"median_fix_error_m", s.medianFixError_m},
-                                                    {"median_fix_error_pct_of_range", s.medianFixErrorPct},
-                                                    {"max_fix_error_pct_of_range", s.maxFixErrorPct},
-                                                    {"median_prior_error_m", s.medianPriorError_m},
-                                                    {"acceptance_pct_of_range", o.acceptancePct},
-                                                    {"seed", o.seed}});
-  if (o.pictures) WriteBgrPng((out / "fix_error.png").string(), FixErrorPlot(s.results, o.acceptancePct));
-  log << fmt::format(
-      "summary: {}/{} frames fixed; median fix error {:.2f} m = {:.3f} % of slant range (max {:.3f} %, "
-      "acceptance <= {:.1f} %: {}); the prior was off by {:.1f} m (median)\n",
-      found, s.frames, s.medianFixError_m, s.medianFixErrorPct, s.maxFixErrorPct, o.acceptancePct,
-      s.accepted ? "met" : "NOT met", s.medianPriorError_m);
-  const std::string where = std::filesystem::absolute(out).lexically_normal().string();
-  log << fmt::format("results: {}/fixes.jsonl, {}/summary.json\n", where, where);
-  if (o.pictures)
-    log << fmt::format("pictures: {}/fix_error.png (fix error against distance) and {}/frame_NN.png (overlays)\n",
-                       where, where);
+  for (int k = 0; k < o.frames; ++k) s.results.push_back(RunFrame(o, a, k, out, fixes, log));
+  SummarizeLanding(s, o);
+  WriteLandingOutputs(out, o, s, fixes);
+  LogLandingSummary(log, o, s, out);
   return s;
 }
 
