@@ -106,6 +106,10 @@ void EvaluateCase(const EvaluateArgs& a, const JsonReader& c, const std::vector<
                          {"latency_ms", ms},
                          {"cpu_ms", cpu},
                          {"timing_ms", TimingJson(r.timing)}};
+  if (r.runnerUp) {
+    line["margin"] = r.margin;
+    line["runner_up"] = {{"type", r.runnerUp->type}, {"score", r.runnerUp->score}};
+  }
   if (a.compareFlat) {
     // The same photo by the flat full-resolution search (§6.2.3's baseline): do both give the same answer?
     RecognizeOptions flatOpt = opt;

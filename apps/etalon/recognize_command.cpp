@@ -120,6 +120,10 @@ int RunRecognize(const RecognizeArgs& a) {
     j["position_world"] = {b.ground.x, b.ground.y, b.ground.z};
     j["score"] = b.score;
     j["symmetry_deg"] = models[static_cast<size_t>(b.model)].model->symmetry_deg;
+    if (r.runnerUp) {
+      j["margin"] = r.margin;
+      j["runner_up"] = CandidateJson(*r.runnerUp);
+    }
   }
   j["candidates"] = nlohmann::json::array();
   for (const Candidate& c : r.candidates) j["candidates"].push_back(CandidateJson(c));

@@ -116,9 +116,16 @@ void Search::ClimbAndConfirm(std::vector<Candidate>& keep) {
   // The full-resolution confirmation: the survivors re-rendered at level 0 with the final sensor-area
   // sampling, at their refined azimuths and the positions their matches imply.
   if (coarsestLevel_ > 0) {
-    // Only the survivors close to the best reach full resolution (never only one).
+    // Only the survivors close to the best reach full resolution (never only one), and the best of another
+    // type: the type decision and its margin compare full-resolution scores.
     size_t k = std::min<size_t>(keep.size(), 2);
     for (size_t i : climb) k = std::max(k, i + 1);
+    const auto other =
+        std::find_if(keep.begin(), keep.end(), [&](const Candidate& c) { return c.model != keep[0].model; });
+    if (other != keep.end() && static_cast<size_t>(other - keep.begin()) >= k) {
+      std::rotate(keep.begin() + static_cast<std::ptrdiff_t>(k), other, other + 1);  // to position k, the rest in order
+      ++k;
+    }
     keep.resize(k);
     tbb::parallel_for(size_t(0), keep.size(), [&](size_t i) {
       if (options_.reuseSamples)

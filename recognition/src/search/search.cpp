@@ -154,6 +154,13 @@ void Search::Decide(std::vector<Candidate> keep) {
   if (!keep.empty()) {
     result_.best = keep[0];
     result_.detected = keep[0].score >= options_.detectThreshold;
+    // The margin of the type decision: the best against the best candidate of another type.
+    const auto other =
+        std::find_if(keep.begin(), keep.end(), [&](const Candidate& c) { return c.model != keep[0].model; });
+    if (other != keep.end()) {
+      result_.runnerUp = *other;
+      result_.margin = keep[0].jointScore - other->jointScore;
+    }
   }
   RecognitionTiming& t = result_.timing;
   t.render_ms = counters_.renderNs * 1e-6;

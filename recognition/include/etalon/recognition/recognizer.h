@@ -5,6 +5,7 @@
 
 #include <memory>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -67,6 +68,10 @@ struct RecognitionResult {
   bool detected = false;
   Candidate best;
   std::vector<Candidate> candidates;  // best first
+  // The best candidate of another type than `best`, and the margin of the type decision: best.jointScore −
+  // runnerUp.jointScore (≥ 0; absent with one candidate type). Both are confirmed at full resolution.
+  std::optional<Candidate> runnerUp;
+  double margin = 0;
   double psfSigma_px = 0;
   bool psfEstimated = false;
   double noiseSigma = 0;
