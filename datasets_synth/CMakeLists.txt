@@ -2,9 +2,15 @@
 etalon_add_module(NAME datasets_synth
   SOURCES
     src/case_render.cpp
+    src/cycles_export.cpp
+    src/cycles_export_mesh.cpp
+    src/cycles_export_run.cpp
+    src/cycles_export_script.cpp
+    src/external_process.cpp
     src/framing.cpp
     src/photo_chain.cpp
     src/povray_export.cpp
+    src/primitive_shapes.cpp
     src/sun_sampling.cpp
     src/synth.cpp
     src/synth_io.cpp

@@ -24,6 +24,8 @@ struct SynthArgs {
   std::string out, count, objectFree, seed, width, height, supersample, threads, psfSigma, noise, placeTime;
   std::vector<std::string> models;
   bool povray = false;
+  bool cycles = false;
+  std::string cyclesSamples;
   bool quiet = false;
 };
 
@@ -74,7 +76,9 @@ const std::map<std::string, std::string>& FlagNames() {
                                                            {"noise_min", "--noise"},
                                                            {"noise_max", "--noise"},
                                                            {"place_time_sun_fraction", "--place-time-fraction"},
-                                                           {"povray", "--povray"}};
+                                                           {"povray", "--povray"},
+                                                           {"cycles", "--cycles"},
+                                                           {"cycles_samples", "--cycles-samples"}};
   return names;
 }
 
@@ -93,6 +97,8 @@ int RunSynth(const SynthArgs& a) {
   if (!a.placeTime.empty()) o.placeTimeSunFraction = ParseNumber(a.placeTime, "--place-time-fraction");
   o.modelFiles = a.models;
   o.povray = a.povray;
+  o.cycles = a.cycles;
+  if (!a.cyclesSamples.empty()) o.cyclesSamples = ParseInteger<int>(a.cyclesSamples, "--cycles-samples");
   try {
     ValidateSynthOptions(o);
   } catch (const InputError& e) {
@@ -150,6 +156,11 @@ void AddSynthCommand(CLI::App& root, Action& action) {
   c->add_flag("--povray", args->povray,
               "Render the photos with POV-Ray 3.7 (radiosity, sky_sphere, the sun as a parallel light) instead of\n"
               "etalon; the same scenes, conditions, truth and photo chain (needs povray; slow)");
+  c->add_flag("--cycles", args->cycles,
+              "Render the photos with Blender Cycles (path traced: Principled BSDF materials, Nishita sky, a sun\n"
+              "lamp of 0.53 deg; exposure metered from the frame) instead of etalon; the same scenes, conditions,\n"
+              "truth and photo chain (needs blender; slow)");
+  c->add_option("--cycles-samples", args->cyclesSamples, "Cycles paths per pixel (default 64)")->type_name("N");
   c->add_flag("-q,--quiet", args->quiet, "Print nothing on success");
   c->callback([args, &action] { action = [args] { return RunSynth(*args); }; });
 }

@@ -1,11 +1,9 @@
 #include "case_render.h"
 
 #include <fmt/format.h>
-#include <stdlib.h>
 
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
 
 #include "etalon/core/atomic_file.h"
 #include "etalon/core/error.h"
@@ -13,6 +11,7 @@
 #include "etalon/datasets_synth/povray_export.h"
 #include "etalon/renderer/frame_pool.h"
 #include "etalon/renderer/render.h"
+#include "external_process.h"
 
 namespace etalon::synth {
 namespace {
@@ -40,21 +39,11 @@ RenderOutput RenderStrips(const Scene& scene, int threads) {
 }
 
 cv::Mat RenderWithPovray(const Scene& scene, int supersample, const std::string& id) {
-  char tmpl[] = "/tmp/etalon-synth-pov-XXXXXX";
-  if (!::mkdtemp(tmpl))
-    throw InputError("", "povray", fmt::format("cannot create a temporary directory for case {}", id));
-  const std::filesystem::path dir(tmpl);
-  struct Cleanup {
-    std::filesystem::path d;
-    ~Cleanup() {
-      std::error_code ec;
-      std::filesystem::remove_all(d, ec);
-    }
-  } cleanup{dir};
+  const TemporaryDirectory dir("etalon-synth-pov", "povray", "case " + id);
   pov::PovExportOptions ex;
   ex.mode = pov::PovMode::kRadiosity;
   ex.nativeShapes = true;
-  const std::string pov = (dir / "scene.pov").string(), hdr = (dir / "photo.hdr").string();
+  const std::string pov = dir.File("scene.pov"), hdr = dir.File("photo.hdr");
   WriteFileAtomically(pov, pov::ExportPovScene(scene, ex));
   pov::PovRunOptions run;
   run.width = scene.camera.width();
@@ -62,22 +51,54 @@ cv::Mat RenderWithPovray(const Scene& scene, int supersample, const std::string&
   run.threads = 1;  // cases run in parallel
   run.output = pov::PovOutput::kHdr;
   run.supersample = supersample;
-  run.workDir = dir.string();
+  run.workDir = dir.path().string();
   const pov::PovRunResult r = pov::RunPovray(pov, hdr, run);
   std::error_code ec;
-  if (r.exitCode != 0 || !std::filesystem::exists(hdr, ec)) {
-    std::ifstream log(r.logFile);
-    std::string line, last;
-    while (std::getline(log, line))
-      if (!line.empty()) last = line;
-    throw InputError("", "povray", fmt::format("POV-Ray failed on case {} (exit {}): {}", id, r.exitCode, last));
-  }
+  if (r.exitCode != 0 || !std::filesystem::exists(hdr, ec))
+    throw InputError(
+        "", "povray",
+        fmt::format("POV-Ray failed on case {} (exit {}): {}", id, r.exitCode, LastLine(ReadLog(r.logFile))));
   cv::Mat rad = ReadImage(hdr);
   if (rad.channels() != 3 || rad.cols != run.width || rad.rows != run.height)
     throw InputError(hdr, "", fmt::format("POV-Ray wrote an unexpected image for case {}", id));
   // The export scaled radiance by the display exposure (a white surface facing the sun and sky = 1).
   rad *= 1.0 / AutoExposure(scene.lighting);
   return rad;
+}
+
+cycles::CyclesExportOptions CyclesCaseOptions(int samples, double tau0, std::uint64_t seed, const std::string& id) {
+  cycles::CyclesExportOptions o;
+  o.mode = cycles::CyclesMode::kPhoto;
+  o.samples = samples;
+  o.threads = 1;  // cases run in parallel
+  o.tau0 = tau0;
+  // Cycles' seed from the set's seed and the case id (FNV-1a): every case samples differently, reproducibly.
+  std::uint64_t h = 1469598103934665603ull ^ seed;
+  for (char ch : id) h = (h ^ static_cast<unsigned char>(ch)) * 1099511628211ull;
+  o.seed = static_cast<int>(h % 2147483647ull);
+  return o;
+}
+
+CyclesRender RenderWithCycles(const Scene& scene, const cycles::CyclesExportOptions& options, const std::string& id) {
+  const TemporaryDirectory dir("etalon-synth-cycles", "cycles", "case " + id);
+  cycles::CyclesExportOptions o = options;
+  o.workDir = dir.path().string();
+  o.photoFile = dir.File("photo.exr");
+  o.indexFile = dir.File("index.exr");
+  const std::string script = dir.File("scene.py");
+  WriteFileAtomically(script, cycles::ExportCyclesScript(scene, o));
+  const cycles::CyclesRunResult r = cycles::RunBlender(script, o.workDir);
+  std::error_code ec;
+  if (r.exitCode != 0 || !std::filesystem::exists(o.photoFile, ec) || !std::filesystem::exists(o.indexFile, ec))
+    throw InputError("", "cycles",
+                     fmt::format("Blender failed on case {} (exit {}): {}", id, r.exitCode, r.lastMessage));
+  CyclesRender out;
+  out.radiance = cycles::ReadCyclesRadiance(o.photoFile);
+  out.id = cycles::ReadCyclesIds(o.indexFile);
+  if (out.radiance.cols != scene.camera.width() || out.radiance.rows != scene.camera.height() ||
+      out.id.size() != out.radiance.size())
+    throw InputError(o.photoFile, "", fmt::format("Blender wrote an image of an unexpected size for case {}", id));
+  return out;
 }
 
 }  // namespace etalon::synth

@@ -1,13 +1,28 @@
 #include "etalon/datasets_synth/photo_chain.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
+#include "etalon/core/colour.h"
 #include "etalon/core/error.h"
 #include "etalon/core/image_io.h"
 
 namespace etalon {
+
+double MeteredExposure(const cv::Mat& radiance) {
+  ETALON_CHECK(radiance.type() == CV_32FC3 && !radiance.empty(), "MeteredExposure expects a CV_32FC3 image");
+  double sum = 0;  // in row order: the same bits on every run
+  for (int y = 0; y < radiance.rows; ++y) {
+    const float* p = radiance.ptr<float>(y);
+    for (int x = 0; x < radiance.cols; ++x) sum += Luminance(Rgb(p[3 * x], p[3 * x + 1], p[3 * x + 2]));
+  }
+  const double mean = sum / static_cast<double>(radiance.total());
+  ETALON_CHECK(mean > 0 && std::isfinite(mean), fmt::format("MeteredExposure: the frame's mean luminance is {}", mean));
+  return kMeteredMeanLevel / mean;
+}
 
 cv::Mat ExposeEncodeQuantise(const cv::Mat& radiance, const SensorParams& sensor, Rng& rng, cv::Mat* clean) {
   ETALON_CHECK(radiance.type() == CV_32FC3, "ExposeEncodeQuantise expects CV_32FC3");

@@ -1,13 +1,9 @@
 #include "etalon/datasets_synth/povray_export.h"
 
 #include <fmt/format.h>
-#include <sys/wait.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
-#include <cstdlib>
-#include <fstream>
 #include <optional>
 #include <regex>
 #include <sstream>
@@ -15,6 +11,8 @@
 #include "etalon/core/colour.h"
 #include "etalon/renderer/render.h"
 #include "etalon/renderer/texture.h"
+#include "external_process.h"
+#include "primitive_shapes.h"
 
 namespace etalon::pov {
 namespace {
@@ -39,130 +37,24 @@ std::optional<Vec3> Meet(const Plane& p, const Plane& q, const Plane& r) {
   return (-p.d * qr - q.d * glm::cross(r.n, p.n) - r.d * glm::cross(p.n, q.n)) / det;
 }
 
-bool Near(double a, double b, double tol) { return std::fabs(a - b) <= tol; }
-
-// A quadric as f = xᵀA x + 2bᵀx + c with x = p − origin in world axes. A Quadric that keeps its own
-// rotated/scaled frame (x = frame·(p − origin)) is expanded: Fᵀ A F, Fᵀ b.
-struct WorldQuadric {
-  Mat3 A;
-  Vec3 b;
-  double c;
-  Vec3 origin;
-};
-template <class Q>
-WorldQuadric ToWorld(const Q& q) {
-  if constexpr (requires { q.frame; }) {
-    const Mat3 Ft = glm::transpose(q.frame);
-    return {Ft * q.A * q.frame, Ft * q.b, q.c, q.origin};
-  } else {
-    return {q.A, q.b, q.c, q.origin};
+// POV's own box/sphere/cylinder/cone, where the primitive is exactly one of those.
+std::optional<std::string> NativeShape(const Primitive& p) {
+  if (const auto box = synth::AsAxisBox(p)) return fmt::format("box {{ {}, {} }}", V(box->lo), V(box->hi));
+  if (const auto ball = synth::AsSphere(p))
+    return fmt::format("sphere {{ {}, {} }}", V(ball->centre), Num(ball->radius));
+  if (const auto cone = synth::AsConeFrustum(p)) {
+    const double r0 = cone->baseRadius, r1 = cone->topRadius;
+    if (std::fabs(r0 - r1) <= 1e-12 * std::fmax(r0, r1))
+      return fmt::format("cylinder {{ {}, {}, {} }}", V(cone->base), V(cone->top), Num(r0));
+    return fmt::format("cone {{ {}, {}, {}, {} }}", V(cone->base), Num(r0), V(cone->top), Num(r1));
   }
-}
-
-// A box: six planes with normals ±x, ±y, ±z.
-std::optional<std::string> NativeBox(const Primitive& p) {
-  if (p.kind != PrimitiveKind::kPolyhedron || p.planes.size() != 6) return std::nullopt;
-  Vec3 lo(kInf), hi(-kInf);
-  int seen = 0;
-  for (const Plane& pl : p.planes) {
-    int axis = -1;
-    for (int a = 0; a < 3; ++a)
-      if (Near(std::fabs(pl.n[a]), 1.0, 1e-12) && Near(pl.n[(a + 1) % 3], 0, 1e-12) &&
-          Near(pl.n[(a + 2) % 3], 0, 1e-12))
-        axis = a;
-    if (axis < 0) return std::nullopt;
-    if (pl.n[axis] > 0) {
-      lo[axis] = -pl.d;
-      seen |= 1 << (2 * axis);
-    }  // p_a + d ≥ 0
-    else {
-      hi[axis] = pl.d;
-      seen |= 2 << (2 * axis);
-    }  // −p_a + d ≥ 0
-  }
-  if (seen != 63) return std::nullopt;
-  return fmt::format("box {{ {}, {} }}", V(lo), V(hi));
-}
-
-// A sphere: a quadric −s|x|² + 2b·x + c with no bounding planes.
-std::optional<std::string> NativeSphere(const Primitive& p) {
-  if (p.kind != PrimitiveKind::kQuadric || !p.planes.empty()) return std::nullopt;
-  const WorldQuadric q = ToWorld(p.quadric);
-  const Mat3& A = q.A;
-  const double s = -A[0][0];
-  if (!(s > 0)) return std::nullopt;
-  const double tol = 1e-12 * s;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j)
-      if (!Near(A[i][j], i == j ? -s : 0.0, tol)) return std::nullopt;
-  // −s|x − b/s|² + |b|²/s + c.
-  const Vec3 centre = q.origin + q.b / s;
-  const double r2 = (glm::dot(q.b, q.b) / s + q.c) / s;
-  if (!(r2 > 0)) return std::nullopt;
-  return fmt::format("sphere {{ {}, {} }}", V(centre), Num(std::sqrt(r2)));
-}
-
-// A circular cylinder or cone frustum: the quadric λ[(R(s))² − |y⊥|²] with R(s) = ρ + k s between two caps
-// perpendicular to the axis (the form MakeCone bakes, under any rigid motion and uniform scale).
-std::optional<std::string> NativeConeOrCylinder(const Primitive& p) {
-  if (p.kind != PrimitiveKind::kQuadric || p.planes.size() != 2) return std::nullopt;
-  const Plane& p1 = p.planes[0];
-  const Plane& p2 = p.planes[1];
-  const Vec3 a = p1.n;  // the axis, pointing from cap 1 into the solid
-  if (glm::length(p2.n + a) > 1e-9) return std::nullopt;
-  const WorldQuadric wq = ToWorld(p.quadric);
-  const Mat3& A = wq.A;
-  const double aMa = glm::dot(a, A * a);
-  const double lambda = -0.5 * (A[0][0] + A[1][1] + A[2][2] - aMa);  // minus the perpendicular eigenvalue
-  if (!(lambda > 0)) return std::nullopt;
-  const Mat3 M = A / lambda;
-  const double k2 = glm::dot(a, M * a);
-  if (k2 < -1e-12) return std::nullopt;
-  const Mat3 expect = (std::fmax(k2, 0.0) + 1.0) * glm::outerProduct(a, a) - Mat3(1.0);
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j)
-      if (!Near(M[i][j], expect[i][j], 1e-9)) return std::nullopt;
-  // Linear term β = δ + ρk a with δ ⟂ a the axis offset from the quadric's origin; constant γ = ρ² − |δ|².
-  const Vec3 beta = wq.b / lambda;
-  const double gamma = wq.c / lambda;
-  const double rhoK = glm::dot(beta, a);
-  const Vec3 delta = beta - rhoK * a;
-  const double rho2 = gamma + glm::dot(delta, delta);
-  if (!(rho2 >= 0)) return std::nullopt;
-  const double rho = std::sqrt(rho2);
-  const double k = std::sqrt(std::fmax(k2, 0.0));
-  const Vec3 q = wq.origin + delta;  // a point on the axis, radius ρ there
-  const double s1 = -(glm::dot(p1.n, q) + p1.d);
-  const double s2 = -(glm::dot(p2.n, q) + p2.d) / glm::dot(p2.n, a);
-  if (!(s2 > s1)) return std::nullopt;
-  double r0, r1;
-  if (rho > 1e-9 * (std::fabs(s1) + std::fabs(s2) + 1.0)) {
-    const double kk = rhoK / rho;  // the slope's sign
-    if (!Near(std::fabs(kk), k, 1e-6 * (k + 1.0))) return std::nullopt;
-    r0 = rho + kk * s1;
-    r1 = rho + kk * s2;
-  } else {
-    // The apex is at q: pick the nappe that lies between the caps.
-    r0 = k * s1;
-    r1 = k * s2;
-    if (r0 < 0 && r1 <= 0) {
-      r0 = -r0;
-      r1 = -r1;
-    }
-  }
-  const double scale = std::fmax(std::fabs(r0), std::fabs(r1));
-  if (r0 < -1e-9 * scale || r1 < -1e-9 * scale || !(scale > 0)) return std::nullopt;  // crosses the apex
-  r0 = std::fmax(r0, 0.0);
-  r1 = std::fmax(r1, 0.0);
-  const Vec3 base = q + s1 * a, top = q + s2 * a;
-  if (Near(r0, r1, 1e-12 * scale)) return fmt::format("cylinder {{ {}, {}, {} }}", V(base), V(top), Num(r0));
-  return fmt::format("cone {{ {}, {}, {}, {} }}", V(base), Num(r0), V(top), Num(r1));
+  return std::nullopt;
 }
 
 std::string PovQuadric(const Quadric& quadric) {
   // Etalon f = xᵀA x + 2bᵀx + c (x = p − origin, inside f ≥ 0); POV A x² + B y² + C z² + D xy + E xz + F yz
   // + G x + H y + I z + J, inside < 0: negate everything.
-  const WorldQuadric q = ToWorld(quadric);
+  const synth::WorldQuadric q = synth::ToWorld(quadric);
   const Mat3& A = q.A;
   return fmt::format("quadric {{ <{}, {}, {}>, <{}, {}, {}>, <{}, {}, {}>, {} translate {} }}", Num(-A[0][0]),
                      Num(-A[1][1]), Num(-A[2][2]), Num(-2 * A[0][1]), Num(-2 * A[0][2]), Num(-2 * A[1][2]),
@@ -351,17 +243,6 @@ struct Writer {
   }
 };
 
-std::string ShellQuote(const std::string& s) {
-  std::string r = "'";
-  for (char c : s) {
-    if (c == '\'')
-      r += "'\\''";
-    else
-      r += c;
-  }
-  return r + "'";
-}
-
 double StatSeconds(const std::string& log, const std::string& label) {
   // "  Trace Time:       0 hours  0 minutes  1 seconds (1.234 seconds)"
   const std::regex re(label + R"(:\s+\d+ hours\s+\d+ minutes\s+\d+ seconds \(([0-9.]+) seconds\))");
@@ -373,11 +254,8 @@ double StatSeconds(const std::string& log, const std::string& label) {
 }  // namespace
 
 std::string ExportPovPrimitive(const Primitive& p, bool nativeShapes, bool boundedBy) {
-  if (nativeShapes) {
-    if (auto s = NativeBox(p)) return *s;
-    if (auto s = NativeSphere(p)) return *s;
-    if (auto s = NativeConeOrCylinder(p)) return *s;
-  }
+  if (nativeShapes)
+    if (auto s = NativeShape(p)) return *s;
   const std::string bound = boundedBy && p.bounds.IsBounded() ? BoundedBy(p.bounds) : "";
   std::ostringstream s;
   switch (p.kind) {
@@ -454,7 +332,7 @@ cv::Mat DecodePovShadow(const cv::Mat& rgb, const cv::Mat& ids) {
   return sh;
 }
 
-bool PovrayAvailable() { return std::system("command -v povray > /dev/null 2>&1") == 0; }
+bool PovrayAvailable() { return synth::ProgramOnPath("povray"); }
 
 PovRunResult RunPovray(const std::string& povFile, const std::string& outFile, const PovRunOptions& o) {
   PovRunResult r;
@@ -462,18 +340,14 @@ PovRunResult RunPovray(const std::string& povFile, const std::string& outFile, c
   // POV-Ray's I/O restrictions allow HOME, /tmp and the current directory: run inside workDir.
   const std::string cmd = fmt::format(
       "cd {} && HOME={} povray +I{} {} +W{} +H{} -D {} {} File_Gamma=1.0 Output_Alpha=off +WT{} +V -P > {} 2>&1",
-      ShellQuote(o.workDir), ShellQuote(o.workDir), ShellQuote(povFile),
-      o.writeImage ? "+O" + ShellQuote(outFile) : std::string("-F"), o.width, o.height,
+      synth::ShellQuote(o.workDir), synth::ShellQuote(o.workDir), synth::ShellQuote(povFile),
+      o.writeImage ? "+O" + synth::ShellQuote(outFile) : std::string("-F"), o.width, o.height,
       o.supersample > 1 ? fmt::format("+A0.0 +AM1 +R{} -J", o.supersample) : std::string("-A"),
-      o.output == PovOutput::kHdr ? "+FH" : "+FN16", std::max(1, o.threads), ShellQuote(r.logFile));
-  const auto t0 = std::chrono::steady_clock::now();
-  const int status = std::system(cmd.c_str());
-  r.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(r.logFile);
-  std::stringstream buf;
-  buf << in.rdbuf();
-  const std::string log = buf.str();
+      o.output == PovOutput::kHdr ? "+FH" : "+FN16", std::max(1, o.threads), synth::ShellQuote(r.logFile));
+  const synth::CommandResult run = synth::RunShellCommand(cmd);
+  r.wallSeconds = run.wallSeconds;
+  r.exitCode = run.exitCode;
+  const std::string log = synth::ReadLog(r.logFile);
   r.parseSeconds = StatSeconds(log, "Parse Time");
   r.traceSeconds = StatSeconds(log, "Trace Time");
   std::smatch m;

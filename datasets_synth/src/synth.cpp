@@ -24,6 +24,7 @@
 #include "etalon/core/geometry2d.h"
 #include "etalon/core/image_io.h"
 #include "etalon/core/json_interop.h"
+#include "etalon/datasets_synth/cycles_export.h"
 #include "etalon/datasets_synth/photo_chain.h"
 #include "etalon/datasets_synth/povray_export.h"
 #include "etalon/renderer/frame_pool.h"
@@ -40,11 +41,13 @@
 
 namespace etalon {
 
+using synth::CyclesCaseOptions;
 using synth::DrawFraming;
 using synth::Framing;
 using synth::MakeCameraSpec;
 using synth::Quantize;
 using synth::RenderStrips;
+using synth::RenderWithCycles;
 using synth::RenderWithPovray;
 using synth::WrapDeg;
 
@@ -71,8 +74,13 @@ nlohmann::json Vec3Json(const Vec3& v) { return nlohmann::json::array({v.x, v.y,
 }  // namespace
 
 void ValidateSynthOptions(const SynthOptions& o) {
+  if (o.povray && o.cycles) throw InputError("", "cycles", "POV-Ray and Cycles photos exclude each other");
   if (o.povray && !pov::PovrayAvailable())
     throw InputError("", "povray", "povray is not on PATH (scripts/install_deps.sh installs it)");
+  if (o.cycles && !cycles::BlenderAvailable())
+    throw InputError("", "cycles", "blender is not on PATH (scripts/install_deps.sh installs it)");
+  if (o.cyclesSamples < 1 || o.cyclesSamples > 100000)
+    throw InputError("", "cycles_samples", fmt::format("must be in [1, 100000], got {}", o.cyclesSamples));
   if (o.count < 0) throw InputError("", "count", fmt::format("must be >= 0, got {}", o.count));
   if (o.objectFree < 0) throw InputError("", "object_free", fmt::format("must be >= 0, got {}", o.objectFree));
   if (static_cast<long long>(o.count) + o.objectFree > 10'000'000)
@@ -231,11 +239,16 @@ CasePhoto RenderCasePhoto(const SynthOptions& o, const SceneDescription& cond, c
   const Scene scene = BuildScene(d);
   const RenderOutput r = RenderStrips(scene, o.threads);
   const cv::Rect inner(pad, pad, o.width, o.height);
-  const cv::Mat radiance = o.povray ? RenderWithPovray(scene, o.supersample, id) : r.radiance;
+  cv::Mat radiance = o.povray ? RenderWithPovray(scene, o.supersample, id) : r.radiance;
+  if (o.cycles)
+    radiance = RenderWithCycles(scene, CyclesCaseOptions(o.cyclesSamples, cond.tau0, o.seed, id), id).radiance;
   const cv::Mat blurred = GaussianBlur(radiance, c.psfSigma)(inner);
-  // Exposure: a surface of the part's albedo facing the sun (plus the full sky) maps to whiteLevel.
+  // Exposure: a surface of the part's albedo facing the sun (plus the full sky) maps to whiteLevel; Cycles'
+  // photos are metered from the frame itself, as a camera would.
   SensorParams sensor;
-  sensor.exposure = AutoExposure(scene.lighting) * SrgbDecode(o.whiteLevel / 255.0) / albedo * c.exposureJitter;
+  sensor.exposure = o.cycles
+                        ? MeteredExposure(blurred) * c.exposureJitter
+                        : AutoExposure(scene.lighting) * SrgbDecode(o.whiteLevel / 255.0) / albedo * c.exposureJitter;
   sensor.noiseSigma = c.noiseSigma;
   CasePhoto out;
   out.photo = ExposeEncodeQuantise(blurred, sensor, noise, o.keepClean ? &out.clean : nullptr);
@@ -326,7 +339,8 @@ SynthCase SynthGenerator::Generate(int index) const {
   t["ground_albedo"] = draw.groundAlbedo;
   t["diffuse_ratio"] = draw.diffuseRatio;
   t["tau0"] = draw.tau0;
-  t["renderer"] = o.povray ? "povray-radiosity" : "etalon";
+  t["renderer"] = o.povray ? "povray-radiosity" : o.cycles ? "cycles" : "etalon";
+  if (o.cycles) t["cycles_samples"] = o.cyclesSamples;
   return c;
 }
 

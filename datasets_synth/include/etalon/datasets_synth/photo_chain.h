@@ -26,6 +26,13 @@ struct SensorParams {
 // radiance: CV_32FC3 linear. Returns CV_8UC3: round(clamp(255·response(min(1, exposure·L)) + noise, 0, 255)).
 // The noise is i.i.d. normal per pixel and channel, drawn in row-major (y, x, channel) order from `rng`.
 // clean (optional): CV_32FC3, the 255·sRGB(...) values before noise and quantisation.
+// A camera's averaging meter: the exposure that puts the frame's mean luminance (Rec. 709, `radiance` linear
+// CV_32FC3) at kMeteredMeanLevel of saturation — the calibration of a reflected-light meter (ISO 2720,
+// K = 12.5) with a saturation-based speed (ISO 12232: saturation at 78/S, the meter's exposure at 10/S), so
+// an average scene lands at 10/78 of full scale, ≈ 100/255 after sRGB encoding.
+inline constexpr double kMeteredMeanLevel = 10.0 / 78.0;
+double MeteredExposure(const cv::Mat& radiance);
+
 cv::Mat ExposeEncodeQuantise(const cv::Mat& radiance, const SensorParams& sensor, Rng& rng, cv::Mat* clean = nullptr);
 
 }  // namespace etalon

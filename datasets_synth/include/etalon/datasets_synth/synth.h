@@ -61,6 +61,13 @@ struct SynthOptions {
   // HDR) with the same n×n supersampling, then the same photo chain (PSF, exposure, sRGB, noise, 8 bits).
   // Needs `povray` on PATH. Unlike etalon's photos these are not promised bit-identical across runs.
   bool povray = false;
+  // Render the photos with Blender Cycles instead (`etalon synth --cycles`, docs/datasets.md): the same drawn scene
+  // exported by cycles_export.h (Principled BSDF materials, Blender's physical Nishita sky, a sun lamp of 0.53°),
+  // path traced with `cyclesSamples` paths per pixel over the same padded frame, exposed by a camera meter
+  // reading the rendered frame (MeteredExposure, photo_chain.h) times the exposure jitter, then the same photo
+  // chain. Needs `blender` on PATH.
+  bool cycles = false;
+  int cyclesSamples = 64;
 
   // Execution (no effect on the output).
   int threads = 0;         // 0: all cores
