@@ -9,6 +9,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,8 @@ namespace {
 struct SynthArgs {
   std::string out, count, objectFree, seed, width, height, supersample, threads, psfSigma, noise, placeTime;
   std::vector<std::string> models;
+  std::string randomBank, bankSeed;
+  bool thinParts = false;
   bool povray = false;
   bool quiet = false;
 };
@@ -78,6 +81,27 @@ const std::map<std::string, std::string>& FlagNames() {
   return names;
 }
 
+// --random-bank N [--bank-seed S] [--thin-parts]: the bank to generate, if any.
+std::optional<RandomBankOptions> RandomBankOf(const SynthArgs& a) {
+  if (a.randomBank.empty()) {
+    if (!a.bankSeed.empty()) throw InputError("", "--bank-seed", "needs --random-bank N");
+    if (a.thinParts) throw InputError("", "--thin-parts", "needs --random-bank N");
+    return std::nullopt;
+  }
+  if (!a.models.empty())
+    throw InputError("", "--random-bank", "cannot be combined with --models (the generated parts are the set's bank)");
+  RandomBankOptions bank;
+  bank.count = ParseInteger<int>(a.randomBank, "--random-bank");
+  if (!a.bankSeed.empty()) bank.seed = ParseInteger<std::uint64_t>(a.bankSeed, "--bank-seed");
+  bank.thinParts = a.thinParts;
+  try {
+    ValidateRandomBankOptions(bank);
+  } catch (const InputError& e) {
+    throw InputError("", "--random-bank", e.problem());
+  }
+  return bank;
+}
+
 int RunSynth(const SynthArgs& a) {
   if (a.out.empty()) throw InputError("", "--out", "is required");
   SynthOptions o;
@@ -92,6 +116,7 @@ int RunSynth(const SynthArgs& a) {
   if (!a.noise.empty()) ParseRange(a.noise, "--noise", o.noiseMin, o.noiseMax);
   if (!a.placeTime.empty()) o.placeTimeSunFraction = ParseNumber(a.placeTime, "--place-time-fraction");
   o.modelFiles = a.models;
+  o.randomBank = RandomBankOf(a);
   o.povray = a.povray;
   try {
     ValidateSynthOptions(o);
@@ -106,9 +131,18 @@ int RunSynth(const SynthArgs& a) {
     throw InputError(a.out, "", "--out must be a directory, and this is a file");
 
   const auto t0 = std::chrono::steady_clock::now();
+  std::string bankLine;
+  if (o.randomBank) {
+    const std::string dir = (std::filesystem::path(a.out) / "models").string();
+    o.modelFiles = WriteRandomBank(*o.randomBank, dir);
+    bankLine = fmt::format("random bank of {} parts (bank seed {}{}) in {}, generated in {:.2f} s\n",
+                           o.randomBank->count, o.randomBank->seed, o.randomBank->thinParts ? ", thin parts" : "", dir,
+                           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
   const nlohmann::json index = WriteSet(o, a.out);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!a.quiet) {
+    std::cout << bankLine;
     const int n = CaseCount(o);
     std::cout << fmt::format(
         "wrote {} cases ({} with a part, {} object-free, {}x{}, seed {}) to {} in {:.1f} s "
@@ -137,6 +171,14 @@ void AddSynthCommand(CLI::App& root, Action& action) {
   c->add_option("--height", args->height, "Image height, px (default 480)")->type_name("H");
   c->add_option("--models", args->models, "Model files of the bank (default: every models/parts/*.json)")
       ->type_name("M.json");
+  c->add_option("--random-bank", args->randomBank,
+                "Generate a bank of N random parts (T, L, U, H, frames, rods, plates, crosses, stars, forks, ...)\n"
+                "into DIR/models/<name>.json and use it as the bank (not with --models)")
+      ->type_name("N");
+  c->add_option("--bank-seed", args->bankSeed, "Seed of the random bank, an unsigned 64-bit integer (default 1)")
+      ->type_name("S");
+  c->add_flag("--thin-parts", args->thinParts,
+              "The random bank is a thin-part stress bank: bars and arms of width 1/10 to 1/5 of their length");
   c->add_option("--supersample", args->supersample, "n: n×n sensor-area samples per pixel (default 3)")->type_name("N");
   c->add_option("--psf-sigma", args->psfSigma, "Range of the Gaussian PSF sigma, px (default 0.5,3)")
       ->type_name("MIN,MAX");

@@ -25,7 +25,7 @@ void WriteCase(const SynthCase& c, const std::string& dir) {
 namespace {
 
 nlohmann::json OptionsJson(const SynthOptions& o) {
-  return {{"seed", o.seed},
+  nlohmann::json j = {{"seed", o.seed},
           {"count", o.count},
           {"object_free", o.objectFree},
           {"width", o.width},
@@ -49,6 +49,9 @@ nlohmann::json OptionsJson(const SynthOptions& o) {
           {"white_level", o.whiteLevel},
           {"exposure_jitter", o.exposureJitter},
           {"search_azimuth_step_deg", o.searchAzimuthStep_deg}};
+  if (o.randomBank)
+    j["random_bank"] = {{"count", o.randomBank->count}, {"seed", o.randomBank->seed}, {"thin_parts", o.randomBank->thinParts}};
+  return j;
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 etalon_add_test(NAME datasets_synth_tests LABELS unit
   SOURCES
     photo_chain_test.cpp
+    random_parts_test.cpp
     synth_test.cpp
   DEPS etalon::datasets_synth etalon::renderer nlohmann_json::nlohmann_json)
 # `synth --povray`: runs the external POV-Ray.

@@ -16,9 +16,11 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "etalon/datasets_synth/random_parts.h"
 #include "etalon/renderer/scene_description.h"
 
 namespace etalon {
@@ -29,6 +31,9 @@ struct SynthOptions {
   int objectFree = 50;  // cases with the belt only: indices [count, count + objectFree)
   int width = 640, height = 480;
   std::vector<std::string> modelFiles;  // empty: every *.json in DefaultModelDir(), sorted by file name
+  // Set when modelFiles are a generated bank (`etalon synth --random-bank`, random_parts.h): recorded in
+  // index.json as options.random_bank, and nothing else.
+  std::optional<RandomBankOptions> randomBank;
 
   // Geometry (uniform distributions; a configuration that violates the framing constraints is redrawn).
   double distanceMin_m = 0.4, distanceMax_m = 0.8;  // camera to the belt point at the image centre
