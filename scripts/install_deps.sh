@@ -20,6 +20,7 @@ PACKAGES=(
   libfmt-dev             # formatting of messages and reports
   clang-format           # the format check of CI (scripts/check_format.sh)
   povray                 # independent CSG tracer for the cross-check tests
+  blender                # Cycles path tracer: the second independent photo source (etalon synth --cycles)
 )
 
 missing=()
