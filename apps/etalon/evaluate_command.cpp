@@ -29,6 +29,8 @@ struct EvaluateArgs {
   int finalSamples = 0;
   double scaleChange = 0;
   double localiseStep = -1, sweepStep = -1;
+  bool noShapeAdaptive = false;
+  double typePrune = -1, minFeature = -1, minLocaliseFeature = -1, localiseTurn = -1, sweepTurn = -1;
 };
 
 Truth ReadTruth(const std::string& file) {
@@ -62,6 +64,12 @@ RecognizeOptions OptionsOf(const EvaluateArgs& a) {
   if (a.scaleChange > 0) opt.maxScaleChange = a.scaleChange;
   if (a.localiseStep >= 0) opt.localiseStep_deg = a.localiseStep;
   if (a.sweepStep >= 0) opt.sweepStep_deg = a.sweepStep;
+  opt.shapeAdaptive = !a.noShapeAdaptive;
+  if (a.minFeature >= 0) opt.minFeaturePx = a.minFeature;
+  if (a.typePrune >= 0) opt.typePruneMargin = a.typePrune;
+  if (a.minLocaliseFeature >= 0) opt.minLocaliseFeaturePx = a.minLocaliseFeature;
+  if (a.localiseTurn >= 0) opt.localiseTurn = a.localiseTurn;
+  if (a.sweepTurn >= 0) opt.sweepTurn = a.sweepTurn;
   return opt;
 }
 
@@ -105,7 +113,9 @@ void EvaluateCase(const EvaluateArgs& a, const JsonReader& c, const std::vector<
                          {"type_correct", o.typeCorrect},
                          {"latency_ms", ms},
                          {"cpu_ms", cpu},
-                         {"timing_ms", TimingJson(r.timing)}};
+                         {"timing_ms", TimingJson(r.timing)},
+                         {"coarsest_level", r.coarsestLevel},
+                         {"references", r.timing.references}};
   if (r.runnerUp) {
     line["margin"] = r.margin;
     line["runner_up"] = {{"type", r.runnerUp->type}, {"score", r.runnerUp->score}};
@@ -222,6 +232,26 @@ void AddEvaluateCommand(CLI::App& root, Action& action) {
   c->add_option("--sweep-step", args->sweepStep,
                 "Azimuth step of the second coarse pass at the places found, degrees (default 15; 0: the azimuth step)")
       ->check(CLI::Range(0.0, 360.0));
+  c->add_flag("--no-shape-adaptive", args->noShapeAdaptive,
+              "Coarse level by the parts' size and every type in the fixed coarse steps (the search before shape "
+              "adaptation)");
+  c->add_option("--type-prune-margin", args->typePrune,
+                "Finer levels keep every type's best candidate within this of the best (default 0.15)")
+      ->check(CLI::Range(0.0, 2.0));
+  c->add_option("--min-feature", args->minFeature,
+                "The coarsest level keeps every type's typical feature at least this wide, px (default 2.5)")
+      ->check(CLI::Range(0.0, 64.0));
+  c->add_option("--min-localise-feature", args->minLocaliseFeature,
+                "The first (localising) pass's level keeps every type's typical feature at least this wide, px "
+                "(default 2.5)")
+      ->check(CLI::Range(0.0, 64.0));
+  c->add_option(
+       "--localise-turn", args->localiseTurn,
+       "First-pass half step turns a type's farthest feature by at most this × its thickness (default 0: no limit)")
+      ->check(CLI::Range(0.0, 100.0));
+  c->add_option("--sweep-turn", args->sweepTurn,
+                "Second-pass half step turns a type's farthest feature by at most this × its thickness (default 0.14)")
+      ->check(CLI::Range(0.0, 100.0));
   c->add_flag("--compare-flat", args->compareFlat,
               "Also run the flat full-resolution search on every photo: print both runs' agreement and the speed-up");
   c->add_flag("--no-reuse", args->noReuse,

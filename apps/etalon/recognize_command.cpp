@@ -131,6 +131,14 @@ int RunRecognize(const RecognizeArgs& a) {
   j["noise_sigma"] = r.noiseSigma;
   j["pyramid"] = {
       {"coarsest_level", r.coarsestLevel}, {"hypothesis_cells", r.hypothesisCells}, {"second_pass", r.secondPass}};
+  j["pyramid"]["types"] = nlohmann::json::array();
+  for (const TypePlan& p : r.plans)
+    j["pyramid"]["types"].push_back({{"type", p.type},
+                                     {"diameter_px", p.diameter_px},
+                                     {"thickness_px", p.thickness_px},
+                                     {"reach_px", p.reach_px},
+                                     {"localise_step_deg", p.localiseStep_deg},
+                                     {"sweep_step_deg", p.sweepStep_deg}});
   j["timing_ms"] = {{"total", r.timing.total_ms},         {"psf", r.timing.psf_ms},     {"render", r.timing.render_ms},
                     {"correlate", r.timing.correlate_ms}, {"sweep", r.timing.sweep_ms}, {"refine", r.timing.refine_ms},
                     {"azimuth", r.timing.azimuth_ms}};

@@ -22,7 +22,8 @@ namespace {
 
 // Flags are taken as text and converted here, so a malformed value is an InputError naming the flag (exit 2).
 struct SynthArgs {
-  std::string out, count, objectFree, seed, width, height, supersample, threads, psfSigma, noise, placeTime;
+  std::string out, count, objectFree, seed, width, height, supersample, threads, psfSigma, noise, placeTime,
+      sunElevation, tiltMax;
   std::vector<std::string> models;
   std::string randomBank, bankSeed;
   bool thinParts = false;
@@ -79,6 +80,9 @@ const std::map<std::string, std::string>& FlagNames() {
                                                            {"noise_min", "--noise"},
                                                            {"noise_max", "--noise"},
                                                            {"place_time_sun_fraction", "--place-time-fraction"},
+                                                           {"sun_elevation_min_deg", "--sun-elevation"},
+                                                           {"sun_elevation_max_deg", "--sun-elevation"},
+                                                           {"tilt_max_deg", "--tilt-max"},
                                                            {"povray", "--povray"},
                                                            {"cycles", "--cycles"},
                                                            {"cycles_samples", "--cycles-samples"}};
@@ -118,6 +122,9 @@ int RunSynth(const SynthArgs& a) {
   if (!a.threads.empty()) o.threads = ParseInteger<int>(a.threads, "--threads");
   if (!a.psfSigma.empty()) ParseRange(a.psfSigma, "--psf-sigma", o.psfSigmaMin, o.psfSigmaMax);
   if (!a.noise.empty()) ParseRange(a.noise, "--noise", o.noiseMin, o.noiseMax);
+  if (!a.sunElevation.empty())
+    ParseRange(a.sunElevation, "--sun-elevation", o.sunElevationMin_deg, o.sunElevationMax_deg);
+  if (!a.tiltMax.empty()) o.tiltMax_deg = ParseNumber(a.tiltMax, "--tilt-max");
   if (!a.placeTime.empty()) o.placeTimeSunFraction = ParseNumber(a.placeTime, "--place-time-fraction");
   o.modelFiles = a.models;
   o.randomBank = RandomBankOf(a);
@@ -190,6 +197,11 @@ void AddSynthCommand(CLI::App& root, Action& action) {
       ->type_name("MIN,MAX");
   c->add_option("--noise", args->noise, "Range of the read-noise sigma, 8-bit units (default 0.5,3)")
       ->type_name("MIN,MAX");
+  c->add_option("--sun-elevation", args->sunElevation, "Range of the sun's elevation, degrees (default 15,75)")
+      ->type_name("MIN,MAX");
+  c->add_option("--tilt-max", args->tiltMax,
+                "The camera's optical axis is off vertical by up to this, degrees (uniform; default 60)")
+      ->type_name("DEG");
   c->add_option("--place-time-fraction", args->placeTime,
                 "Fraction of cases whose sun is given as place + time (default 0.5)")
       ->type_name("F");

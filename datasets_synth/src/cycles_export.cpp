@@ -41,7 +41,7 @@ struct TreeWriter {
   const Scene& scene;
   const CsgTree& tree;
   const MeshView& view;
-  std::string where;  // "objects[i] (name)", for messages
+  std::string where;                  // "objects[i] (name)", for messages
   std::map<int, int>& materialSlots;  // scene material → the script's material list
 
   [[noreturn]] void Unsupported(const std::string& what) const {
@@ -76,9 +76,9 @@ struct TreeWriter {
     nlohmann::json children = nlohmann::json::array(), subtract = nlohmann::json::array();
     for (size_t k = 0; k < n.children.size(); ++k) {
       const CsgNode& c = tree.nodes()[static_cast<size_t>(n.children[k])];
-      if (c.empty && n.op == CsgOp::kUnion) continue;                          // adds nothing
-      if (c.empty && n.op == CsgOp::kDifference && k > 0) continue;           // removes nothing
-      if (c.op == CsgOp::kComplement && n.op == CsgOp::kIntersection) {       // A ∩ ¬B = A − B
+      if (c.empty && n.op == CsgOp::kUnion) continue;                    // adds nothing
+      if (c.empty && n.op == CsgOp::kDifference && k > 0) continue;      // removes nothing
+      if (c.op == CsgOp::kComplement && n.op == CsgOp::kIntersection) {  // A ∩ ¬B = A − B
         subtract.push_back(Node(c.children[0]));
         continue;
       }
@@ -187,8 +187,7 @@ std::string ExportCyclesScript(const Scene& scene, const CyclesExportOptions& o)
     view.clip = obj.csg.bounds().Expanded(0.01 * glm::length(obj.csg.bounds().Diagonal()));
     TreeWriter w{scene, obj.csg, view, fmt::format("objects[{}] ({})", i, obj.name), slots};
     if (!obj.csg.bounds().IsBounded()) w.Unsupported("an unbounded solid");
-    objects.push_back(
-        {{"name", obj.name}, {"pass_index", static_cast<int>(i) + 2}, {"csg", w.Node(obj.csg.root())}});
+    objects.push_back({{"name", obj.name}, {"pass_index", static_cast<int>(i) + 2}, {"csg", w.Node(obj.csg.root())}});
   }
   nlohmann::json materials = nlohmann::json::array();
   std::vector<std::pair<int, int>> bySlot(slots.begin(), slots.end());
@@ -200,9 +199,10 @@ std::string ExportCyclesScript(const Scene& scene, const CyclesExportOptions& o)
   // JSON in a raw Python string: a single quote can only stand inside a JSON string, where \u0027 means it too.
   std::string text = data.dump();
   for (size_t at = text.find('\''); at != std::string::npos; at = text.find('\'', at)) text.replace(at, 1, "\\u0027");
-  return fmt::format("# A scene exported from etalon for Blender Cycles (datasets_synth/src/cycles_export.cpp).\n"
-                     "import json\n\nSCENE = json.loads(r'''{}''')\n\n{}\nmain()\n",
-                     text, CyclesRuntimeScript());
+  return fmt::format(
+      "# A scene exported from etalon for Blender Cycles (datasets_synth/src/cycles_export.cpp).\n"
+      "import json\n\nSCENE = json.loads(r'''{}''')\n\n{}\nmain()\n",
+      text, CyclesRuntimeScript());
 }
 
 }  // namespace etalon::cycles

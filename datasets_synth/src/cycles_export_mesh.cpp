@@ -57,8 +57,8 @@ std::vector<Plane> BoxPlanes(const Bounds3& b) {
   for (int a = 0; a < 3; ++a) {
     Vec3 n(0.0);
     n[a] = 1;
-    planes.push_back({n, -b.lo[a]});   // p_a ≥ lo
-    planes.push_back({-n, b.hi[a]});   // p_a ≤ hi
+    planes.push_back({n, -b.lo[a]});  // p_a ≥ lo
+    planes.push_back({-n, b.hi[a]});  // p_a ≤ hi
   }
   return planes;
 }
@@ -119,8 +119,8 @@ void Band(PolyMesh& m, const std::vector<int>& a, const std::vector<int>& b, int
     else if (b.size() == 1)
       m.faces.push_back({a[static_cast<size_t>(i)], a[static_cast<size_t>(j)], b[0]});
     else
-      m.faces.push_back({a[static_cast<size_t>(i)], a[static_cast<size_t>(j)], b[static_cast<size_t>(j)],
-                         b[static_cast<size_t>(i)]});
+      m.faces.push_back(
+          {a[static_cast<size_t>(i)], a[static_cast<size_t>(j)], b[static_cast<size_t>(j)], b[static_cast<size_t>(i)]});
   }
 }
 

@@ -13,8 +13,7 @@
 
 namespace etalon::synth {
 
-TemporaryDirectory::TemporaryDirectory(const std::string& prefix, const std::string& what,
-                                       const std::string& forWhat) {
+TemporaryDirectory::TemporaryDirectory(const std::string& prefix, const std::string& what, const std::string& forWhat) {
   std::string pattern = "/tmp/" + prefix + "-XXXXXX";
   if (!::mkdtemp(pattern.data()))
     throw InputError("", what, fmt::format("cannot create a temporary directory for {}", forWhat));

@@ -50,14 +50,16 @@ Json Cone(const Vec3& base, double baseRadius, const Vec3& top, double topRadius
 
 Json PrismZ(const std::vector<Vec2>& ccw, double z0, double z1) {
   Json planes = Json::array({Plane(0, 0, 1, -z0), Plane(0, 0, -1, z1)});
-  PolygonPlanes(ccw, [](const Vec2& n) { return Vec3(n.x, n.y, 0); }, planes);
+  PolygonPlanes(
+      ccw, [](const Vec2& n) { return Vec3(n.x, n.y, 0); }, planes);
   return {{"polyhedron", {{"planes", planes}}}};
 }
 
 Json PrismY(const std::vector<Vec2>& ccwXz, double y0, double y1) {
   Json planes = Json::array({Plane(0, 1, 0, -y0), Plane(0, -1, 0, y1)});
   // Counter-clockwise seen from −Y with x right and z up: (u, v) = (x, z).
-  PolygonPlanes(ccwXz, [](const Vec2& n) { return Vec3(n.x, 0, n.y); }, planes);
+  PolygonPlanes(
+      ccwXz, [](const Vec2& n) { return Vec3(n.x, 0, n.y); }, planes);
   return {{"polyhedron", {{"planes", planes}}}};
 }
 
@@ -66,8 +68,9 @@ Json RegularPrism(int n, double r, double z0, double z1) {
   const double h = std::sqrt(3.0) / 2;  // correctly rounded, like every value written here
   // Outward side normals: at 30° + k·60° for the hexagon (apothem r·√3/2), at 180° and ±60° for the
   // triangle (inradius r/2).
-  const std::vector<Vec2> normals = n == 6 ? std::vector<Vec2>{{h, 0.5}, {0, 1}, {-h, 0.5}, {-h, -0.5}, {0, -1}, {h, -0.5}}
-                                           : std::vector<Vec2>{{-1, 0}, {0.5, h}, {0.5, -h}};
+  const std::vector<Vec2> normals = n == 6
+                                        ? std::vector<Vec2>{{h, 0.5}, {0, 1}, {-h, 0.5}, {-h, -0.5}, {0, -1}, {h, -0.5}}
+                                        : std::vector<Vec2>{{-1, 0}, {0.5, h}, {0.5, -h}};
   const double inner = n == 6 ? r * h : r / 2;
   Json planes = Json::array({Plane(0, 0, 1, -z0), Plane(0, 0, -1, z1)});
   for (const Vec2& o : normals) planes.push_back(Plane(-o.x, -o.y, 0, inner));

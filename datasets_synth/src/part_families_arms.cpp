@@ -33,7 +33,8 @@ void ArmSites(Rng& rng, const Arm& a, double t, std::vector<FeatureSite>& sites)
   const double width = a.root + (a.tip - a.root) * at / a.length;
   sites.push_back(TopSite({at, 0}, width / 2, t, a.angle_deg));
   sites.push_back(OutlineSite({a.length, 0}, a.angle_deg, 0.25 * a.length, 0.6 * a.tip, t));
-  if (a.root == a.tip) sites.push_back(OutlineSite({a.root / 2, -at}, std::fmod(a.angle_deg + 90, 360.0), a.root, 0.3 * a.length, t));
+  if (a.root == a.tip)
+    sites.push_back(OutlineSite({a.root / 2, -at}, std::fmod(a.angle_deg + 90, 360.0), a.root, 0.3 * a.length, t));
 }
 
 }  // namespace

@@ -40,8 +40,8 @@ PartShape BuildT(Rng& rng, const ShapeLimits& k) {
   }
   if (rng.Uniform() < 0.5) EndHoles(rng, size / 2 - bar, depth / 2 - bar / 2, bar, t, cuts);
   s.csg = Difference(solid, std::move(cuts));
-  s.what = fmt::format("a T, {} × {} mm, its bar {} mm and its stem {} mm wide", Mm(size), Mm(depth), Mm(bar),
-                       Mm(stem));
+  s.what =
+      fmt::format("a T, {} × {} mm, its bar {} mm and its stem {} mm wide", Mm(size), Mm(depth), Mm(bar), Mm(stem));
   return s;
 }
 
@@ -58,8 +58,8 @@ PartShape AngleBracket(Rng& rng) {
   const double reach = (size - wall) * rng.Uniform(0.3, 0.6);
   if (rng.Uniform() < 0.6) {
     const double e = Draw(rng, 0.003, 0.008), rise = (tall - t) * rng.Uniform(0.4, 0.8);
-    solid.push_back(PrismY(Ccw({{x0 - 0.0005, t - 0.0005}, {x0 + reach, t - 0.0005}, {x0 - 0.0005, t + rise}}),
-                           -e / 2, e / 2));
+    solid.push_back(
+        PrismY(Ccw({{x0 - 0.0005, t - 0.0005}, {x0 + reach, t - 0.0005}, {x0 - 0.0005, t + rise}}), -e / 2, e / 2));
   }
   std::vector<Json> cuts;
   const double room = std::min(0.2 * depth, (size / 2 - x0 - reach) / 2 - 0.001);
@@ -87,8 +87,8 @@ PartShape BuildL(Rng& rng, const ShapeLimits& k) {
                             Slab(-size / 2, -depth / 2 + a / 2, -size / 2 + b, depth / 2, t)});
   std::vector<Json> cuts;
   if (rng.Uniform() < 0.5)
-    cuts.push_back(CornerCut({-size / 2, -depth / 2}, {1, 0}, {0, 1}, std::min(a, b) * rng.Uniform(0.3, 0.6),
-                             -kOver_m, t + kOver_m));
+    cuts.push_back(CornerCut({-size / 2, -depth / 2}, {1, 0}, {0, 1}, std::min(a, b) * rng.Uniform(0.3, 0.6), -kOver_m,
+                             t + kOver_m));
   if (a >= 0.008 && rng.Uniform() < 0.5)
     for (Json& c : Hole({size / 2 - a, -depth / 2 + a / 2}, a * rng.Uniform(0.18, 0.3), 0, t))
       cuts.push_back(std::move(c));
@@ -104,9 +104,9 @@ PartShape BuildU(Rng& rng, const ShapeLimits& k) {
   s.Bar(base, size);
   s.Bar(prong, depth);
   const double y0 = -depth / 2 + base / 2;
-  const Json solid = Union({Slab(-size / 2, -depth / 2, size / 2, -depth / 2 + base, t),
-                            Slab(-size / 2, y0, -size / 2 + prong, depth / 2, t),
-                            Slab(size / 2 - prong, y0, size / 2, depth / 2, t)});
+  const Json solid =
+      Union({Slab(-size / 2, -depth / 2, size / 2, -depth / 2 + base, t),
+             Slab(-size / 2, y0, -size / 2 + prong, depth / 2, t), Slab(size / 2 - prong, y0, size / 2, depth / 2, t)});
   std::vector<Json> cuts;
   if (rng.Uniform() < 0.4) EndHoles(rng, size / 2 - prong / 2, depth / 2 - prong, prong, t, cuts);
   if (rng.Uniform() < 0.4) {
@@ -128,13 +128,13 @@ PartShape BuildH(Rng& rng, const ShapeLimits& k) {
   const double t = Thickness(rng, k), tBar = rng.Uniform() < 0.5 ? t : Draw(rng, 0.5 * t, 0.85 * t);
   s.Bar(leg, depth);
   s.Bar(bar, span);
-  const Json solid =
-      Union({Slab(-size / 2, -depth / 2, -size / 2 + leg, depth / 2, t), Slab(size / 2 - leg, -depth / 2, size / 2, depth / 2, t),
-             Slab(-size / 2 + leg / 2, -bar / 2, size / 2 - leg / 2, bar / 2, tBar)});
+  const Json solid = Union({Slab(-size / 2, -depth / 2, -size / 2 + leg, depth / 2, t),
+                            Slab(size / 2 - leg, -depth / 2, size / 2, depth / 2, t),
+                            Slab(-size / 2 + leg / 2, -bar / 2, size / 2 - leg / 2, bar / 2, tBar)});
   std::vector<Json> cuts;
-  if (rng.Uniform() < 0.4) cuts = FourCornerCuts(size / 2, depth / 2, leg * rng.Uniform(0.2, 0.45), -kOver_m, t + kOver_m);
-  if (leg <= 0.2 * depth && rng.Uniform() < 0.3)
-    EndHoles(rng, size / 2 - leg / 2, depth / 2 - leg, leg, t, cuts, true);
+  if (rng.Uniform() < 0.4)
+    cuts = FourCornerCuts(size / 2, depth / 2, leg * rng.Uniform(0.2, 0.45), -kOver_m, t + kOver_m);
+  if (leg <= 0.2 * depth && rng.Uniform() < 0.3) EndHoles(rng, size / 2 - leg / 2, depth / 2 - leg, leg, t, cuts, true);
   s.csg = Difference(solid, std::move(cuts));
   const double xLeg = size / 2 - leg / 2;
   for (const double sx : {1.0, -1.0}) {
@@ -191,8 +191,8 @@ PartShape BoxRod(Rng& rng, const ShapeLimits& k, double length) {
     flat -= c;
     for (const double sx : {1.0, -1.0}) {
       const Vec2 a(sx * (w / 2 - c), t), b(sx * w / 2, t - c), along = 0.5 * (a - b);
-      cuts.push_back(PrismY(Ccw({a + along, b - along, {sx * (w / 2 + c), t + c}}), -length / 2 - kOver_m,
-                            length / 2 + kOver_m));
+      cuts.push_back(
+          PrismY(Ccw({a + along, b - along, {sx * (w / 2 + c), t + c}}), -length / 2 - kOver_m, length / 2 + kOver_m));
     }
   }
   if (rng.Uniform() < 0.3)

@@ -39,7 +39,8 @@ std::vector<Bore> RandomHoles(Rng& rng, double hx, double hy, double c) {
       h.radius = std::max(0.0015, 2 * hy * rng.Uniform(0.05, 0.13));
       const double mx = hx - h.radius - kGap_m, my = hy - h.radius - kGap_m;
       h.at = {rng.Uniform(-mx, mx), rng.Uniform(-my, my)};
-      bool fits = mx > 0 && my > 0 && (hx - std::fabs(h.at.x)) + (hy - std::fabs(h.at.y)) >= c + 1.5 * h.radius + kGap_m;
+      bool fits =
+          mx > 0 && my > 0 && (hx - std::fabs(h.at.x)) + (hy - std::fabs(h.at.y)) >= c + 1.5 * h.radius + kGap_m;
       for (const Bore& o : holes) fits = fits && glm::length(o.at - h.at) >= o.radius + h.radius + kGap_m;
       if (fits) holes.push_back(h);
     }
@@ -125,7 +126,8 @@ PartShape BuildHexagon(Rng& rng, const ShapeLimits&) {
   }
   s.csg = Difference(Union(std::move(solid)), std::move(cuts));
   for (int i = 0; i < 3; ++i)
-    s.sites.push_back(TopSite({(inner + apothem) / 2, 0}, (apothem - inner) / 2 - 0.001, t, 30.0 * rng.UniformInt(0, 11)));
+    s.sites.push_back(
+        TopSite({(inner + apothem) / 2, 0}, (apothem - inner) / 2 - 0.001, t, 30.0 * rng.UniformInt(0, 11)));
   s.sites.push_back(OutlineSite({apothem, 0}, 30.0 + 60.0 * rng.UniformInt(0, 5), apothem - inner - 0.001, 0.5 * r, t));
   s.what = fmt::format("a hexagon, {} mm across its corners{}", Mm(2 * r), extra);
   return s;
@@ -185,7 +187,8 @@ PartShape BuildDisc(Rng& rng, const ShapeLimits&) {
     const double top = t + Draw(rng, 0.004, std::min(0.02, 0.04 - t));
     solid.push_back(Cylinder({0, 0, t - 0.0005}, {0, 0, top}, inner));
     if (rng.Uniform() < 0.5) cuts = Hole({0, 0}, inner * rng.Uniform(0.3, 0.6), 0, top);
-    s.what = fmt::format("a disc {} mm across and {} mm thick with a hub {} mm across", Mm(2 * r), Mm(t), Mm(2 * inner));
+    s.what =
+        fmt::format("a disc {} mm across and {} mm thick with a hub {} mm across", Mm(2 * r), Mm(t), Mm(2 * inner));
   } else {  // a disc under a cone
     inner = r * rng.Uniform(0.5, 0.85);
     const double top = t + Draw(rng, 0.005, std::min(0.02, 0.04 - t));

@@ -39,9 +39,9 @@ std::optional<Feature> BossAt(const PartShape& s, const FeatureSite& site, doubl
   const bool cone = rng.Uniform() < 0.4;
   Json boss = cone ? Cone(Vec3(site.at, 0), r, Vec3(site.at, top), r * rng.Uniform(0.4, 0.8))
                    : Cylinder(Vec3(site.at, 0), Vec3(site.at, top), r);
-  return Feature{Union({s.csg, Placed(std::move(boss), site.frame_deg)}),
-                 fmt::format("a {}boss {} mm across and {} mm tall", cone ? "conical " : "", Mm(2 * r),
-                             Mm(top - site.topZ_m))};
+  return Feature{
+      Union({s.csg, Placed(std::move(boss), site.frame_deg)}),
+      fmt::format("a {}boss {} mm across and {} mm tall", cone ? "conical " : "", Mm(2 * r), Mm(top - site.topZ_m))};
 }
 
 // A notch cut into the outline, through the part's whole height.

@@ -54,8 +54,7 @@ Json CornerCut(const Vec2& corner, const Vec2& e1, const Vec2& e2, double c, dou
 std::vector<Json> FourCornerCuts(double hx, double hy, double c, double z0, double z1) {
   std::vector<Json> cuts;
   for (const double sx : {1.0, -1.0})
-    for (const double sy : {1.0, -1.0})
-      cuts.push_back(CornerCut({sx * hx, sy * hy}, {-sx, 0}, {0, -sy}, c, z0, z1));
+    for (const double sy : {1.0, -1.0}) cuts.push_back(CornerCut({sx * hx, sy * hy}, {-sx, 0}, {0, -sy}, c, z0, z1));
   return cuts;
 }
 
@@ -76,15 +75,15 @@ FeatureSite OutlineSite(const Vec2& at, double frame_deg, double room_m, double 
 }
 
 FeatureSite EdgeSite(const Vec2& world, int quarterTurns, double room_m, double span_m, double topZ_m) {
-  return OutlineSite(InQuarterFrame(world, quarterTurns), 90.0 * (((quarterTurns % 4) + 4) % 4), room_m, span_m, topZ_m);
+  return OutlineSite(InQuarterFrame(world, quarterTurns), 90.0 * (((quarterTurns % 4) + 4) % 4), room_m, span_m,
+                     topZ_m);
 }
 
 double Thickness(Rng& rng, const ShapeLimits& k) { return Draw(rng, 0.006, k.thin ? 0.015 : 0.020); }
 
 std::vector<Json> Hole(const Vec2& at, double radius, double sink, double topZ) {
   std::vector<Json> cuts = {Cylinder(Vec3(at, -kOver_m), Vec3(at, topZ + kOver_m), radius)};
-  if (sink > 0)
-    cuts.push_back(Cone(Vec3(at, topZ - sink), radius, Vec3(at, topZ + kOver_m), radius + sink + kOver_m));
+  if (sink > 0) cuts.push_back(Cone(Vec3(at, topZ - sink), radius, Vec3(at, topZ + kOver_m), radius + sink + kOver_m));
   return cuts;
 }
 

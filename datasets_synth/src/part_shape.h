@@ -17,10 +17,10 @@ namespace etalon::parts {
 struct FeatureSite {
   Vec2 at{0.0};
   double frame_deg = 0;
-  double room_m = 0;   // hole or boss: the radius that stays inside the material; notch: the material's depth
-  double span_m = 0;   // notch: the widest cut the edge takes
-  double topZ_m = 0;   // the height of the top face there
-  bool edge = false;   // on the outline, outward along the frame's +X: a notch site
+  double room_m = 0;  // hole or boss: the radius that stays inside the material; notch: the material's depth
+  double span_m = 0;  // notch: the widest cut the edge takes
+  double topZ_m = 0;  // the height of the top face there
+  bool edge = false;  // on the outline, outward along the frame's +X: a notch site
 };
 
 struct PartShape {

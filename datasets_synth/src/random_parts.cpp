@@ -39,13 +39,22 @@ struct Family {
 
 const std::vector<Family>& Families(bool thin) {
   using namespace parts;
-  static const std::vector<Family> all = {
-      {"t", BuildT},         {"l", BuildL},         {"u", BuildU},          {"h", BuildH},         {"frame", BuildFrame},
-      {"rod", BuildRod},     {"plate", BuildPlate}, {"cross", BuildCross},  {"star", BuildStar},   {"fork", BuildFork},
-      {"hexagon", BuildHexagon}, {"triangle", BuildTriangle}, {"disc", BuildDisc}};
-  static const std::vector<Family> bars = {{"t", BuildT},       {"l", BuildL},         {"u", BuildU},
-                                           {"h", BuildH},       {"frame", BuildFrame}, {"rod", BuildRod},
-                                           {"cross", BuildCross}, {"star", BuildStar}, {"fork", BuildFork}};
+  static const std::vector<Family> all = {{"t", BuildT},
+                                          {"l", BuildL},
+                                          {"u", BuildU},
+                                          {"h", BuildH},
+                                          {"frame", BuildFrame},
+                                          {"rod", BuildRod},
+                                          {"plate", BuildPlate},
+                                          {"cross", BuildCross},
+                                          {"star", BuildStar},
+                                          {"fork", BuildFork},
+                                          {"hexagon", BuildHexagon},
+                                          {"triangle", BuildTriangle},
+                                          {"disc", BuildDisc}};
+  static const std::vector<Family> bars = {{"t", BuildT},         {"l", BuildL},         {"u", BuildU},
+                                           {"h", BuildH},         {"frame", BuildFrame}, {"rod", BuildRod},
+                                           {"cross", BuildCross}, {"star", BuildStar},   {"fork", BuildFork}};
   return thin ? bars : all;
 }
 
@@ -103,7 +112,8 @@ RandomPart Assemble(const RandomBankOptions& o, int index, const char* family, c
 
 std::string CheckedBounds(const RandomPart& p, const Bounds3& b) {
   if (!b.IsBounded() || b.IsEmpty()) return "its solid is unbounded or empty";
-  if (std::fabs(b.lo.z) > kTolerance_m) return fmt::format("it does not stand on z = 0: its lowest point is at {} m", b.lo.z);
+  if (std::fabs(b.lo.z) > kTolerance_m)
+    return fmt::format("it does not stand on z = 0: its lowest point is at {} m", b.lo.z);
   if (b.hi.z < kHeightMin_m - kTolerance_m || b.hi.z > kHeightMax_m + kTolerance_m)
     return fmt::format("its height {} m is outside [{}, {}] m", b.hi.z, kHeightMin_m, kHeightMax_m);
   const double size = std::max(b.hi.x - b.lo.x, b.hi.y - b.lo.y);

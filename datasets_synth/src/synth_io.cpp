@@ -26,31 +26,32 @@ namespace {
 
 nlohmann::json OptionsJson(const SynthOptions& o) {
   nlohmann::json j = {{"seed", o.seed},
-          {"count", o.count},
-          {"object_free", o.objectFree},
-          {"width", o.width},
-          {"height", o.height},
-          {"distance_m", {o.distanceMin_m, o.distanceMax_m}},
-          {"tilt_max_deg", o.tiltMax_deg},
-          {"horizon_margin_deg", o.horizonMargin_deg},
-          {"span_px_at_640x480", {o.spanMin_px, o.spanMax_px}},
-          {"belt_offset_max_m", o.beltOffsetMax_m},
-          {"margin_fraction", o.marginFraction},
-          {"shadow_inside_min", o.shadowInsideMin},
-          {"sun_elevation_deg", {o.sunElevationMin_deg, o.sunElevationMax_deg}},
-          {"place_time_sun_fraction", o.placeTimeSunFraction},
-          {"diffuse_ratio", {o.diffuseRatioMin, o.diffuseRatioMax}},
-          {"tau0", {o.tau0Min, o.tau0Max}},
-          {"ground_albedo", {o.groundAlbedoMin, o.groundAlbedoMax}},
-          {"supersample", o.supersample},
-          {"povray", o.povray},
-          {"psf_sigma_px", {o.psfSigmaMin, o.psfSigmaMax}},
-          {"noise_sigma", {o.noiseMin, o.noiseMax}},
-          {"white_level", o.whiteLevel},
-          {"exposure_jitter", o.exposureJitter},
-          {"search_azimuth_step_deg", o.searchAzimuthStep_deg}};
+                      {"count", o.count},
+                      {"object_free", o.objectFree},
+                      {"width", o.width},
+                      {"height", o.height},
+                      {"distance_m", {o.distanceMin_m, o.distanceMax_m}},
+                      {"tilt_max_deg", o.tiltMax_deg},
+                      {"horizon_margin_deg", o.horizonMargin_deg},
+                      {"span_px_at_640x480", {o.spanMin_px, o.spanMax_px}},
+                      {"belt_offset_max_m", o.beltOffsetMax_m},
+                      {"margin_fraction", o.marginFraction},
+                      {"shadow_inside_min", o.shadowInsideMin},
+                      {"sun_elevation_deg", {o.sunElevationMin_deg, o.sunElevationMax_deg}},
+                      {"place_time_sun_fraction", o.placeTimeSunFraction},
+                      {"diffuse_ratio", {o.diffuseRatioMin, o.diffuseRatioMax}},
+                      {"tau0", {o.tau0Min, o.tau0Max}},
+                      {"ground_albedo", {o.groundAlbedoMin, o.groundAlbedoMax}},
+                      {"supersample", o.supersample},
+                      {"povray", o.povray},
+                      {"psf_sigma_px", {o.psfSigmaMin, o.psfSigmaMax}},
+                      {"noise_sigma", {o.noiseMin, o.noiseMax}},
+                      {"white_level", o.whiteLevel},
+                      {"exposure_jitter", o.exposureJitter},
+                      {"search_azimuth_step_deg", o.searchAzimuthStep_deg}};
   if (o.randomBank)
-    j["random_bank"] = {{"count", o.randomBank->count}, {"seed", o.randomBank->seed}, {"thin_parts", o.randomBank->thinParts}};
+    j["random_bank"] = {
+        {"count", o.randomBank->count}, {"seed", o.randomBank->seed}, {"thin_parts", o.randomBank->thinParts}};
   return j;
 }
 

@@ -80,20 +80,20 @@ nlohmann::json CurvedShapes() {
   const nlohmann::json dome = nlohmann::json::parse(R"({"name": "dome", "csg": {"intersection": [
       {"ellipsoid": {"center": [0, 0, 0], "radii": [0.04, 0.03, 0.035]}},
       {"box": {"min": [-0.05, -0.05, 0], "max": [0.05, 0.05, 0.05]}}]}})");
-  const nlohmann::json dented = {
-      {"name", "dented"},
-      {"csg", {{"intersection",
-                {{{"box", {{"min", {-0.03, -0.03, 0}}, {"max", {0.03, 0.03, 0.05}}}}},
-                 {{"complement", {{"sphere", {{"center", {0, 0, 0.05}}, {"radius", 0.025}}}}}}}}}}};
-  const nlohmann::json egg = {{"name", "egg"},
-                              {"csg",
-                               {{"sphere", {{"center", {0, 0, 0}}, {"radius", 1}}},
-                                {"transform", {{"scale", {0.035, 0.015, 0.015}},
-                                               {"rotate_deg", {0, 30, 40}},
-                                               {"translate", {0, 0, 0.03}}}}}}};
+  const nlohmann::json dented = {{"name", "dented"},
+                                 {"csg",
+                                  {{"intersection",
+                                    {{{"box", {{"min", {-0.03, -0.03, 0}}, {"max", {0.03, 0.03, 0.05}}}}},
+                                     {{"complement", {{"sphere", {{"center", {0, 0, 0.05}}, {"radius", 0.025}}}}}}}}}}};
+  const nlohmann::json egg = {
+      {"name", "egg"},
+      {"csg",
+       {{"sphere", {{"center", {0, 0, 0}}, {"radius", 1}}},
+        {"transform", {{"scale", {0.035, 0.015, 0.015}}, {"rotate_deg", {0, 30, 40}}, {"translate", {0, 0, 0.03}}}}}}};
   const nlohmann::json leaning = {
       {"name", "leaning"},
-      {"csg", {{"cone", {{"base", {0, 0, 0}}, {"base_radius", 0.025}, {"top", {0.02, 0.01, 0.05}}, {"top_radius", 0.01}}}}}};
+      {"csg",
+       {{"cone", {{"base", {0, 0, 0}}, {"base_radius", 0.025}, {"top", {0.02, 0.01, 0.05}}, {"top_radius", 0.01}}}}}};
   return {{"camera", TiltedCamera(Vec3(0, 0, 0.02), 0.3, 50, 120, 45)},
           {"sun", {{"azimuth_deg", 60}, {"elevation_deg", 55}}},
           {"ground", {{"height", 0}, {"albedo", 0.3}}},
@@ -165,11 +165,12 @@ class CyclesCrossCheck : public ::testing::Test {
     const int agree = cv::countNonZero((e.id == ids) & away);
     const int all = cv::countNonZero(e.id == ids);
     const double agreement = static_cast<double>(agree) / std::max(considered, 1);
-    std::cout << fmt::format(
-        "[ cycles   ] {:<14} agreement {:.4f} % of {} px away from edges; {:.4f} % of all {} px\n", name,
-        100 * agreement, considered, 100.0 * all / static_cast<double>(ids.total()), ids.total());
+    std::cout << fmt::format("[ cycles   ] {:<14} agreement {:.4f} % of {} px away from edges; {:.4f} % of all {} px\n",
+                             name, 100 * agreement, considered, 100.0 * all / static_cast<double>(ids.total()),
+                             ids.total());
     for (size_t k = 0; k < scene.objects().size(); ++k)
-      EXPECT_GT(cv::countNonZero(e.id == static_cast<std::uint16_t>(k + 2)), 300) << "object " << k << " hardly visible";
+      EXPECT_GT(cv::countNonZero(e.id == static_cast<std::uint16_t>(k + 2)), 300)
+          << "object " << k << " hardly visible";
     EXPECT_GE(agreement, 0.99) << name;
   }
 

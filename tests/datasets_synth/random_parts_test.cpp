@@ -152,8 +152,8 @@ TEST(RandomParts, EveryFamilyAndSymmetryOccurs) {
     const std::vector<std::string>& all = RandomPartFamilies(thin);
     EXPECT_EQ(families, std::set<std::string>(all.begin(), all.end())) << (thin ? "thin bank" : "bank");
     // The thin bank has no hexagons, triangles or discs: its 60°, 72° and 120° come from stars alone.
-    const std::vector<double> expected = thin ? std::vector<double>{90, 180, 360}
-                                              : std::vector<double>{0, 60, 72, 90, 120, 180, 360};
+    const std::vector<double> expected =
+        thin ? std::vector<double>{90, 180, 360} : std::vector<double>{0, 60, 72, 90, 120, 180, 360};
     for (const double s : expected) EXPECT_TRUE(symmetries.count(s)) << s;
     if (thin) {
       EXPECT_TRUE(symmetries.count(60) + symmetries.count(72) + symmetries.count(120) > 0);

@@ -12,7 +12,7 @@
 
 namespace etalon::search {
 
-std::vector<Candidate> Search::CoarsePass(const std::vector<HypothesisCell>& cells, int pass, double coarseStep_deg) {
+std::vector<Candidate> Search::CoarsePass(const std::vector<HypothesisCell>& cells, int pass, int level) {
   struct Task {
     int model;
     double azimuth;
@@ -21,10 +21,10 @@ std::vector<Candidate> Search::CoarsePass(const std::vector<HypothesisCell>& cel
   std::vector<Task> tasks;
   for (size_t m = 0; m < models_.size(); ++m) {
     const double symmetry = models_[m].model->symmetry_deg;
-    for (double a : SweepAzimuths(CoarseSpec(conditions_.search, symmetry, coarseStep_deg), symmetry))
+    const double step = CoarseStep(static_cast<int>(m), pass);
+    for (double a : SweepAzimuths(CoarseSpec(conditions_.search, symmetry, step), symmetry))
       for (size_t c = 0; c < cells.size(); ++c) tasks.push_back({static_cast<int>(m), a, static_cast<int>(c)});
   }
-  const int level = coarsestLevel_;
   const bool dump = !options_.dumpDir.empty();
   std::vector<std::vector<Match>> taskMatches(tasks.size());
   tbb::parallel_for(size_t(0), tasks.size(), [&](size_t i) {
@@ -72,7 +72,7 @@ std::vector<HypothesisCell> Search::PlacesFound(const std::vector<Candidate>& po
     if (near) continue;
     const auto g = GroundPointAt(stage_.camera, groundZ_, c.position_px);
     if (!g) continue;
-    const double r = 0.5 * objectPx + 3.0 * std::ldexp(1.0, coarsestLevel_);
+    const double r = 0.5 * objectPx + 3.0 * std::ldexp(1.0, localiseLevel_);
     places.push_back({cv::Rect2d(c.position_px.x - r, c.position_px.y - r, 2 * r, 2 * r) & cv::Rect2d(region_), *g});
   }
   return places;
@@ -92,19 +92,27 @@ bool Search::PlacesDiffer(const std::vector<HypothesisCell>& places) const {
 }
 
 std::vector<Candidate> Search::CoarsePasses() {
-  // The first pass only localises: it sweeps in localiseStep_deg (a coarse level cannot resolve a 5° step
-  // of a part a few tens of pixels wide anyway); the second pass sweeps in sweepStep_deg at the places found.
+  // The first pass only localises: it sweeps in each type's localising step (a coarse level cannot resolve
+  // a 5° step of a part a few tens of pixels wide anyway); the second pass sweeps in each type's sweep step
+  // at the places found.
   const bool localiseCoarsely = options_.pyramid && options_.localiseStep_deg > conditions_.search.azimuthStep_deg;
-  std::vector<Candidate> pool = CoarsePass(cells_, 1, options_.pyramid ? options_.localiseStep_deg : 0.0);
+  std::vector<Candidate> pool = CoarsePass(cells_, 1, localiseLevel_);
   // Second pass (re-render at the found ground position): the appearance of a part depends on where it
   // stands — perspective changes its scale and the side it shows. The sweep is repeated with hypotheses at
   // the best distinct places found, if they are seen from a direction noticeably different from the first
-  // pass's hypothesis (or the first pass swept coarser than the azimuth step).
+  // pass's hypothesis, or the first pass swept coarser than the azimuth step, or thin features need a finer
+  // level than the first pass's.
   const std::vector<HypothesisCell> places = PlacesFound(pool);
-  if ((localiseCoarsely || PlacesDiffer(places)) && !places.empty()) {
-    std::vector<Candidate> second = CoarsePass(places, 2, options_.pyramid ? options_.sweepStep_deg : 0.0);
+  const bool finerLevel = coarsestLevel_ < localiseLevel_;
+  if ((localiseCoarsely || finerLevel || PlacesDiffer(places)) && !places.empty()) {
+    std::vector<Candidate> second = CoarsePass(places, 2, coarsestLevel_);
+    // Scores of different levels do not compare: at a finer level the first pass has only localised.
+    if (finerLevel) pool.clear();
     pool.insert(pool.end(), second.begin(), second.end());
     result_.secondPass = true;
+  } else if (finerLevel) {
+    coarsestLevel_ = localiseLevel_;  // no place to sweep: the candidates are the first pass's
+    result_.coarsestLevel = coarsestLevel_;
   }
   return pool;
 }

@@ -49,12 +49,21 @@ void Search::RefineLevels(std::vector<Candidate>& keep) {
     tbb::parallel_for(size_t(0), keep.size(), [&](size_t i) { RefineAt(keep[i], level, 1, radius); });
     for (Candidate& c : keep) c.levelScores.push_back(c.score);
     SortByScore(keep);
-    // Prune: finer levels confirm fewer candidates — half of them, never fewer than two, and never one
-    // whose score is within `pruneMargin` of the best.
+    // Prune: finer levels confirm fewer candidates — half of them, never fewer than two, never one whose
+    // score is within `pruneMargin` of the best, and never a type's best within `typePruneMargin` of it (a
+    // coarser level cannot yet tell a thin part from a similar one: the type decision is left to the
+    // finer levels).
     const size_t n = std::max<size_t>(2, keep.size() / 2);
-    size_t k = keep.size();
-    while (k > n && keep[k - 1].score < keep[0].score - options_.pruneMargin) --k;
-    keep.resize(k);
+    std::vector<Candidate> kept;
+    std::vector<bool> typeSeen(models_.size(), false);
+    for (size_t i = 0; i < keep.size(); ++i) {
+      const double behind = keep[0].score - keep[i].score;
+      const bool typeBest = !typeSeen[static_cast<size_t>(keep[i].model)];
+      typeSeen[static_cast<size_t>(keep[i].model)] = true;
+      if (i < n || behind <= options_.pruneMargin || (typeBest && behind <= options_.typePruneMargin))
+        kept.push_back(keep[i]);
+    }
+    keep = std::move(kept);
   }
 }
 
@@ -108,9 +117,16 @@ void Search::ClimbAzimuth(Candidate& b, int level, int samplesPerSide) {
 void Search::ClimbAndConfirm(std::vector<Candidate>& keep) {
   if (keep.empty()) return;
   // The azimuth climb at the climb level, for the best survivors of distinct types.
+  // Types close to the best are all climbed: at most 3 with typePruneMargin (a thin part and its look-alikes),
+  // else 2 within pruneMargin.
+  const double climbMargin = std::max(options_.pruneMargin, options_.typePruneMargin);
+  const size_t climbTypes = options_.typePruneMargin > 0 ? 3 : 2;
   std::vector<size_t> climb = {0};
-  for (size_t i = 1; i < keep.size() && climb.size() < 2; ++i)
-    if (keep[i].model != keep[0].model && keep[i].score >= keep[0].score - options_.pruneMargin) climb.push_back(i);
+  for (size_t i = 1; i < keep.size() && climb.size() < climbTypes; ++i) {
+    const bool newType =
+        std::none_of(climb.begin(), climb.end(), [&](size_t j) { return keep[j].model == keep[i].model; });
+    if (newType && keep[i].score >= keep[0].score - climbMargin) climb.push_back(i);
+  }
   const int climbLevel = ClimbLevel();
   tbb::parallel_for(size_t(0), climb.size(), [&](size_t i) { ClimbAzimuth(keep[climb[i]], climbLevel, 1); });
   // The full-resolution confirmation: the survivors re-rendered at level 0 with the final sensor-area

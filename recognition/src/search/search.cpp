@@ -1,9 +1,11 @@
 #include "search.h"
 
 #include <fmt/format.h>
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "etalon/core/error.h"
 #include "etalon/pyramid/image_pyramid.h"
@@ -36,6 +38,7 @@ Search::Search(const cv::Mat& photo, int bitDepth, const Conditions& conditions,
 RecognitionResult Search::Run() {
   MeasurePhoto();
   PlanHypotheses();
+  MeasureShapes();
   ChooseLevels();
   const auto tSweep = Clock::now();
   std::vector<Candidate> pool = CoarsePasses();
@@ -80,27 +83,83 @@ void Search::PlanHypotheses() {
   result_.hypothesisCells = static_cast<int>(cells_.size());
 }
 
-void Search::ChooseLevels() {
-  // The coarsest level: the largest candidate still spans minObjectPx there.
+void Search::MeasureShapes() {
+  // Each candidate at the region's centre, azimuth 0: its footprint's diagonal (with the shadow) and —
+  // for the shape-adaptive search — its thickness and reach, measured on its object mask rendered at full
+  // resolution (level 1 for a part over 96 px, where a level-1 pixel still resolves a 6 px feature).
   const Camera& camera = stage_.camera;
   const Vec2 centre(region_.x + 0.5 * (region_.width - 1), region_.y + 0.5 * (region_.height - 1));
   const Vec3 ground = *GroundPointAt(camera, groundZ_, centre);
-  for (const LoadedModel& m : models_) {
-    const Placement candidate{m.model.get(), ground, 0.0};
+  shapes_.assign(models_.size(), ShapeScale{});
+  tbb::parallel_for(size_t(0), models_.size(), [&](size_t m) {
+    const Placement candidate{models_[m].model.get(), ground, 0.0};
     const Scene scene = PlaceOnStage(stage_, {&candidate, 1});
     const cv::Rect footprint = ProjectedFootprint(scene, 0, false, 0);
-    maxDiameter_px_ = std::max(maxDiameter_px_, std::hypot(footprint.width, footprint.height));
-  }
-  int level = 0;
+    ShapeScale& s = shapes_[m];
+    const double diameter = std::hypot(footprint.width, footprint.height);
+    if (options_.pyramid && options_.shapeAdaptive) {
+      const int level = diameter > 96 ? 1 : 0;
+      const Reference ref = RenderAt(static_cast<int>(m), Pose{ground, 0.0}, level, 1);
+      const double pixel = std::ldexp(1.0, level);
+      s = MeasureShape(ref.objectMask, pixel,
+                       Vec2((ref.origin_px.x - ref.rect.x) / pixel, (ref.origin_px.y - ref.rect.y) / pixel));
+    }
+    s.diameter_px = diameter;
+  });
+  for (const ShapeScale& s : shapes_) maxDiameter_px_ = std::max(maxDiameter_px_, s.diameter_px);
+}
+
+void Search::ChooseLevels() {
+  // The coarsest level: the largest candidate still spans minObjectPx there — and, shape-adaptively, every
+  // candidate's typical feature still spans minFeaturePx.
+  const Camera& camera = stage_.camera;
+  int level = 0, featureLevel = 0;
   if (options_.pyramid) {
     level = options_.coarsestLevel >= 0 ? options_.coarsestLevel : 0;
-    if (options_.coarsestLevel < 0)
-      while (level < options_.maxLevel && maxDiameter_px_ / std::ldexp(1.0, level + 1) >= options_.minObjectPx) ++level;
+    if (options_.coarsestLevel < 0) {
+      ShapeScale largest;
+      largest.diameter_px = maxDiameter_px_;
+      largest.thickness_px = std::numeric_limits<double>::infinity();
+      level = CoarsestLevelFor(largest, options_.maxLevel, options_.minObjectPx, 0.0);
+    }
     while (level > 0 && (camera.width() >> level) < 24) --level;
+    featureLevel = level;
+    if (options_.coarsestLevel < 0 && options_.shapeAdaptive) {
+      const int sizeLevel = level;
+      for (const ShapeScale& s : shapes_) {
+        ShapeScale features = s;
+        features.diameter_px = std::numeric_limits<double>::infinity();
+        featureLevel = std::min(featureLevel, CoarsestLevelFor(features, sizeLevel, 0.0, options_.minFeaturePx));
+        level = std::min(level, CoarsestLevelFor(features, sizeLevel, 0.0, options_.minLocaliseFeaturePx));
+      }
+    }
   }
-  coarsestLevel_ = level;
-  result_.coarsestLevel = level;
-  pyramid_ = BuildPyramid(linear_, level + 1);
+  localiseLevel_ = level;
+  coarsestLevel_ = featureLevel;
+  result_.coarsestLevel = featureLevel;
+  for (size_t m = 0; m < models_.size(); ++m) {
+    TypePlan plan;
+    plan.type = ModelOf(static_cast<int>(m)).name;
+    plan.diameter_px = shapes_[m].diameter_px;
+    plan.thickness_px = shapes_[m].thickness_px;
+    plan.reach_px = shapes_[m].reach_px;
+    plan.localiseStep_deg = CoarseStep(static_cast<int>(m), 1);
+    plan.sweepStep_deg = CoarseStep(static_cast<int>(m), 2);
+    result_.plans.push_back(plan);
+  }
+  pyramid_ = BuildPyramid(linear_, localiseLevel_ + 1);
+}
+
+double Search::CoarseStep(int model, int pass) const {
+  // Without the pyramid both passes sweep the azimuth step itself.
+  if (!options_.pyramid) return 0.0;
+  const double step = pass == 1 ? options_.localiseStep_deg : options_.sweepStep_deg;
+  if (!options_.shapeAdaptive || step <= 0) return step;
+  // A half step may turn the farthest feature by `turn` × its thickness: step = 2·turn·thickness/reach.
+  const double turn = pass == 1 ? options_.localiseTurn : options_.sweepTurn;
+  if (turn <= 0) return step;
+  const double limit_deg = Degrees(2.0 * turn * shapes_[static_cast<size_t>(model)].TurnScale());
+  return SnapAzimuthStep(std::min(step, limit_deg), conditions_.search.azimuthStep_deg);
 }
 
 Reference Search::RenderAt(int model, const Pose& pose, int level, int samplesPerSide) {

@@ -2,7 +2,8 @@
 //
 //   MeasurePhoto      photometry (linear luminance) and the photo's PSF and noise (§6.2.4)
 //   PlanHypotheses    the search region and its hypothesis cells (hypotheses.cpp)
-//   ChooseLevels      the coarsest pyramid level and the photo's pyramid (§6.2.3)
+//   MeasureShapes     each type's thickness and reach at the photo's scale (shape_scale.h)
+//   ChooseLevels      the coarsest pyramid level, each type's coarse steps, the photo's pyramid (§6.2.3)
 //   CoarsePasses      the coarse sweeps over types × azimuths × cells (coarse_passes.cpp)
 //   SelectCandidates  the candidate pool that goes on to finer levels (candidate_pool.cpp)
 //   RefineLevels      coarse to fine: re-render at the implied ground point, re-match, prune (refine.cpp)
@@ -23,6 +24,7 @@
 #include "etalon/renderer/stage.h"
 #include "hypotheses.h"
 #include "reference_match.h"
+#include "shape_scale.h"
 
 namespace etalon::search {
 
@@ -43,9 +45,12 @@ class Search {
  private:
   void MeasurePhoto();
   void PlanHypotheses();
+  void MeasureShapes();
   void ChooseLevels();
   std::vector<Candidate> CoarsePasses();
-  std::vector<Candidate> CoarsePass(const std::vector<HypothesisCell>& cells, int pass, double coarseStep_deg);
+  std::vector<Candidate> CoarsePass(const std::vector<HypothesisCell>& cells, int pass, int level);
+  // Model `model`'s azimuth step in coarse pass 1 (localising) or 2 (the sweep at the places found).
+  double CoarseStep(int model, int pass) const;
   std::vector<HypothesisCell> PlacesFound(const std::vector<Candidate>& pool) const;
   bool PlacesDiffer(const std::vector<HypothesisCell>& places) const;
   std::vector<Candidate> SelectCandidates(std::vector<Candidate> pool) const;
@@ -83,9 +88,14 @@ class Search {
   // The plan.
   cv::Rect region_;
   std::vector<HypothesisCell> cells_;
-  double maxDiameter_px_ = 0;  // the largest candidate's image diagonal at the first hypothesis
+  double maxDiameter_px_ = 0;       // the largest candidate's image diagonal at the first hypothesis
+  std::vector<ShapeScale> shapes_;  // each model's image measured at the region's centre (shape_scale.h)
+  // The first (localising) pass runs at localiseLevel_, where the largest candidate spans minObjectPx; the
+  // candidates start at coarsestLevel_ (≤ localiseLevel_), where every type's typical feature still spans
+  // minFeaturePx — the second pass runs there. The two are equal for compact parts.
+  int localiseLevel_ = 0;
   int coarsestLevel_ = 0;
-  std::vector<cv::Mat> pyramid_;  // the photo's pyramid, levels 0 … coarsestLevel_
+  std::vector<cv::Mat> pyramid_;  // the photo's pyramid, levels 0 … localiseLevel_
   // Results and counters.
   RecognitionResult result_;
   WorkCounters counters_;

@@ -35,10 +35,10 @@ enum class CyclesMode {
 
 struct CyclesExportOptions {
   CyclesMode mode = CyclesMode::kPhoto;
-  int samples = 64;  // paths per pixel (kPhoto)
-  int threads = 1;   // Cycles threads
-  int seed = 0;      // Cycles' sampling seed
-  int bounces = 4;   // diffuse and glossy bounces (interreflections between the part and the belt)
+  int samples = 64;   // paths per pixel (kPhoto)
+  int threads = 1;    // Cycles threads
+  int seed = 0;       // Cycles' sampling seed
+  int bounces = 4;    // diffuse and glossy bounces (interreflections between the part and the belt)
   double tau0 = 0.3;  // the vertical optical depth at 550 nm (conditions `atmosphere.tau0`): the sky's aerosol
   double silhouetteTolerance_px = 0.1;  // curved surfaces are meshed finely enough for this at the camera
   std::string photoFile, indexFile;     // where the script writes its EXR files (absolute paths)

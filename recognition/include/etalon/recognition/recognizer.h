@@ -22,6 +22,7 @@ struct RecognizeOptions {
   int topK = 6;                   // candidates kept after the coarse sweep besides each type's best (never only one)
   int perType = 2;                // each type's best distinct azimuths kept after the coarse sweep
   double pruneMargin = 0.05;      // finer levels keep every candidate this close to the best
+  double typePruneMargin = 0.15;  // … and every type's best candidate this close (0: none kept for its type)
   double earlyStopScore = 0.97;   // a coarse maximum this high, clearly ahead of other types, keeps 2 candidates
   double detectThreshold = 0.55;  // below: detected = false (calibrated on object-free photos, docs/recognition.md)
   bool psfAdaptation = true;      // false: references are not blurred (the §6.2.4 baseline)
@@ -39,6 +40,18 @@ struct RecognizeOptions {
   // level 1 then walks the azimuth step's own grid. 0: the azimuth step itself.
   double localiseStep_deg = 90;
   double sweepStep_deg = 15;
+  // The search follows the part's shape (docs/recognition.md "Shape-adaptive coarse passes"): each type's
+  // thickness and reach are measured on a rendering of it at the photo's scale; the candidates start at the
+  // coarsest level where every type's typical feature spans ≥ minFeaturePx (and the largest part
+  // minObjectPx), and the first (localising) pass runs where it spans ≥ minLocaliseFeaturePx (≤ minFeaturePx
+  // makes it the same level). Each type's coarse steps (at most the two above) turn its farthest feature by
+  // at most localiseTurn (first pass; 0: no limit) and sweepTurn (second pass) times its thickness per half
+  // step. shapeAdaptive = false: the level by size only, every type in localiseStep_deg and sweepStep_deg.
+  bool shapeAdaptive = true;
+  double minFeaturePx = 2.5;
+  double minLocaliseFeaturePx = 2.5;
+  double localiseTurn = 0;
+  double sweepTurn = 0.14;
   double secondPlaceMargin =
       0.1;  // a second place gets the full sweep when its first-pass score is this close to the best
   double maxScaleChange = 0.25;  // hypothesis cells are split until the object's scale varies less than this
@@ -54,6 +67,14 @@ struct Candidate {
   double score = 0;                 // correlation at the finest level reached
   double jointScore = 0;            // all levels' scores combined (finer levels weigh more)
   std::vector<double> levelScores;  // coarsest first
+};
+
+// How the search swept one candidate type (shape_scale.h): what it measured of the type's image and the
+// coarse steps it chose from that.
+struct TypePlan {
+  std::string type;
+  double diameter_px = 0, thickness_px = 0, reach_px = 0;  // full-resolution px, at the region's centre
+  double localiseStep_deg = 0, sweepStep_deg = 0;          // the first and second coarse passes' steps
 };
 
 struct RecognitionTiming {
@@ -77,7 +98,8 @@ struct RecognitionResult {
   double noiseSigma = 0;
   int coarsestLevel = 0;
   int hypothesisCells = 1;
-  bool secondPass = false;  // the sweep was repeated at the place the first pass found
+  bool secondPass = false;      // the sweep was repeated at the place the first pass found
+  std::vector<TypePlan> plans;  // one per candidate model, in the models' order
   RecognitionTiming timing;
 };
 
