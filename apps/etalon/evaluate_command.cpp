@@ -250,7 +250,7 @@ void AddEvaluateCommand(CLI::App& root, Action& action) {
        "First-pass half step turns a type's farthest feature by at most this × its thickness (default 0: no limit)")
       ->check(CLI::Range(0.0, 100.0));
   c->add_option("--sweep-turn", args->sweepTurn,
-                "Second-pass half step turns a type's farthest feature by at most this × its thickness (default 0.14)")
+                "Second-pass half step turns a type's farthest feature by at most this × its thickness (default 0.2)")
       ->check(CLI::Range(0.0, 100.0));
   c->add_flag("--compare-flat", args->compareFlat,
               "Also run the flat full-resolution search on every photo: print both runs' agreement and the speed-up");

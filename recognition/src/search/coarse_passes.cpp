@@ -72,7 +72,9 @@ std::vector<HypothesisCell> Search::PlacesFound(const std::vector<Candidate>& po
     if (near) continue;
     const auto g = GroundPointAt(stage_.camera, groundZ_, c.position_px);
     if (!g) continue;
-    const double r = 0.5 * objectPx + 3.0 * std::ldexp(1.0, localiseLevel_);
+    // The second pass searches every origin the found match leaves possible: another type matched on a part
+    // of the object may have put its origin anywhere within the object's reach of the true one.
+    const double r = std::max(0.5 * objectPx, maxReach_px_) + 3.0 * std::ldexp(1.0, localiseLevel_);
     places.push_back({cv::Rect2d(c.position_px.x - r, c.position_px.y - r, 2 * r, 2 * r) & cv::Rect2d(region_), *g});
   }
   return places;

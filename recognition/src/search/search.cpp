@@ -86,7 +86,7 @@ void Search::PlanHypotheses() {
 void Search::MeasureShapes() {
   // Each candidate at the region's centre, azimuth 0: its footprint's diagonal (with the shadow) and —
   // for the shape-adaptive search — its thickness and reach, measured on its object mask rendered at full
-  // resolution (level 1 for a part over 96 px, where a level-1 pixel still resolves a 6 px feature).
+  // resolution or a level where it still spans 48 px.
   const Camera& camera = stage_.camera;
   const Vec2 centre(region_.x + 0.5 * (region_.width - 1), region_.y + 0.5 * (region_.height - 1));
   const Vec3 ground = *GroundPointAt(camera, groundZ_, centre);
@@ -98,15 +98,32 @@ void Search::MeasureShapes() {
     ShapeScale& s = shapes_[m];
     const double diameter = std::hypot(footprint.width, footprint.height);
     if (options_.pyramid && options_.shapeAdaptive) {
-      const int level = diameter > 96 ? 1 : 0;
-      const Reference ref = RenderAt(static_cast<int>(m), Pose{ground, 0.0}, level, 1);
+      // Measured at the level where the part spans 48–96 px (at most level 2): fine enough for the level
+      // rule, which asks whether a feature spans minFeaturePx at level ≥ 1; the object only, no shadow.
+      int level = 0;
+      while (level < 2 && diameter / std::ldexp(1.0, level + 1) >= 48) ++level;
+      const auto t0 = Clock::now();
+      ReferenceRequest rq;
+      rq.stage = &stage_;
+      rq.model = &ModelOf(static_cast<int>(m));
+      rq.pose = Pose{ground, 0.0};
+      rq.level = level;
+      rq.margin_px = 2 << level;
+      rq.includeShadow = false;
+      const Reference ref = RenderReference(rq);
+      counters_.renderNs += std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count();
+      counters_.references += 1;
+      counters_.rays += ref.stats.primaryRays + ref.stats.shadowRays;
       const double pixel = std::ldexp(1.0, level);
       s = MeasureShape(ref.objectMask, pixel,
                        Vec2((ref.origin_px.x - ref.rect.x) / pixel, (ref.origin_px.y - ref.rect.y) / pixel));
     }
     s.diameter_px = diameter;
   });
-  for (const ShapeScale& s : shapes_) maxDiameter_px_ = std::max(maxDiameter_px_, s.diameter_px);
+  for (const ShapeScale& s : shapes_) {
+    maxDiameter_px_ = std::max(maxDiameter_px_, s.diameter_px);
+    maxReach_px_ = std::max(maxReach_px_, s.reach_px);
+  }
 }
 
 void Search::ChooseLevels() {

@@ -90,6 +90,7 @@ class Search {
   std::vector<HypothesisCell> cells_;
   double maxDiameter_px_ = 0;       // the largest candidate's image diagonal at the first hypothesis
   std::vector<ShapeScale> shapes_;  // each model's image measured at the region's centre (shape_scale.h)
+  double maxReach_px_ = 0;          // the largest of their reaches
   // The first (localising) pass runs at localiseLevel_, where the largest candidate spans minObjectPx; the
   // candidates start at coarsestLevel_ (≤ localiseLevel_), where every type's typical feature still spans
   // minFeaturePx — the second pass runs there. The two are equal for compact parts.

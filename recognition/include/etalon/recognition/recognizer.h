@@ -51,7 +51,7 @@ struct RecognizeOptions {
   double minFeaturePx = 2.5;
   double minLocaliseFeaturePx = 2.5;
   double localiseTurn = 0;
-  double sweepTurn = 0.14;
+  double sweepTurn = 0.2;
   double secondPlaceMargin =
       0.1;  // a second place gets the full sweep when its first-pass score is this close to the best
   double maxScaleChange = 0.25;  // hypothesis cells are split until the object's scale varies less than this
