@@ -25,6 +25,7 @@ etalon_add_module(NAME recognition
     src/search/hypotheses.cpp
     src/search/reference_match.cpp
     src/search/refine.cpp
+    src/search/photometric_fit.cpp
     src/search/search.cpp
     src/search/shape_scale.cpp
   DEPS etalon::pyramid etalon::renderer opencv_imgproc Eigen3::Eigen TBB::tbb fmt::fmt)

@@ -29,7 +29,7 @@ struct EvaluateArgs {
   int finalSamples = 0;
   double scaleChange = 0;
   double localiseStep = -1, sweepStep = -1;
-  bool noShapeAdaptive = false;
+  bool noShapeAdaptive = false, noPhotometricFit = false;
   double typePrune = -1, minFeature = -1, minLocaliseFeature = -1, localiseTurn = -1, sweepTurn = -1;
 };
 
@@ -65,6 +65,7 @@ RecognizeOptions OptionsOf(const EvaluateArgs& a) {
   if (a.localiseStep >= 0) opt.localiseStep_deg = a.localiseStep;
   if (a.sweepStep >= 0) opt.sweepStep_deg = a.sweepStep;
   opt.shapeAdaptive = !a.noShapeAdaptive;
+  opt.photometricFit = !a.noPhotometricFit;
   if (a.minFeature >= 0) opt.minFeaturePx = a.minFeature;
   if (a.typePrune >= 0) opt.typePruneMargin = a.typePrune;
   if (a.minLocaliseFeature >= 0) opt.minLocaliseFeaturePx = a.minLocaliseFeature;
@@ -232,6 +233,9 @@ void AddEvaluateCommand(CLI::App& root, Action& action) {
   c->add_option("--sweep-step", args->sweepStep,
                 "Azimuth step of the second coarse pass at the places found, degrees (default 15; 0: the azimuth step)")
       ->check(CLI::Range(0.0, 360.0));
+  c->add_flag("--no-photometric-fit", args->noPhotometricFit,
+              "The climb and the confirmation correlate the references as rendered, without fitting the photo's "
+              "sun/sky balance and gains");
   c->add_flag("--no-shape-adaptive", args->noShapeAdaptive,
               "Coarse level by the parts' size and every type in the fixed coarse steps (the search before shape "
               "adaptation)");

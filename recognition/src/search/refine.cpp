@@ -30,6 +30,29 @@ void Search::RefineAt(Candidate& c, int level, int samplesPerSide, double radius
   MatchNear(c, ref, level, radius_px);
 }
 
+void Search::RefineFitAt(Candidate& c, int level, int samplesPerSide, double radius_px) {
+  const auto g = GroundPointAt(stage_.camera, groundZ_, c.position_px);
+  if (!g) {
+    c.score = -1;
+    return;
+  }
+  const Pose pose{*g, c.azimuth_deg};
+  const Reference ref = RenderAt(c.model, pose, level, samplesPerSide);
+  MatchNear(c, ref, level, radius_px);
+  if (!fitLight_ || c.score < 0) return;
+  MatchFitted(c, ref, RenderAt(c.model, pose, level, samplesPerSide, &skyStage_), level, radius_px);
+}
+
+void Search::MatchFitted(Candidate& c, const Reference& ref, const Reference& sky, int level, double radius_px) {
+  const PhotometricFit fit = FitLightComponents(ref, sky, pyramid_[static_cast<size_t>(level)], level, c.position_px);
+  if (!fit.ok) return;
+  Reference fitted = ref;
+  fitted.image = fit.image;
+  Candidate again = c;
+  MatchNear(again, fitted, level, std::min(radius_px, std::ldexp(2.0, level)));
+  if (again.score >= 0) c = again;
+}
+
 void Search::MatchNear(Candidate& c, const Reference& ref, int level, double radius_px) {
   const cv::Rect2d around(c.position_px.x - radius_px, c.position_px.y - radius_px, 2 * radius_px, 2 * radius_px);
   const std::vector<Match> m = MatchReference(ref, pyramid_[static_cast<size_t>(level)], level, around, 1, counters_);
@@ -77,7 +100,7 @@ void Search::ClimbAzimuth(Candidate& b, int level, int samplesPerSide) {
   std::vector<Candidate> cache;  // every evaluated azimuth, re-used when the climb revisits it
   std::mutex cacheMutex;         // the two sides of a bracket are evaluated concurrently
   // The climb compares scores of one kind: the start re-rendered and re-matched at the climb's level too.
-  RefineAt(b, level, samplesPerSide, radius);
+  RefineFitAt(b, level, samplesPerSide, radius);
   cache.push_back(b);
   auto eval = [&](double az) {
     Candidate c;
@@ -88,7 +111,7 @@ void Search::ClimbAzimuth(Candidate& b, int level, int samplesPerSide) {
       c = b;
     }
     c.azimuth_deg = az;
-    RefineAt(c, level, samplesPerSide, radius);
+    RefineFitAt(c, level, samplesPerSide, radius);
     const std::lock_guard<std::mutex> lock(cacheMutex);
     cache.push_back(c);
     return c;
@@ -147,11 +170,11 @@ void Search::ClimbAndConfirm(std::vector<Candidate>& keep) {
       if (options_.reuseSamples)
         ConfirmAt(keep[i], 3.0);
       else
-        RefineAt(keep[i], 0, options_.finalSamplesPerSide, 3.0);
+        RefineFitAt(keep[i], 0, options_.finalSamplesPerSide, 3.0);
     });
     for (Candidate& c : keep) c.levelScores.push_back(c.score);
   } else {
-    RefineAt(keep[0], 0, options_.finalSamplesPerSide, 2.0);
+    RefineFitAt(keep[0], 0, options_.finalSamplesPerSide, 2.0);
     keep[0].levelScores.push_back(keep[0].score);
   }
   SortByScore(keep);

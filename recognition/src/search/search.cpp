@@ -33,6 +33,12 @@ Search::Search(const cv::Mat& photo, int bitDepth, const Conditions& conditions,
   // every reference (placing a candidate on it is the per-reference step).
   stage_ = BuildStage(sd);
   groundZ_ = sd.ground->height;
+  fitLight_ = options.photometricFit && stage_.lighting.sun.has_value();
+  if (fitLight_) {
+    // The sun stays (its shadow shapes the reference's window, which both components must share), dark.
+    skyStage_ = stage_;
+    skyStage_.lighting.sun->irradiance = Rgb(0.0);
+  }
 }
 
 RecognitionResult Search::Run() {
@@ -179,10 +185,10 @@ double Search::CoarseStep(int model, int pass) const {
   return SnapAzimuthStep(std::min(step, limit_deg), conditions_.search.azimuthStep_deg);
 }
 
-Reference Search::RenderAt(int model, const Pose& pose, int level, int samplesPerSide) {
+Reference Search::RenderAt(int model, const Pose& pose, int level, int samplesPerSide, const Stage* stage) {
   const auto t0 = Clock::now();
   ReferenceRequest rq;
-  rq.stage = &stage_;
+  rq.stage = stage ? stage : &stage_;
   rq.model = &ModelOf(model);
   rq.pose = pose;
   rq.level = level;

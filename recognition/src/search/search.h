@@ -23,6 +23,7 @@
 #include "etalon/recognition/recognizer.h"
 #include "etalon/renderer/stage.h"
 #include "hypotheses.h"
+#include "photometric_fit.h"
 #include "reference_match.h"
 #include "shape_scale.h"
 
@@ -59,8 +60,14 @@ class Search {
   void ClimbAzimuth(Candidate& best, int level, int samplesPerSide);
   void Decide(std::vector<Candidate> keep);
 
-  // The reference of model `model` at `pose`, at pyramid `level`, n×n samples per pixel.
-  Reference RenderAt(int model, const Pose& pose, int level, int samplesPerSide);
+  // The reference of model `model` at `pose`, at pyramid `level`, n×n samples per pixel, on `stage`
+  // (nullptr: the photo's stage).
+  Reference RenderAt(int model, const Pose& pose, int level, int samplesPerSide, const Stage* stage = nullptr);
+  // RefineAt, then — with the photometric fit — the sky-only twin rendered and the match redone with the
+  // fitted template (photometric_fit.h).
+  void RefineFitAt(Candidate& c, int level, int samplesPerSide, double radius_px);
+  // Re-matches the candidate with the template fitted from `ref` and its sky-only twin `sky`.
+  void MatchFitted(Candidate& c, const Reference& ref, const Reference& sky, int level, double radius_px);
   // Re-renders the candidate at the ground point its match implies and re-matches it within radius_px.
   void RefineAt(Candidate& c, int level, int samplesPerSide, double radius_px);
   // Matches `ref` (of `level`) within radius_px of the candidate and moves it to the best placement (score −1
@@ -82,6 +89,8 @@ class Search {
   const Clock::time_point start_;
   // The photo's stage and what was measured of the photo.
   Stage stage_;
+  Stage skyStage_;  // the photo's stage without the sun (the photometric fit's second component)
+  bool fitLight_ = false;
   double groundZ_ = 0;
   cv::Mat linear_;          // linear luminance
   double psfSigma_px_ = 0;  // the blur the references are adapted to (0 without PSF adaptation)

@@ -47,6 +47,10 @@ struct RecognizeOptions {
   // makes it the same level). Each type's coarse steps (at most the two above) turn its farthest feature by
   // at most localiseTurn (first pass; 0: no limit) and sweepTurn (second pass) times its thickness per half
   // step. shapeAdaptive = false: the level by size only, every type in localiseStep_deg and sweepStep_deg.
+  // The azimuth climb and the full-resolution confirmation fit the photo's own sun/sky balance and the
+  // part's and belt's gains (photometric_fit.h, docs/recognition.md "Photometric fit"); false: the
+  // references' shading as rendered.
+  bool photometricFit = true;
   bool shapeAdaptive = true;
   double minFeaturePx = 2.5;
   double minLocaliseFeaturePx = 2.5;
