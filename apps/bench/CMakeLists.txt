@@ -2,6 +2,7 @@
 # run-and-score logic it shares with `etalon evaluate`.
 add_library(etalon_bench STATIC
   src/run_case.cpp
+  src/set_index.cpp
   src/bench_sets.cpp
   src/baselines.cpp
   src/sweep.cpp

@@ -1,10 +1,11 @@
-// `etalon bench [--quick | --full] --out DIR`: run time against error over seeded synthetic sets, with the
-// baselines of docs/benchmarks.md in the same run (docs/cli.md).
+// `etalon bench [--quick | --full] --out DIR [--photo-set NAME=DIR]...`: run time against error over seeded
+// synthetic sets and sets read from disk, with the baselines of docs/benchmarks.md in the same run (docs/cli.md).
 #include <fmt/format.h>
 #include <tbb/global_control.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -15,6 +16,7 @@
 #include "etalon/bench/report.h"
 #include "etalon/core/atomic_file.h"
 #include "etalon/core/error.h"
+#include "photo_input.h"
 
 namespace etalon::app {
 namespace {
@@ -26,6 +28,8 @@ struct BenchArgs {
   int threads = 1;
   int repeats = 0;  // 0: 2 in full mode, 1 in quick mode
   std::uint64_t seed = 1;
+  std::vector<std::string> photoSets;  // --photo-set NAME=DIR
+  int limitPhotoSet = 0;               // 0: every case of each photo set
 };
 
 std::string FirstLineWith(const std::string& file, const std::string& key) {
@@ -55,6 +59,7 @@ std::string Duration(double s) {
 BenchSetOptions SetOptionsOf(const BenchArgs& a) {
   BenchSetOptions so;
   so.seed = a.seed;
+  so.randomBankDir = (std::filesystem::path(a.out) / "random_bank").string();
   if (a.full) {
     so.conveyorParts = 32, so.conveyorEmpty = 10, so.landmarkCases = 10, so.landmarkEmpty = 4;
   } else {
@@ -101,23 +106,58 @@ class BenchProgress {
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 
+// The --photo-set sets, read before anything is generated or written (bad input fails at once).
+BenchSets ReadPhotoSets(const BenchArgs& a) {
+  BenchSets sets;
+  for (const PhotoSetFlag& f : ParsePhotoSetFlags(a.photoSets)) {
+    BenchSets one = LoadPhotoSet(f.name, f.dir, a.limitPhotoSet, ReadPhoto);
+    // Said after the read: on bad input the error is the only line.
+    if (!a.quiet) std::cerr << fmt::format("bench: photo set {}: {} photos from {}\n", f.name, one.cases.size(), f.dir);
+    AppendBenchSets(sets, std::move(one));
+  }
+  return sets;
+}
+
+// Where each set came from (results.json "sets"."sources", results.md).
+std::string SetSource(const BenchArgs& a, const BenchSetOptions& so, const std::string& set) {
+  if (set == "conveyor") return fmt::format("generated, seed {}", so.seed);
+  if (set == "landmark") return fmt::format("generated, seed {} + 7919", so.seed);
+  if (set == "random")
+    return fmt::format("generated, seed {} + 104729; bank of {} random parts, bank seed {}, in {}", so.seed,
+                       so.randomBankParts, kRandomBankSeed, so.randomBankDir);
+  for (const PhotoSetFlag& f : ParsePhotoSetFlags(a.photoSets))
+    if (f.name == set)
+      return fmt::format("read from {}{}", f.dir,
+                         a.limitPhotoSet > 0 ? fmt::format(" (first {} cases)", a.limitPhotoSet) : "");
+  return "";
+}
+
+std::string CommandLine(const BenchArgs& a, const std::string& mode) {
+  std::string photoSets;
+  for (const std::string& p : a.photoSets) photoSets += " --photo-set " + p;
+  return fmt::format("etalon bench --{} --out {}{}{}{}{}{}{}", mode, a.out,
+                     a.cases > 0 ? fmt::format(" --cases {}", a.cases) : "",
+                     a.seed != 1 ? fmt::format(" --seed {}", a.seed) : "",
+                     a.threads != 1 ? fmt::format(" --threads {}", a.threads) : "",
+                     a.repeats > 0 ? fmt::format(" --repeats {}", a.repeats) : "", photoSets,
+                     a.limitPhotoSet > 0 ? fmt::format(" --limit-photo-set {}", a.limitPhotoSet) : "");
+}
+
 BenchRunInfo RunInfoOf(const BenchArgs& a, const BenchSetOptions& so, const BenchSets& sets, int repeats) {
   BenchRunInfo info;
   info.mode = a.full ? "full" : "quick";
-  info.command = fmt::format("etalon bench --{} --out {}{}{}{}{}", info.mode, a.out,
-                             a.cases > 0 ? fmt::format(" --cases {}", a.cases) : "",
-                             a.seed != 1 ? fmt::format(" --seed {}", a.seed) : "",
-                             a.threads != 1 ? fmt::format(" --threads {}", a.threads) : "",
-                             a.repeats > 0 ? fmt::format(" --repeats {}", a.repeats) : "");
+  info.command = CommandLine(a, info.mode);
   info.machine = MachineDescription() + fmt::format(
                                             ", {} worker thread(s), least CPU time of {} run(s) per recognition, "
                                             "configurations interleaved photo by photo",
                                             a.threads > 0 ? std::to_string(a.threads) : "all", repeats);
   info.conditionsAzimuthStep_deg = sets.cases.empty() ? 5.0 : sets.cases[0].conditions.search.azimuthStep_deg;
+  for (const std::string& name : SetNames(sets)) info.sets.push_back({name, SetSource(a, so, name)});
   for (const BenchCase& c : sets.cases) {
-    const bool lm = c.set == "landmark";
-    (c.truth.objectFree ? (lm ? info.landmarkEmpty : info.conveyorEmpty)
-                        : (lm ? info.landmarkPhotos : info.conveyorPhotos))++;
+    for (BenchSetInfo& s : info.sets)
+      if (s.name == c.set) ++(c.truth.objectFree ? s.objectFree : s.photos);
+    if (c.set == "conveyor") ++(c.truth.objectFree ? info.conveyorEmpty : info.conveyorPhotos);
+    if (c.set == "landmark") ++(c.truth.objectFree ? info.landmarkEmpty : info.landmarkPhotos);
   }
   info.width = so.width;
   info.height = so.height;
@@ -128,7 +168,8 @@ BenchRunInfo RunInfoOf(const BenchArgs& a, const BenchSetOptions& so, const Benc
 int RunBench(const BenchArgs& a) {
   using Clock = std::chrono::steady_clock;
   const auto tStart = Clock::now();
-  PrepareOutputDirectory(a.out);  // fail before the long run, not after it
+  BenchSets photoSets = ReadPhotoSets(a);  // bad input fails before anything is written
+  PrepareOutputDirectory(a.out);           // fail before the long run, not after it
   // One worker thread by default: the process CPU time per photo is then the work behind the latency, without
   // the waiting and the idle spinning of a thread pool shared with other programs' load.
   std::unique_ptr<tbb::global_control> threadLimit;
@@ -138,7 +179,8 @@ int RunBench(const BenchArgs& a) {
   if (a.threads > 0) cv::setNumThreads(a.threads);  // OpenCV's own pool (resize, matchTemplate) alike
   const BenchSetOptions so = SetOptionsOf(a);
   if (!a.quiet) std::cerr << "bench: generating the sets…\n";
-  const BenchSets sets = MakeBenchSets(so);
+  BenchSets sets = MakeBenchSets(so);
+  AppendBenchSets(sets, std::move(photoSets));
   const double setsMs = std::chrono::duration<double, std::milli>(Clock::now() - tStart).count();
 
   const std::vector<BenchConfig> configs = BenchConfigs(a.full);
@@ -195,6 +237,12 @@ void AddBenchCommand(CLI::App& root, Action& action) {
   c->add_option("--repeats", args->repeats,
                 "Times each recognition is repeated; the least CPU time is kept (default: 2 in full mode, 1 in quick)")
       ->check(CLI::Range(1, 100));
+  c->add_option("--photo-set", args->photoSets,
+                "NAME=DIR: also measure over the set DIR written by etalon synth (e.g. with --cycles), reported "
+                "as set NAME; repeatable")
+      ->allow_extra_args(false);
+  c->add_option("--limit-photo-set", args->limitPhotoSet, "Use only the first N cases of each --photo-set")
+      ->check(CLI::Range(1, 1000000));
   c->add_flag("-q,--quiet", args->quiet, "No progress on stderr");
   c->callback([args, &action] { action = [args] { return RunBench(*args); }; });
 }

@@ -3,7 +3,6 @@
 
 #include <chrono>
 #include <ctime>
-#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -11,9 +10,10 @@
 
 #include "commands.h"
 #include "etalon/bench/run_case.h"
+#include "etalon/bench/set_index.h"
 #include "etalon/core/atomic_file.h"
+#include "etalon/core/error.h"
 #include "etalon/core/image_io.h"
-#include "etalon/core/json_interop.h"
 #include "etalon/recognition/evaluation.h"
 #include "photo_input.h"
 
@@ -32,11 +32,6 @@ struct EvaluateArgs {
   bool noShapeAdaptive = false;
   double typePrune = -1, minFeature = -1, minLocaliseFeature = -1, localiseTurn = -1, sweepTurn = -1;
 };
-
-Truth ReadTruth(const std::string& file) {
-  const nlohmann::json j = LoadJsonFile(file);
-  return ParseTruth(ReadJson(j, file, ""));
-}
 
 nlohmann::json TimingJson(const RecognitionTiming& t) {
   return {{"total", t.total_ms}, {"psf", t.psf_ms},       {"render", t.render_ms},  {"correlate", t.correlate_ms},
@@ -83,15 +78,14 @@ struct Evaluation {
 };
 
 // Recognises case `c` of the set (and, with --compare-flat, by the flat search too) and records it.
-void EvaluateCase(const EvaluateArgs& a, const JsonReader& c, const std::vector<LoadedModel>& models,
+void EvaluateCase(const EvaluateArgs& a, const SetIndexCase& c, const std::vector<LoadedModel>& models,
                   const RecognizeOptions& opt, Evaluation& e) {
-  const std::filesystem::path dir(a.set);
-  const Truth truth = ReadTruth((dir / c["truth"].String()).string());
-  const Conditions cond = LoadConditions((dir / c["conditions"].String()).string());
+  const Truth truth = ReadTruthFile(c.truth);
+  const Conditions cond = LoadConditions(c.conditions);
   int bits = 8;
   const auto t0 = std::chrono::steady_clock::now();
   const std::clock_t c0 = std::clock();
-  const cv::Mat photo = ReadPhoto((dir / c["photo"].String()).string(), &bits);
+  const cv::Mat photo = ReadPhoto(c.photo, &bits);
   const RecognitionResult r = Recognize(photo, bits, cond, models, opt);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   // CPU time of all threads: on a machine shared with other work the wall time alone says little.
@@ -100,7 +94,7 @@ void EvaluateCase(const EvaluateArgs& a, const JsonReader& c, const std::vector<
   const Outcome o = Score(r, truth, ms);
   e.outcomes.push_back(o);
   e.timings.push_back(r.timing);
-  nlohmann::json line = {{"id", c["id"].String()},
+  nlohmann::json line = {{"id", c.id},
                          {"object_free", truth.objectFree},
                          {"true_type", truth.type},
                          {"detected", o.detected},
@@ -178,22 +172,17 @@ nlohmann::json SummaryJson(const Evaluation& e, bool compareFlat) {
 }
 
 int RunEvaluate(const EvaluateArgs& a) {
-  namespace fs = std::filesystem;
-  const std::string indexFile = (fs::path(a.set) / "index.json").string();
-  const nlohmann::json index = LoadJsonFile(indexFile);
-  const JsonReader idx = ReadJson(index, indexFile, "");
-  std::vector<std::string> modelFiles = a.models;
-  if (modelFiles.empty())
-    for (size_t i = 0; i < idx["models"].Size(); ++i) modelFiles.push_back(idx["models"].At(i).String());
-  std::vector<LoadedModel> models;
-  for (const std::string& f : modelFiles) models.push_back({f, std::make_shared<Model>(LoadModel(f))});
+  const SetIndex index = ReadSetIndex(a.set);
+  if (a.models.empty() && index.models.empty())
+    throw InputError(index.file, "models", "the set lists no models; pass --models");
+  const std::vector<LoadedModel> models = LoadModelFiles(a.models.empty() ? index.models : a.models);
   const RecognizeOptions opt = OptionsOf(a);
-  const JsonReader cases = idx["cases"];
-  const size_t n = a.limit > 0 ? std::min<size_t>(static_cast<size_t>(a.limit), cases.Size()) : cases.Size();
+  const size_t n =
+      a.limit > 0 ? std::min<size_t>(static_cast<size_t>(a.limit), index.cases.size()) : index.cases.size();
   Evaluation e;
   for (size_t i = 0; i < n; ++i) {
-    EvaluateCase(a, cases.At(i), models, opt, e);
-    if (!a.quiet) std::cerr << fmt::format("\r[{}/{}] {}   ", i + 1, n, cases.At(i)["id"].String()) << std::flush;
+    EvaluateCase(a, index.cases[i], models, opt, e);
+    if (!a.quiet) std::cerr << fmt::format("\r[{}/{}] {}   ", i + 1, n, index.cases[i].id) << std::flush;
   }
   if (!a.quiet) std::cerr << "\n";
   const nlohmann::json j = SummaryJson(e, a.compareFlat);

@@ -7,9 +7,9 @@ etalon_add_test(NAME apps_tests LABELS cli
     evaluate_cli_test.cpp
     recognize_cli_test.cpp
     render_cli_test.cpp
-  DEPS etalon::renderer opencv_imgproc nlohmann_json::nlohmann_json)
+  DEPS etalon::renderer etalon::datasets_synth opencv_imgproc nlohmann_json::nlohmann_json)
 add_dependencies(apps_tests etalon)
 # The applications (apps/demo): tiny streams of both demos.
 etalon_add_test(NAME demo_tests LABELS unit SOURCES demo_test.cpp DEPS etalon::demo)
-# etalon bench: the library's units.
-etalon_add_test(NAME bench_tests LABELS unit SOURCES bench_report_test.cpp DEPS etalon::bench nlohmann_json::nlohmann_json)
+# etalon bench: the library's units (the report, the sweep, the sets).
+etalon_add_test(NAME bench_tests LABELS unit SOURCES bench_report_test.cpp bench_sets_test.cpp DEPS etalon::bench nlohmann_json::nlohmann_json)

@@ -1,5 +1,5 @@
-// `etalon bench` as a subprocess: the smallest quick run writes all four outputs, well-formed; bad input
-// gives one line and exit code 2 (docs/cli.md).
+// `etalon bench` as a subprocess: the smallest quick run (with a tiny --photo-set) writes all four outputs,
+// well-formed; bad input gives one line and exit code 2 (docs/cli.md).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "etalon/core/image_io.h"
+#include "etalon/datasets_synth/synth.h"
 #include "support/cli_run.h"
 
 namespace fs = std::filesystem;
@@ -23,8 +24,22 @@ using etalon::test::RunResult;
 
 using BenchCli = etalon::test::TempDirTest;
 
+// A tiny set on disk as `etalon synth` writes it: 2 part photos and 1 object-free, 96 × 72 px.
+void WriteTinySet(const fs::path& dir) {
+  etalon::SynthOptions o;
+  o.width = 96;
+  o.height = 72;
+  o.count = 2;
+  o.objectFree = 1;
+  o.supersample = 1;
+  etalon::WriteSet(o, dir.string());
+}
+
 TEST_F(BenchCli, SmallestQuickRunWritesAllOutputs) {
-  const RunResult r = RunEtalon({"bench", "--quick", "--cases", "1", "--out", "out", "-q"}, dir_);
+  WriteTinySet(dir_ / "tiny");
+  const RunResult r = RunEtalon(
+      {"bench", "--quick", "--cases", "1", "--out", "out", "-q", "--photo-set", "tiny=tiny", "--limit-photo-set", "2"},
+      dir_);
   ASSERT_EQ(r.code, 0) << r.err;
   const fs::path out = dir_ / "out";
   const nlohmann::json j = nlohmann::json::parse(ReadFile(out / "results.json"));
@@ -39,7 +54,13 @@ TEST_F(BenchCli, SmallestQuickRunWritesAllOutputs) {
     EXPECT_TRUE(c.at("pareto").is_boolean());
     EXPECT_TRUE(c.at("knobs").is_object());
     EXPECT_GT(c.at("latency_median_ms").get<double>(), 0.0);
-    EXPECT_EQ(c.at("photos").get<int>(), 4);  // 1 part + 1 object-free, 1 landmark + 1 object-free
+    // 1 part + 1 object-free each of conveyor, landmark and random, and the first 2 photos of the tiny set.
+    EXPECT_EQ(c.at("photos").get<int>(), 8);
+    const nlohmann::json& sets = c.at("sets");
+    EXPECT_EQ(sets.size(), 4u);
+    for (const char* set : {"conveyor", "landmark", "random", "tiny"})
+      EXPECT_TRUE(sets.at(set).at("type_accuracy").is_number()) << set;
+    EXPECT_EQ(sets.at("conveyor"), c.at("conveyor"));
     sawDefault = sawDefault || c.at("name") == "default";
   }
   EXPECT_TRUE(sawDefault);
@@ -47,9 +68,14 @@ TEST_F(BenchCli, SmallestQuickRunWritesAllOutputs) {
   const std::string csv = ReadFile(out / "results.csv");
   EXPECT_EQ(static_cast<size_t>(std::count(csv.begin(), csv.end(), '\n')), cs.size() + 1);
   EXPECT_EQ(csv.rfind("name,baseline,knob,", 0), 0u);
+  EXPECT_NE(csv.find(",random_type_accuracy,"), std::string::npos);
+  EXPECT_NE(csv.find(",tiny_false_alarm_rate\n"), std::string::npos);
+  EXPECT_EQ(j.at("sets").at("tiny_photos"), 2);
+  EXPECT_EQ(std::distance(fs::directory_iterator(out / "random_bank"), fs::directory_iterator()), 8);
   const std::string md = ReadFile(out / "results.md");
   EXPECT_NE(md.find("| **default** |"), std::string::npos);
   EXPECT_NE(md.find("## Baselines against the default"), std::string::npos);
+  EXPECT_NE(md.find("## Per set"), std::string::npos);
   int bits = 0;
   const cv::Mat png = etalon::ReadImage((out / "pareto.png").string(), &bits);
   EXPECT_EQ(bits, 8);
@@ -69,6 +95,20 @@ TEST_F(BenchCli, UnwritableOutIsOneLine) {
   std::ofstream(dir_ / "file") << "not a directory";
   const RunResult r = RunEtalon({"bench", "--quick", "--out", "file/sub"}, dir_);
   ExpectOneLineBadInput(r, "file/sub");
+}
+
+TEST_F(BenchCli, PhotoSetWithoutEqualsIsOneLine) {
+  const RunResult r = RunEtalon({"bench", "--quick", "--photo-set", "foo", "--out", "out"}, dir_);
+  ExpectOneLineBadInput(r, "--photo-set");
+  EXPECT_NE(r.err.find("NAME=DIR"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+}
+
+TEST_F(BenchCli, PhotoSetWithoutIndexIsOneLine) {
+  fs::create_directories(dir_ / "empty");
+  const RunResult r = RunEtalon({"bench", "--full", "--photo-set", "cyc=empty", "--out", "out"}, dir_);
+  ExpectOneLineBadInput(r, "empty/index.json");
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
 }
 
 TEST_F(BenchCli, QuickAndFullExcludeEachOther) {

@@ -43,7 +43,78 @@ double NiceStep(double span, int n) {
   return 10 * p;
 }
 
+// A set's figures in results.json.
+nlohmann::json SetJson(const Metrics& m) {
+  return {{"type_accuracy", m.typeAccuracy},
+          {"azimuth_median_deg", m.azimuthMedian_deg},
+          {"position_median_px", m.positionMedian_px},
+          {"false_alarm_rate", m.falseAlarmRate},
+          {"latency_median_ms", m.latencyMedian_ms}};
+}
+
+// The figures of `set` in r; all zero when r has no such set.
+Metrics SetOf(const BenchRecord& r, const std::string& set) {
+  const Metrics* m = FindSetMetrics(r, set);
+  return m ? *m : Metrics{};
+}
+
+bool IsExtraSet(const std::string& set) { return set != "conveyor" && set != "landmark"; }
+
+// The top-level "sets" of results.json: the photo counts (conveyor and landmark under their own keys,
+// every other set as <name>_photos, <name>_object_free) and each set's source.
+nlohmann::json SetCountsJson(const BenchRunInfo& info) {
+  nlohmann::json j = {{"conveyor_photos", info.conveyorPhotos},
+                      {"conveyor_object_free", info.conveyorEmpty},
+                      {"landmark_photos", info.landmarkPhotos},
+                      {"landmark_object_free", info.landmarkEmpty}};
+  nlohmann::json sources = nlohmann::json::object();
+  for (const BenchSetInfo& s : info.sets) {
+    if (IsExtraSet(s.name)) {
+      j[s.name + "_photos"] = s.photos;
+      j[s.name + "_object_free"] = s.objectFree;
+    }
+    sources[s.name] = s.source;
+  }
+  if (!info.sets.empty()) j["sources"] = sources;
+  return j;
+}
+
 }  // namespace
+
+std::vector<std::string> ExtraSetNames(const std::vector<BenchRecord>& records) {
+  std::vector<std::string> names;
+  for (const BenchRecord& r : records)
+    for (const SetMetrics& sm : r.sets)
+      if (IsExtraSet(sm.set) && std::find(names.begin(), names.end(), sm.set) == names.end()) names.push_back(sm.set);
+  return names;
+}
+
+std::string SetsMarkdown(const std::vector<BenchRecord>& records) {
+  std::vector<std::string> names;
+  for (const BenchRecord& r : records)
+    for (const SetMetrics& sm : r.sets)
+      if (std::find(names.begin(), names.end(), sm.set) == names.end()) names.push_back(sm.set);
+  if (names.empty()) return "";
+  std::string s =
+      "\n## Per set\n\nPer set: type accuracy, azimuth median (°), position median (px), false-alarm rate.\n\n";
+  std::string head = "| configuration |", rule = "|---|";
+  for (const std::string& n : names) {
+    head += fmt::format(" {0} type acc. | {0} azimuth med. ° | {0} position med. px | {0} false alarms |", n);
+    rule += "---:|---:|---:|---:|";
+  }
+  s += head + "\n" + rule + "\n";
+  for (const BenchRecord& r : records) {
+    s += fmt::format("| {} |", r.config.name == "default" ? "**default**" : r.config.name);
+    for (const std::string& n : names) {
+      const Metrics* m = FindSetMetrics(r, n);
+      s += m ? fmt::format(" {:.2f} | {:.2f} | {:.2f} | {:.2f} |", m->typeAccuracy, m->azimuthMedian_deg,
+                           m->positionMedian_px, m->falseAlarmRate)
+             : std::string(" | | | |");
+    }
+    s += "\n";
+  }
+  return s;
+}
 
 ParetoStatus DefaultParetoStatus(const std::vector<BenchRecord>& records, ErrorMeasure measure) {
   ParetoStatus s;
@@ -111,18 +182,8 @@ nlohmann::json RecordJson(const BenchRecord& r, double conditionsStep) {
             {"knob", r.config.knob},
             {"knobs", KnobsJson(r.config, conditionsStep)},
             {"error", r.error},
-            {"conveyor",
-             {{"type_accuracy", r.conveyor.typeAccuracy},
-              {"azimuth_median_deg", r.conveyor.azimuthMedian_deg},
-              {"position_median_px", r.conveyor.positionMedian_px},
-              {"false_alarm_rate", r.conveyor.falseAlarmRate},
-              {"latency_median_ms", r.conveyor.latencyMedian_ms}}},
-            {"landmark",
-             {{"type_accuracy", r.landmark.typeAccuracy},
-              {"azimuth_median_deg", r.landmark.azimuthMedian_deg},
-              {"position_median_px", r.landmark.positionMedian_px},
-              {"false_alarm_rate", r.landmark.falseAlarmRate},
-              {"latency_median_ms", r.landmark.latencyMedian_ms}}},
+            {"conveyor", SetJson(SetOf(r, "conveyor"))},
+            {"landmark", SetJson(SetOf(r, "landmark"))},
             {"cpu_median_ms", r.cpuMedian_ms},
             {"cpu_p95_ms", r.cpuP95_ms},
             {"time_ratio", r.timeRatio},
@@ -135,6 +196,9 @@ nlohmann::json RecordJson(const BenchRecord& r, double conditionsStep) {
             {"pareto_type_accuracy", r.paretoAccuracy},
             {"pareto_azimuth", r.paretoAzimuth},
             {"pareto_joint", r.paretoJoint}});
+  nlohmann::json sets = nlohmann::json::object();
+  for (const SetMetrics& sm : r.sets) sets[sm.set] = SetJson(sm.metrics);
+  j["sets"] = sets;
   return j;
 }
 
@@ -152,11 +216,7 @@ nlohmann::json ResultsJson(const std::vector<BenchRecord>& records, const BenchR
       {"machine", info.machine},
       {"seed", info.seed},
       {"image_size", {info.width, info.height}},
-      {"sets",
-       {{"conveyor_photos", info.conveyorPhotos},
-        {"conveyor_object_free", info.conveyorEmpty},
-        {"landmark_photos", info.landmarkPhotos},
-        {"landmark_object_free", info.landmarkEmpty}}},
+      {"sets", SetCountsJson(info)},
       {"error_definition", fmt::format("fraction of photos answered wrongly: an object photo is right when detected "
                                        "with the right type, azimuth within {} deg (mod symmetry) and position "
                                        "within {} px; an object-free photo when nothing is detected",
@@ -194,14 +254,18 @@ std::string ResultsCsv(const std::vector<BenchRecord>& records, const BenchRunIn
       "position_p95_px,"
       "false_alarm_rate,miss_rate,error,time_ratio,latency_ratio,error_ratio,error_delta,setup_ms,pareto,pareto_type_"
       "accuracy,"
-      "pareto_azimuth,pareto_joint\n";
+      "pareto_azimuth,pareto_joint";
+  const std::vector<std::string> extra = ExtraSetNames(records);
+  for (const std::string& n : extra)
+    s += fmt::format(",{0}_type_accuracy,{0}_azimuth_median_deg,{0}_position_median_px,{0}_false_alarm_rate", n);
+  s += "\n";
   for (const BenchRecord& r : records) {
     const RecognizeOptions& o = r.config.options;
     const Metrics& m = r.metrics;
     s += fmt::format(
         "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.3f},{:.3f},{:.3f},{:.3f},{:.4f},{:.3f},{:.3f},{:.3f},"
         "{:.3f},"
-        "{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{},{:.4f},{:.1f},{},{},{},{}\n",
+        "{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{},{:.4f},{:.1f},{},{},{},{}",
         r.config.name, r.config.baseline, r.config.knob, MethodName(r.config.method), o.pyramid, o.coarsestLevel,
         o.maxLevel, o.topK, o.perType, o.earlyStopScore, o.psfAdaptation, o.finalSamplesPerSide, o.refineAzimuth,
         Step(r.config, info.conditionsAzimuthStep_deg), o.localiseStep_deg, o.sweepStep_deg, "fixed", m.photos,
@@ -209,6 +273,13 @@ std::string ResultsCsv(const std::vector<BenchRecord>& records, const BenchRunIn
         m.azimuthP95_deg, m.positionMedian_px, m.positionP95_px, m.falseAlarmRate, m.missRate, r.error, r.timeRatio,
         r.latencyRatio, r.errorRatio < 0 ? std::string() : fmt::format("{:.4f}", r.errorRatio), r.errorDelta, r.setupMs,
         r.pareto, r.paretoAccuracy, r.paretoAzimuth, r.paretoJoint);
+    for (const std::string& n : extra) {
+      const Metrics* sm = FindSetMetrics(r, n);
+      s += sm ? fmt::format(",{:.4f},{:.3f},{:.3f},{:.4f}", sm->typeAccuracy, sm->azimuthMedian_deg,
+                            sm->positionMedian_px, sm->falseAlarmRate)
+              : std::string(",,,,");
+    }
+    s += "\n";
   }
   return s;
 }
@@ -221,6 +292,10 @@ std::string ResultsMarkdown(const std::vector<BenchRecord>& records, const Bench
       "object-free; generated in {:.1f} s; whole run {:.1f} s\n",
       info.seed, info.width, info.height, info.conveyorPhotos, info.conveyorEmpty, info.landmarkPhotos,
       info.landmarkEmpty, info.setsMs / 1000, info.totalMs / 1000);
+  for (const BenchSetInfo& set : info.sets)
+    if (IsExtraSet(set.name))
+      s += fmt::format("- set {}: {} object photos + {} object-free; {}\n", set.name, set.photos, set.objectFree,
+                       set.source);
   s += fmt::format(
       "- error = wrong-answer rate over all photos (object photo right: detected, right type, azimuth "
       "within {} deg mod symmetry, position within {} px; object-free photo right: nothing detected)\n",
@@ -267,7 +342,7 @@ std::string ResultsMarkdown(const std::vector<BenchRecord>& records, const Bench
       pj.onFront ? "on the front" : "not on the front", 100 * pj.timeGap, pj.withinTenPercent ? "yes" : "no");
   s += "\n## Knobs that cannot be swept\n\n";
   for (const UnsweptKnob& k : UnsweptKnobs()) s += fmt::format("- {}: {}\n", k.knob, k.reason);
-  return s;
+  return s + SetsMarkdown(records);
 }
 
 cv::Mat ParetoPlot(const std::vector<BenchRecord>& records, const BenchRunInfo& info) {

@@ -10,6 +10,7 @@
 
 #include "etalon/bench/baselines.h"
 #include "etalon/bench/run_case.h"
+#include "etalon/core/error.h"
 
 namespace etalon {
 namespace {
@@ -128,7 +129,8 @@ std::vector<BenchRecord> RunConfigs(const std::vector<BenchConfig>& configs, con
     }
   }
   std::vector<std::vector<double>> cpu(n);
-  std::vector<std::vector<Outcome>> conveyor(n), landmark(n);
+  std::vector<std::string> caseSets;
+  for (const BenchCase& c : sets.cases) caseSets.push_back(c.set);
   for (size_t i = 0; i < sets.cases.size(); ++i) {
     const BenchCase& c = sets.cases[i];
     const std::vector<LoadedModel>& models = sets.banks[static_cast<size_t>(c.bank)];
@@ -143,20 +145,41 @@ std::vector<BenchRecord> RunConfigs(const std::vector<BenchConfig>& configs, con
       }
       cpu[k].push_back(ms);
       recs[k].outcomes.push_back(o);
-      (c.set == "landmark" ? landmark[k] : conveyor[k]).push_back(o);
       if (progress) progress(k, i, sets.cases.size());
     }
   }
   for (size_t k = 0; k < n; ++k) {
     BenchRecord& rec = recs[k];
     rec.metrics = Summarize(rec.outcomes);
-    rec.conveyor = Summarize(conveyor[k]);
-    rec.landmark = Summarize(landmark[k]);
+    rec.sets = SummarizeBySet(caseSets, rec.outcomes);
     rec.error = ErrorRate(rec.outcomes);
     rec.cpuMedian_ms = Quantile(cpu[k], 0.5);
     rec.cpuP95_ms = Quantile(cpu[k], 0.95);
   }
   return recs;
+}
+
+std::vector<SetMetrics> SummarizeBySet(const std::vector<std::string>& caseSets, const std::vector<Outcome>& outcomes) {
+  ETALON_CHECK(caseSets.size() == outcomes.size(), "one set name per outcome");
+  std::vector<std::string> names;
+  std::vector<std::vector<Outcome>> grouped;
+  for (size_t i = 0; i < outcomes.size(); ++i) {
+    const size_t g = static_cast<size_t>(std::find(names.begin(), names.end(), caseSets[i]) - names.begin());
+    if (g == names.size()) {
+      names.push_back(caseSets[i]);
+      grouped.emplace_back();
+    }
+    grouped[g].push_back(outcomes[i]);
+  }
+  std::vector<SetMetrics> out;
+  for (size_t g = 0; g < names.size(); ++g) out.push_back({names[g], Summarize(grouped[g])});
+  return out;
+}
+
+const Metrics* FindSetMetrics(const BenchRecord& r, const std::string& set) {
+  for (const SetMetrics& s : r.sets)
+    if (s.set == set) return &s.metrics;
+  return nullptr;
 }
 
 double ErrorOf(const BenchRecord& r, ErrorMeasure m) {

@@ -11,12 +11,19 @@
 
 namespace etalon {
 
+// One set of the run: its object photos, its object-free photos and where it came from.
+struct BenchSetInfo {
+  std::string name, source;
+  int photos = 0, objectFree = 0;
+};
+
 struct BenchRunInfo {
   std::string mode;                      // "quick" or "full"
   std::string command;                   // the command line
   std::string machine;                   // CPU, cores, load
   double conditionsAzimuthStep_deg = 5;  // the sets' own search step (configurations with azimuthStep_deg 0)
   int conveyorPhotos = 0, conveyorEmpty = 0, landmarkPhotos = 0, landmarkEmpty = 0;
+  std::vector<BenchSetInfo> sets;  // every set, conveyor and landmark included, in the order of the records' sets
   int width = 0, height = 0;
   std::uint64_t seed = 1;
   double setsMs = 0, totalMs = 0;
@@ -36,6 +43,12 @@ ParetoStatus DefaultParetoStatus(const std::vector<BenchRecord>& records,
 ParetoStatus DefaultJointParetoStatus(const std::vector<BenchRecord>& records);
 
 nlohmann::json KnobsJson(const BenchConfig& c, double conditionsAzimuthStep_deg);
+// The sets other than conveyor and landmark (which have their own keys and columns), in the order they
+// first appear in the records.
+std::vector<std::string> ExtraSetNames(const std::vector<BenchRecord>& records);
+// Per set: type accuracy, azimuth median, position median and false-alarm rate of every configuration.
+std::string SetsMarkdown(const std::vector<BenchRecord>& records);
+
 nlohmann::json RecordJson(const BenchRecord& r, double conditionsAzimuthStep_deg);
 nlohmann::json ResultsJson(const std::vector<BenchRecord>& records, const BenchRunInfo& info);
 std::string ResultsCsv(const std::vector<BenchRecord>& records, const BenchRunInfo& info);

@@ -34,11 +34,17 @@ struct UnsweptKnob {
 };
 std::vector<UnsweptKnob> UnsweptKnobs();
 
+// A set's figures: Summarize over the outcomes of its photos.
+struct SetMetrics {
+  std::string set;
+  Metrics metrics;
+};
+
 struct BenchRecord {
   BenchConfig config;
-  Metrics metrics;             // over every photo of both sets
-  Metrics conveyor, landmark;  // per set
-  double error = 0;            // wrong-answer rate over all photos (see CorrectAnswer)
+  Metrics metrics;               // over every photo of every set
+  std::vector<SetMetrics> sets;  // per set, in the order the sets first appear in BenchSets::cases
+  double error = 0;              // wrong-answer rate over all photos (see CorrectAnswer)
   // Process CPU time per photo: with one worker thread it is the work behind the latency without the
   // waiting that other programs' load adds, so it is what the Pareto fronts and time ratios use.
   double cpuMedian_ms = 0, cpuP95_ms = 0;
@@ -62,6 +68,12 @@ inline constexpr double kAzimuthTolerance_deg = 10.0;
 inline constexpr double kPositionTolerance_px = 5.0;
 bool CorrectAnswer(const Outcome& o);
 double ErrorRate(const std::vector<Outcome>& outcomes);
+
+// The metrics of each set: caseSets[i] names the set of outcomes[i]; one entry per set, in the order of
+// first appearance in caseSets.
+std::vector<SetMetrics> SummarizeBySet(const std::vector<std::string>& caseSets, const std::vector<Outcome>& outcomes);
+// The figures of set `set` in r (nullptr when r has none).
+const Metrics* FindSetMetrics(const BenchRecord& r, const std::string& set);
 
 // Called after every recognition: (configuration index, photo index, photos per configuration).
 using BenchProgress = std::function<void(size_t config, size_t photo, size_t photos)>;
