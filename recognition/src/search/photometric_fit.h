@@ -20,8 +20,8 @@
 namespace etalon::search {
 
 struct PhotometricFit {
-  bool ok = false;   // false: too few pixels, or a singular system
-  cv::Mat image;     // the fitted template: the reference's size, CV_32F
+  bool ok = false;                      // false: too few pixels, or a singular system
+  cv::Mat image;                        // the fitted template: the reference's size, CV_32F
   double weights[5] = {0, 0, 0, 0, 0};  // a, b, c, d, e above
 };
 

@@ -1,9 +1,8 @@
 #include "shape_scale.h"
 
-#include <opencv2/imgproc.hpp>
-
 #include <algorithm>
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 
 namespace etalon::search {
 
@@ -25,7 +24,7 @@ ShapeScale MeasureShape(const cv::Mat& objectMask, double pixelSize_px, const Ve
       if (!m[x]) continue;
       // A pixel's distance runs from its centre to the nearest background pixel's centre: the outline lies
       // half a pixel nearer.
-      sum += std::max(0.0, d[x] - 0.5);
+      sum += std::max(0.0, static_cast<double>(d[x]) - 0.5);
       ++n;
       const double ox = x + 0.5 - origin.x, oy = y + 0.5 - origin.y;
       reach2 = std::max(reach2, ox * ox + oy * oy);

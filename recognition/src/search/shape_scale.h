@@ -43,8 +43,8 @@ ShapeScale MeasureShape(const cv::Mat& objectMask, double pixelSize_px, const Ve
 // level rule) and thickness/2^L ≥ minFeaturePx.
 int CoarsestLevelFor(const ShapeScale& s, int maxLevel, double minObjectPx, double minFeaturePx);
 
-// The largest step of {360/n} (n = 1, 2, 3, 4, 5, 6, 8, 9, 10, 12, 15, 16, 18, 20, 24, 30, 36, 40, 45, 48, 60, 72) not above `limit_deg`, and at
-// least `floor_deg` — so the steps of a full circle meet their start.
+// The largest step of {360/n} (n = 1, 2, 3, 4, 5, 6, 8, 9, 10, 12, 15, 16, 18, 20, 24, 30, 36, 40, 45, 48, 60, 72) not
+// above `limit_deg`, and at least `floor_deg` — so the steps of a full circle meet their start.
 double SnapAzimuthStep(double limit_deg, double floor_deg);
 
 }  // namespace etalon::search

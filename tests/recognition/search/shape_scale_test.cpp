@@ -74,7 +74,7 @@ TEST(ShapeScale, StepsDivideTheCircle) {
   EXPECT_EQ(SnapAzimuthStep(89, 5), 72);
   EXPECT_EQ(SnapAzimuthStep(35, 5), 30);
   EXPECT_EQ(SnapAzimuthStep(16, 5), 15);
-  EXPECT_EQ(SnapAzimuthStep(1, 5), 5);     // never finer than the floor (the azimuth step)
+  EXPECT_EQ(SnapAzimuthStep(1, 5), 5);  // never finer than the floor (the azimuth step)
   EXPECT_EQ(SnapAzimuthStep(400, 5), 360);
   for (double limit = 5; limit <= 360; limit += 0.7) {
     const double step = SnapAzimuthStep(limit, 5);
