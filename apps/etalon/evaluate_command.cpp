@@ -29,7 +29,7 @@ struct EvaluateArgs {
   int finalSamples = 0;
   double scaleChange = 0;
   double localiseStep = -1, sweepStep = -1;
-  bool noShapeAdaptive = false, noPhotometricFit = false;
+  bool noShapeAdaptive = false, noPhotometricFit = false, noFitClimb = false;
   double typePrune = -1, minFeature = -1, minLocaliseFeature = -1, localiseTurn = -1, sweepTurn = -1;
 };
 
@@ -61,6 +61,7 @@ RecognizeOptions OptionsOf(const EvaluateArgs& a) {
   if (a.sweepStep >= 0) opt.sweepStep_deg = a.sweepStep;
   opt.shapeAdaptive = !a.noShapeAdaptive;
   opt.photometricFit = !a.noPhotometricFit;
+  opt.photometricFitClimb = !a.noFitClimb;
   if (a.minFeature >= 0) opt.minFeaturePx = a.minFeature;
   if (a.typePrune >= 0) opt.typePruneMargin = a.typePrune;
   if (a.minLocaliseFeature >= 0) opt.minLocaliseFeaturePx = a.minLocaliseFeature;
@@ -225,6 +226,8 @@ void AddEvaluateCommand(CLI::App& root, Action& action) {
   c->add_flag("--no-photometric-fit", args->noPhotometricFit,
               "The climb and the confirmation correlate the references as rendered, without fitting the photo's "
               "sun/sky balance and gains");
+  c->add_flag("--no-fit-climb", args->noFitClimb,
+              "The photometric fit at the full-resolution confirmation only, not in the azimuth climb");
   c->add_flag("--no-shape-adaptive", args->noShapeAdaptive,
               "Coarse level by the parts' size and every type in the fixed coarse steps (the search before shape "
               "adaptation)");

@@ -39,7 +39,7 @@ void Search::RefineFitAt(Candidate& c, int level, int samplesPerSide, double rad
   const Pose pose{*g, c.azimuth_deg};
   const Reference ref = RenderAt(c.model, pose, level, samplesPerSide);
   MatchNear(c, ref, level, radius_px);
-  if (!fitLight_ || c.score < 0) return;
+  if (!fitLight_ || c.score < 0 || (level > 0 && !options_.photometricFitClimb)) return;
   MatchFitted(c, ref, RenderAt(c.model, pose, level, samplesPerSide, &skyStage_), level, radius_px);
 }
 

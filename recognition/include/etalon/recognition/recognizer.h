@@ -51,6 +51,7 @@ struct RecognizeOptions {
   // part's and belt's gains (photometric_fit.h, docs/recognition.md "Photometric fit"); false: the
   // references' shading as rendered.
   bool photometricFit = true;
+  bool photometricFitClimb = true;  // … also in the azimuth climb (false: the confirmation only)
   bool shapeAdaptive = true;
   double minFeaturePx = 2.5;
   double minLocaliseFeaturePx = 2.5;
