@@ -92,7 +92,13 @@ Reference RenderReference(const ReferenceRequest& req) {
   ref.stats = vs.stats;
   ref.stats.shadowRays = sh.stats.shadowRays;
   ref.stats.shadowRaysSkipped = sh.stats.shadowRaysSkipped;
-  ref.image = GaussianBlur(LuminanceImage(sh.radiance), LevelSigma(req.psfSigma_px, req.level, req.samplesPerSide));
+  const double sigma = LevelSigma(req.psfSigma_px, req.level, req.samplesPerSide);
+  ref.image = GaussianBlur(LuminanceImage(sh.radiance), sigma);
+  if (req.skyTwin && scene.lighting.sun) {
+    Lighting skyOnly = scene.lighting;
+    skyOnly.sun->irradiance = Rgb(0.0);
+    ref.skyImage = GaussianBlur(LuminanceImage(Shade(scene, skyOnly, vs).radiance), sigma);
+  }
   ref.mask = cv::Mat(vs.height, vs.width, CV_8U);
   ref.objectMask = cv::Mat(vs.height, vs.width, CV_8U);
   const int aov = vs.AovSample();

@@ -41,6 +41,38 @@ TEST(RenderReference, WindowIsAlignedToTheLevelGridAndCoversObjectAndShadow) {
   }
 }
 
+// The sky-only twin shaded from the reference's own trace is the reference rendered on a stage whose sun is
+// dark, and lies below the sunlit image everywhere (the sun only adds light).
+TEST(RenderReference, SkyTwinIsTheReferenceWithADarkSun) {
+  const Stage stage = BuildStage(ReferenceConditions());
+  ASSERT_TRUE(stage.lighting.sun.has_value());
+  Stage dark = stage;
+  dark.lighting.sun->irradiance = Rgb(0.0);
+  const Model m = LoadModel(ETALON_SOURCE_DIR "/models/parts/bracket.json");
+  ReferenceRequest rq;
+  rq.stage = &stage;
+  rq.model = &m;
+  rq.pose = Pose{Vec3(0.01, -0.02, 0), 40};
+  rq.level = 1;
+  rq.psfSigma_px = 1.5;
+  rq.skyTwin = true;
+  const Reference r = RenderReference(rq);
+  ASSERT_TRUE(r.visible);
+  ASSERT_EQ(r.skyImage.size(), r.image.size());
+  rq.stage = &dark;
+  rq.skyTwin = false;
+  const Reference d = RenderReference(rq);
+  ASSERT_EQ(d.rect, r.rect);  // the dark sun keeps its direction, so its shadow keeps the window
+  EXPECT_EQ(cv::norm(r.skyImage, d.image, cv::NORM_INF), 0.0);
+  cv::Mat excess = r.skyImage - r.image;
+  double maxExcess = 0;
+  cv::minMaxLoc(excess, nullptr, &maxExcess);
+  EXPECT_LE(maxExcess, 1e-6);
+  EXPECT_GT(cv::norm(r.image, r.skyImage, cv::NORM_L1), 0.0);
+  // Without skyTwin there is no twin.
+  EXPECT_TRUE(d.skyImage.empty());
+}
+
 // A level-k reference rendered with 2×2 samples per pixel equals the 2×2 block mean of the level-(k−1)
 // point-sampled reference of the same window: the sub-samples are exactly the finer level's receptors.
 TEST(RenderReference, SupersampledLevelEqualsAveragedFinerLevel) {

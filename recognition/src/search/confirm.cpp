@@ -38,7 +38,7 @@ void Search::ConfirmAt(Candidate& c, double radius_px) {
   const auto t1 = Clock::now();
   const Reference sky = synthesize(&skyStage_);
   counters_.renderNs += std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t1).count();
-  MatchFitted(c, ref, sky, 0, radius_px);
+  MatchFitted(c, ref, sky.image, 0, radius_px);
 }
 
 }  // namespace etalon::search

@@ -4,11 +4,10 @@
 
 namespace etalon::search {
 
-PhotometricFit FitLightComponents(const Reference& full, const Reference& sky, const cv::Mat& photoLevel, int level,
+PhotometricFit FitLightComponents(const Reference& full, const cv::Mat& sky, const cv::Mat& photoLevel, int level,
                                   const Vec2& origin_px) {
   PhotometricFit fit;
-  if (full.image.empty() || sky.image.size() != full.image.size() || full.objectMask.size() != full.image.size())
-    return fit;
+  if (full.image.empty() || sky.size() != full.image.size() || full.objectMask.size() != full.image.size()) return fit;
   const double s = std::ldexp(1.0, level);
   const Vec2 d = full.origin_px - Vec2(full.rect.x, full.rect.y);
   const int u = static_cast<int>(std::lround((origin_px.x - d.x) / s));
@@ -20,7 +19,7 @@ PhotometricFit FitLightComponents(const Reference& full, const Reference& sky, c
   cv::Matx<double, 5, 5> ata = cv::Matx<double, 5, 5>::zeros();
   cv::Vec<double, 5> atb = cv::Vec<double, 5>::all(0.0);
   auto regressors = [&](int x, int y) {
-    const double r = full.image.at<float>(y, x), k = sky.image.at<float>(y, x);
+    const double r = full.image.at<float>(y, x), k = sky.at<float>(y, x);
     const double o = full.objectMask.at<unsigned char>(y, x) ? 1.0 : 0.0;
     return cv::Vec<double, 5>(r * o, k * o, r * (1 - o), k * (1 - o), 1.0);
   };

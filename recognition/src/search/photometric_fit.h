@@ -1,7 +1,7 @@
 // The photometric unknowns the conditions cannot fix, estimated from the photo itself: how bright the sun is
-// against the sky as the camera saw it, and the part's albedo against the belt's. A reference is rendered
-// twice — with the sun and sky (the reference itself) and with the sky alone — and where it matched, the
-// photo is fitted by least squares as
+// against the sky as the camera saw it, and the part's albedo against the belt's. A reference is shaded
+// twice — with the sun and sky (the reference itself) and with the sky alone (ReferenceRequest::skyTwin, from
+// the same trace) — and where it matched, the photo is fitted by least squares as
 //
 //     photo ≈ a·R·o + b·S·o + c·R·(1 − o) + d·S·(1 − o) + e
 //
@@ -25,10 +25,10 @@ struct PhotometricFit {
   double weights[5] = {0, 0, 0, 0, 0};  // a, b, c, d, e above
 };
 
-// Fits `full` and its sky-only twin `sky` (same window, level and pose) to `photoLevel` with the model origin
+// Fits `full` and its sky-only twin image `sky` (same window, level and pose) to `photoLevel` with the model origin
 // at `origin_px` (full-resolution px): the template window is placed as MatchReference places it (its corner
 // rounded to the level's pixel) and the fit uses the pixels inside the photo.
-PhotometricFit FitLightComponents(const Reference& full, const Reference& sky, const cv::Mat& photoLevel, int level,
+PhotometricFit FitLightComponents(const Reference& full, const cv::Mat& sky, const cv::Mat& photoLevel, int level,
                                   const Vec2& origin_px);
 
 }  // namespace etalon::search

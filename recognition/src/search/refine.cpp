@@ -36,14 +36,14 @@ void Search::RefineFitAt(Candidate& c, int level, int samplesPerSide, double rad
     c.score = -1;
     return;
   }
-  const Pose pose{*g, c.azimuth_deg};
-  const Reference ref = RenderAt(c.model, pose, level, samplesPerSide);
+  const bool fit = fitLight_ && (level == 0 || options_.photometricFitClimb);
+  const Reference ref = RenderAt(c.model, Pose{*g, c.azimuth_deg}, level, samplesPerSide, fit);
   MatchNear(c, ref, level, radius_px);
-  if (!fitLight_ || c.score < 0 || (level > 0 && !options_.photometricFitClimb)) return;
-  MatchFitted(c, ref, RenderAt(c.model, pose, level, samplesPerSide, &skyStage_), level, radius_px);
+  if (!fit || c.score < 0) return;
+  MatchFitted(c, ref, ref.skyImage, level, radius_px);
 }
 
-void Search::MatchFitted(Candidate& c, const Reference& ref, const Reference& sky, int level, double radius_px) {
+void Search::MatchFitted(Candidate& c, const Reference& ref, const cv::Mat& sky, int level, double radius_px) {
   const PhotometricFit fit = FitLightComponents(ref, sky, pyramid_[static_cast<size_t>(level)], level, c.position_px);
   if (!fit.ok) return;
   Reference fitted = ref;

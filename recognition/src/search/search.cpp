@@ -185,10 +185,11 @@ double Search::CoarseStep(int model, int pass) const {
   return SnapAzimuthStep(std::min(step, limit_deg), conditions_.search.azimuthStep_deg);
 }
 
-Reference Search::RenderAt(int model, const Pose& pose, int level, int samplesPerSide, const Stage* stage) {
+Reference Search::RenderAt(int model, const Pose& pose, int level, int samplesPerSide, bool skyTwin) {
   const auto t0 = Clock::now();
   ReferenceRequest rq;
-  rq.stage = stage ? stage : &stage_;
+  rq.stage = &stage_;
+  rq.skyTwin = skyTwin;
   rq.model = &ModelOf(model);
   rq.pose = pose;
   rq.level = level;

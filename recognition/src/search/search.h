@@ -60,14 +60,14 @@ class Search {
   void ClimbAzimuth(Candidate& best, int level, int samplesPerSide);
   void Decide(std::vector<Candidate> keep);
 
-  // The reference of model `model` at `pose`, at pyramid `level`, n×n samples per pixel, on `stage`
-  // (nullptr: the photo's stage).
-  Reference RenderAt(int model, const Pose& pose, int level, int samplesPerSide, const Stage* stage = nullptr);
-  // RefineAt, then — with the photometric fit — the sky-only twin rendered and the match redone with the
-  // fitted template (photometric_fit.h).
+  // The reference of model `model` at `pose`, at pyramid `level`, n×n samples per pixel (with its sky-only
+  // twin from the same trace when asked).
+  Reference RenderAt(int model, const Pose& pose, int level, int samplesPerSide, bool skyTwin = false);
+  // RefineAt, then — with the photometric fit — the match redone with the template fitted from the
+  // reference and its sky-only twin (photometric_fit.h).
   void RefineFitAt(Candidate& c, int level, int samplesPerSide, double radius_px);
-  // Re-matches the candidate with the template fitted from `ref` and its sky-only twin `sky`.
-  void MatchFitted(Candidate& c, const Reference& ref, const Reference& sky, int level, double radius_px);
+  // Re-matches the candidate with the template fitted from `ref` and its sky-only twin image `sky`.
+  void MatchFitted(Candidate& c, const Reference& ref, const cv::Mat& sky, int level, double radius_px);
   // Re-renders the candidate at the ground point its match implies and re-matches it within radius_px.
   void RefineAt(Candidate& c, int level, int samplesPerSide, double radius_px);
   // Matches `ref` (of `level`) within radius_px of the candidate and moves it to the best placement (score −1

@@ -24,12 +24,16 @@ struct ReferenceRequest {
   double psfSigma_px = 0;  // the photo's PSF (full-resolution pixels), in addition to the pixel aperture
   int margin_px = 4;       // margin around object ∪ shadow, full-resolution pixels
   bool includeShadow = true;
+  // Also shade the traced surfaces with the sun dark (Reference::skyImage): the sky-only component, from
+  // the same primary rays (the recogniser's photometric fit).
+  bool skyTwin = false;
 };
 
 struct Reference {
   cv::Mat image;         // CV_32F linear luminance, PSF-adapted (blurred, never noised: §6.2.4)
   cv::Mat mask;          // CV_8U: 255 where the object or its shadow is seen
   cv::Mat objectMask;    // CV_8U: 255 where the object itself is seen (id ≥ 2), without its shadow
+  cv::Mat skyImage;      // with ReferenceRequest::skyTwin: `image` lit by the sky alone (same blur), else empty
   cv::Rect rect;         // the window in full-resolution receptors; rect.x, rect.y are multiples of 2^level
   Vec2 origin_px{0.0};   // full-resolution image position of the model origin
   bool visible = false;  // the object projects into the image
