@@ -27,13 +27,14 @@ namespace {
 struct NodeGrid {
   int level = -1, x0 = 0, y0 = 0, gw = 0, gh = 0;
   std::vector<float> lum;
+  std::vector<float> skyLum;  // the sky-only twin's luminance (ReferenceRequest::skyTwin), else empty
   std::vector<std::uint16_t> id;
   std::vector<std::uint8_t> shadow;
   std::vector<std::uint8_t> trace;  // 1: still to be traced
   size_t At(int a, int b) const { return static_cast<size_t>(b) * static_cast<size_t>(gw) + static_cast<size_t>(a); }
 };
 
-NodeGrid NewGrid(int level, const cv::Rect& window) {
+NodeGrid NewGrid(int level, const cv::Rect& window, bool skyTwin) {
   const int s = 1 << level;
   NodeGrid g;
   g.level = level;
@@ -43,6 +44,7 @@ NodeGrid NewGrid(int level, const cv::Rect& window) {
   g.gh = 2 * (window.height / s) + 1;
   const size_t nodes = static_cast<size_t>(g.gw) * static_cast<size_t>(g.gh);
   g.lum.assign(nodes, 0.f);
+  if (skyTwin) g.skyLum.assign(nodes, 0.f);
   g.id.assign(nodes, 0);
   g.shadow.assign(nodes, 0);
   g.trace.assign(nodes, 1);
@@ -86,6 +88,7 @@ TakeOver TakeOverCoarse(const NodeGrid& c, NodeGrid& g, const SynthesisOptions& 
         if (ca < c.gw && cb < c.gh) {  // a coarse node: its sample is taken over as it is
           const size_t p = c.At(ca, cb);
           g.lum[k] = c.lum[p];
+          if (!g.skyLum.empty()) g.skyLum[k] = c.skyLum[p];
           g.id[k] = c.id[p];
           g.shadow[k] = c.shadow[p];
           g.trace[k] = 0;
@@ -100,9 +103,13 @@ TakeOver TakeOverCoarse(const NodeGrid& c, NodeGrid& g, const SynthesisOptions& 
       if (ok && rv == 0) ok = cb == 0 || UniformCell(c, ca, cb - 1, opt.tolerance);
       if (!ok) continue;
       const double tu = static_cast<double>(ru) / ps, tv = static_cast<double>(rv) / ps;
-      const double l00 = c.lum[c.At(ca, cb)], l10 = c.lum[c.At(ca + 1, cb)];
-      const double l01 = c.lum[c.At(ca, cb + 1)], l11 = c.lum[c.At(ca + 1, cb + 1)];
-      g.lum[k] = static_cast<float>((1 - tv) * ((1 - tu) * l00 + tu * l10) + tv * ((1 - tu) * l01 + tu * l11));
+      auto bilinear = [&](const std::vector<float>& v) {
+        const double l00 = v[c.At(ca, cb)], l10 = v[c.At(ca + 1, cb)];
+        const double l01 = v[c.At(ca, cb + 1)], l11 = v[c.At(ca + 1, cb + 1)];
+        return static_cast<float>((1 - tv) * ((1 - tu) * l00 + tu * l10) + tv * ((1 - tu) * l01 + tu * l11));
+      };
+      g.lum[k] = bilinear(c.lum);
+      if (!g.skyLum.empty()) g.skyLum[k] = bilinear(c.skyLum);  // the sunlit image's decision, followed
       g.id[k] = c.id[c.At(ca, cb)];
       g.shadow[k] = c.shadow[c.At(ca, cb)];
       g.trace[k] = 0;
@@ -133,9 +140,21 @@ RenderStats TraceNodes(const Scene& scene, NodeGrid& g) {
   });
   const ShadedImage sh = Shade(scene, scene.lighting, vs);
   const float* rad = sh.radiance.ptr<float>(0);
+  ShadedImage sky;
+  if (!g.skyLum.empty() && scene.lighting.sun) {
+    Lighting skyOnly = scene.lighting;
+    skyOnly.sun->irradiance = Rgb(0.0);
+    sky = Shade(scene, skyOnly, vs);
+  }
   for (size_t t = 0; t < todo.size(); ++t) {
     const size_t k = todo[t];
     g.lum[k] = Luminance(rad[3 * t], rad[3 * t + 1], rad[3 * t + 2]);
+    if (!sky.radiance.empty()) {
+      const float* r = sky.radiance.ptr<float>(0) + 3 * t;
+      g.skyLum[k] = Luminance(r[0], r[1], r[2]);
+    } else if (!g.skyLum.empty()) {
+      g.skyLum[k] = g.lum[k];  // no sun: the sky is all the light
+    }
     g.id[k] = vs.samples[t].id;
     g.shadow[k] = sh.shadow.at<std::uint8_t>(0, static_cast<int>(t));
   }
@@ -146,8 +165,10 @@ RenderStats TraceNodes(const Scene& scene, NodeGrid& g) {
 }
 
 // The level's pixels: the 3 × 3 node cubature over each block; the mask from the block's centre node.
-void Cubature(const NodeGrid& g, int ow, int oh, cv::Mat& image, cv::Mat& mask, cv::Mat& objectMask) {
+void Cubature(const NodeGrid& g, int ow, int oh, cv::Mat& image, cv::Mat& mask, cv::Mat& objectMask,
+              cv::Mat& skyImage) {
   image.create(oh, ow, CV_32F);
+  if (!g.skyLum.empty()) skyImage.create(oh, ow, CV_32F);
   mask.create(oh, ow, CV_8U);
   objectMask.create(oh, ow, CV_8U);
   static const float w[3] = {0.25f, 0.5f, 0.25f};
@@ -157,6 +178,12 @@ void Cubature(const NodeGrid& g, int ow, int oh, cv::Mat& image, cv::Mat& mask, 
       for (int di = 0; di < 3; ++di)
         for (int dj = 0; dj < 3; ++dj) v += w[di] * w[dj] * g.lum[g.At(2 * j + dj, 2 * i + di)];
       image.at<float>(i, j) = v;
+      if (!g.skyLum.empty()) {
+        float u = 0;
+        for (int di = 0; di < 3; ++di)
+          for (int dj = 0; dj < 3; ++dj) u += w[di] * w[dj] * g.skyLum[g.At(2 * j + dj, 2 * i + di)];
+        skyImage.at<float>(i, j) = u;
+      }
       const size_t c = g.At(2 * j + 1, 2 * i + 1);
       mask.at<std::uint8_t>(i, j) = (g.id[c] >= 2 || (g.id[c] == 1 && g.shadow[c])) ? 255 : 0;
       objectMask.at<std::uint8_t>(i, j) = g.id[c] >= 2 ? 255 : 0;
@@ -205,7 +232,7 @@ Reference ReferenceSynthesizer::Level(int level) {
   if (m.footprint.empty()) return ref;
   ref.rect = LevelWindow(m.footprint, level, m.scene.camera.width(), m.scene.camera.height());
   if (ref.rect.empty()) return ref;
-  NodeGrid g = NewGrid(level, ref.rect);
+  NodeGrid g = NewGrid(level, ref.rect, m.req.skyTwin);
   // Reuse and the four-corner rule, from the previous (coarser) level's grid.
   TakeOver taken;
   if (m.opt.reuse && m.last.level > level && m.last.gw > 0) taken = TakeOverCoarse(m.last, g, m.opt);
@@ -214,9 +241,10 @@ Reference ReferenceSynthesizer::Level(int level) {
   nodesReused_ += taken.reused;
   nodesInterpolated_ += taken.interpolated;
   raysTraced_ += ref.stats.primaryRays + ref.stats.shadowRays;
-  cv::Mat image;
-  Cubature(g, ref.rect.width >> level, ref.rect.height >> level, image, ref.mask, ref.objectMask);
+  cv::Mat image, skyImage;
+  Cubature(g, ref.rect.width >> level, ref.rect.height >> level, image, ref.mask, ref.objectMask, skyImage);
   ref.image = GaussianBlur(image, NodeLevelSigma(m.req.psfSigma_px, level));
+  if (!skyImage.empty()) ref.skyImage = GaussianBlur(skyImage, NodeLevelSigma(m.req.psfSigma_px, level));
   ref.visible = m.originSeen && cv::countNonZero(ref.mask) > 0;
   g.trace.clear();
   m.last = std::move(g);

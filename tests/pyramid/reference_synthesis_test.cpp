@@ -77,6 +77,36 @@ TEST(ReferenceSynthesizer, ReuseMatchesTheFullyTracedReferenceWithFewerRays) {
   }
 }
 
+// The sky-only twin of a synthesised reference: exactly the synthesis on a stage whose sun is dark when every
+// node is traced, within the four-corner rule's tolerance when nodes are reused and interpolated; never
+// brighter than the sunlit image.
+TEST(ReferenceSynthesizer, SkyTwinIsTheSynthesisWithADarkSun) {
+  const Stage d = BuildStage(ReferenceConditions());
+  Stage dark = d;
+  dark.lighting.sun->irradiance = Rgb(0.0);
+  const Model m = LoadModel(ETALON_SOURCE_DIR "/models/parts/bracket.json");
+  ReferenceRequest twin = Request(d, m);
+  twin.skyTwin = true;
+  for (bool adaptive : {false, true}) {
+    ReferenceSynthesizer withTwin(twin, SynthesisOptions{adaptive, adaptive, 0.02});
+    ReferenceSynthesizer darkSun(Request(dark, m), SynthesisOptions{false, false, 0.02});
+    for (int level = 2; level >= 0; --level) {
+      const Reference t = withTwin.Level(level), k = darkSun.Level(level);
+      ASSERT_EQ(t.rect, k.rect);
+      ASSERT_EQ(t.skyImage.size(), t.image.size());
+      const double rms = cv::norm(t.skyImage, k.image, cv::NORM_L2) / std::sqrt(static_cast<double>(k.image.total()));
+      if (!adaptive)
+        EXPECT_EQ(cv::norm(t.skyImage, k.image, cv::NORM_INF), 0.0) << "level " << level;
+      else
+        EXPECT_LE(rms, 0.01 * cv::mean(k.image)[0]) << "level " << level;
+      cv::Mat excess = t.skyImage - t.image;
+      double maxExcess = 0;
+      cv::minMaxLoc(excess, nullptr, &maxExcess);
+      EXPECT_LE(maxExcess, 1e-6) << "level " << level;
+    }
+  }
+}
+
 // The node-cubature reference matches the photo's pyramid level as well as the block-centre reference of
 // RenderReference does: both against a supersampled full-resolution render averaged down.
 TEST(ReferenceSynthesizer, LevelMatchesTheAveragedFullResolutionRender) {

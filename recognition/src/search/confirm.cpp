@@ -21,24 +21,17 @@ void Search::ConfirmAt(Candidate& c, double radius_px) {
   rq.pose = Pose{*g, c.azimuth_deg};
   rq.psfSigma_px = psfSigma_px_;
   rq.margin_px = 3;
-  auto synthesize = [&](const Stage* stage) {
-    rq.stage = stage;
-    ReferenceSynthesizer synthesizer(rq);
-    for (int level = std::min(coarsestLevel_, 2); level >= 1; --level) synthesizer.Level(level);
-    Reference ref = synthesizer.Level(0);
-    counters_.references += 1;
-    counters_.rays += synthesizer.raysTraced();
-    counters_.raysSaved += synthesizer.raysSaved();
-    return ref;
-  };
-  const Reference ref = synthesize(&stage_);
+  rq.skyTwin = fitLight_;  // the sky-only twin from the same node samples (photometric_fit.h)
+  ReferenceSynthesizer synthesizer(rq);
+  for (int level = std::min(coarsestLevel_, 2); level >= 1; --level) synthesizer.Level(level);
+  const Reference ref = synthesizer.Level(0);
   counters_.renderNs += std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count();
+  counters_.references += 1;
+  counters_.rays += synthesizer.raysTraced();
+  counters_.raysSaved += synthesizer.raysSaved();
   MatchNear(c, ref, 0, radius_px);
   if (!fitLight_ || c.score < 0) return;
-  const auto t1 = Clock::now();
-  const Reference sky = synthesize(&skyStage_);
-  counters_.renderNs += std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t1).count();
-  MatchFitted(c, ref, sky.image, 0, radius_px);
+  MatchFitted(c, ref, ref.skyImage, 0, radius_px);
 }
 
 }  // namespace etalon::search

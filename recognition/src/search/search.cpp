@@ -34,11 +34,6 @@ Search::Search(const cv::Mat& photo, int bitDepth, const Conditions& conditions,
   stage_ = BuildStage(sd);
   groundZ_ = sd.ground->height;
   fitLight_ = options.photometricFit && stage_.lighting.sun.has_value();
-  if (fitLight_) {
-    // The sun stays (its shadow shapes the reference's window, which both components must share), dark.
-    skyStage_ = stage_;
-    skyStage_.lighting.sun->irradiance = Rgb(0.0);
-  }
 }
 
 RecognitionResult Search::Run() {

@@ -89,7 +89,6 @@ class Search {
   const Clock::time_point start_;
   // The photo's stage and what was measured of the photo.
   Stage stage_;
-  Stage skyStage_;  // the photo's stage without the sun (the photometric fit's second component)
   bool fitLight_ = false;
   double groundZ_ = 0;
   cv::Mat linear_;          // linear luminance

@@ -25,7 +25,8 @@ struct ReferenceRequest {
   int margin_px = 4;       // margin around object ∪ shadow, full-resolution pixels
   bool includeShadow = true;
   // Also shade the traced surfaces with the sun dark (Reference::skyImage): the sky-only component, from
-  // the same primary rays (the recogniser's photometric fit).
+  // the same primary rays (the recogniser's photometric fit). ReferenceSynthesizer honours it too (its
+  // reused and interpolated nodes follow the sunlit image's decisions).
   bool skyTwin = false;
 };
 
