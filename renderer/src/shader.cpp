@@ -16,13 +16,13 @@ Shader::Shader(const Scene& scene, const Lighting& lighting) : scene_(scene), li
     transparentBodies_ = RayTree::AnyTransparent(scene);
   }
   partialSun_ = transparentBodies_ || clouds_;
-  if (lighting.sun && scene.ground) BuildShadowShells();
   // A sun below the horizon lights nothing above an opaque ground; without a ground it is still traced. A
   // dark sun (zero irradiance: the sky-only component of the recogniser's photometric fit) lights nothing
   // at all, so its shadow rays are not traced and everything is in its shadow.
   const bool sunBright = lighting.sun && (lighting.sun->irradiance.r > 0.0 || lighting.sun->irradiance.g > 0.0 ||
                                           lighting.sun->irradiance.b > 0.0);
   sunUp_ = sunBright && (!scene.ground || lighting.sun->dirToSun.z > 0.0);
+  if (sunUp_ && scene.ground) BuildShadowShells();  // only sun rays use them
   if (lighting.sun) invSunZ_ = 1.0 / lighting.sun->dirToSun.z;
   // Optional physics (docs/physics.md), each tested once per sample only when the scene uses it.
   skyDist_ = lighting.sky.distribution != nullptr;

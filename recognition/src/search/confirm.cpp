@@ -29,9 +29,7 @@ void Search::ConfirmAt(Candidate& c, double radius_px) {
   counters_.references += 1;
   counters_.rays += synthesizer.raysTraced();
   counters_.raysSaved += synthesizer.raysSaved();
-  MatchNear(c, ref, 0, radius_px);
-  if (!fitLight_ || c.score < 0) return;
-  MatchFitted(c, ref, ref.skyImage, 0, radius_px);
+  MatchAndFit(c, ref, 0, radius_px);
 }
 
 }  // namespace etalon::search

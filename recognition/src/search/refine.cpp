@@ -20,31 +20,21 @@ void SortByScore(std::vector<Candidate>& v) {
 
 }  // namespace
 
-void Search::RefineAt(Candidate& c, int level, int samplesPerSide, double radius_px) {
+void Search::RefineAt(Candidate& c, int level, int samplesPerSide, double radius_px, bool fitLight) {
   const auto g = GroundPointAt(stage_.camera, groundZ_, c.position_px);
   if (!g) {
     c.score = -1;
     return;
   }
-  const Reference ref = RenderAt(c.model, Pose{*g, c.azimuth_deg}, level, samplesPerSide);
-  MatchNear(c, ref, level, radius_px);
+  const bool twin = fitLight && fitLight_ && (level == 0 || options_.photometricFitClimb);
+  MatchAndFit(c, RenderAt(c.model, Pose{*g, c.azimuth_deg}, level, samplesPerSide, twin), level, radius_px);
 }
 
-void Search::RefineFitAt(Candidate& c, int level, int samplesPerSide, double radius_px) {
-  const auto g = GroundPointAt(stage_.camera, groundZ_, c.position_px);
-  if (!g) {
-    c.score = -1;
-    return;
-  }
-  const bool fit = fitLight_ && (level == 0 || options_.photometricFitClimb);
-  const Reference ref = RenderAt(c.model, Pose{*g, c.azimuth_deg}, level, samplesPerSide, fit);
+void Search::MatchAndFit(Candidate& c, const Reference& ref, int level, double radius_px) {
   MatchNear(c, ref, level, radius_px);
-  if (!fit || c.score < 0) return;
-  MatchFitted(c, ref, ref.skyImage, level, radius_px);
-}
-
-void Search::MatchFitted(Candidate& c, const Reference& ref, const cv::Mat& sky, int level, double radius_px) {
-  const PhotometricFit fit = FitLightComponents(ref, sky, pyramid_[static_cast<size_t>(level)], level, c.position_px);
+  if (ref.skyImage.empty() || c.score < 0) return;
+  const PhotometricFit fit =
+      FitLightComponents(ref, ref.skyImage, pyramid_[static_cast<size_t>(level)], level, c.position_px);
   if (!fit.ok) return;
   Reference fitted = ref;
   fitted.image = fit.image;
@@ -100,7 +90,7 @@ void Search::ClimbAzimuth(Candidate& b, int level, int samplesPerSide) {
   std::vector<Candidate> cache;  // every evaluated azimuth, re-used when the climb revisits it
   std::mutex cacheMutex;         // the two sides of a bracket are evaluated concurrently
   // The climb compares scores of one kind: the start re-rendered and re-matched at the climb's level too.
-  RefineFitAt(b, level, samplesPerSide, radius);
+  RefineAt(b, level, samplesPerSide, radius, true);
   cache.push_back(b);
   auto eval = [&](double az) {
     Candidate c;
@@ -111,7 +101,7 @@ void Search::ClimbAzimuth(Candidate& b, int level, int samplesPerSide) {
       c = b;
     }
     c.azimuth_deg = az;
-    RefineFitAt(c, level, samplesPerSide, radius);
+    RefineAt(c, level, samplesPerSide, radius, true);
     const std::lock_guard<std::mutex> lock(cacheMutex);
     cache.push_back(c);
     return c;
@@ -170,11 +160,11 @@ void Search::ClimbAndConfirm(std::vector<Candidate>& keep) {
       if (options_.reuseSamples)
         ConfirmAt(keep[i], 3.0);
       else
-        RefineFitAt(keep[i], 0, options_.finalSamplesPerSide, 3.0);
+        RefineAt(keep[i], 0, options_.finalSamplesPerSide, 3.0, true);
     });
     for (Candidate& c : keep) c.levelScores.push_back(c.score);
   } else {
-    RefineFitAt(keep[0], 0, options_.finalSamplesPerSide, 2.0);
+    RefineAt(keep[0], 0, options_.finalSamplesPerSide, 2.0, true);
     keep[0].levelScores.push_back(keep[0].score);
   }
   SortByScore(keep);

@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 #include "etalon/core/error.h"
 #include "etalon/pyramid/image_pyramid.h"
@@ -103,7 +102,6 @@ void Search::MeasureShapes() {
       // rule, which asks whether a feature spans minFeaturePx at level ≥ 1; the object only, no shadow.
       int level = 0;
       while (level < 2 && diameter / std::ldexp(1.0, level + 1) >= 48) ++level;
-      const auto t0 = Clock::now();
       ReferenceRequest rq;
       rq.stage = &stage_;
       rq.model = &ModelOf(static_cast<int>(m));
@@ -111,10 +109,7 @@ void Search::MeasureShapes() {
       rq.level = level;
       rq.margin_px = 2 << level;
       rq.includeShadow = false;
-      const Reference ref = RenderReference(rq);
-      counters_.renderNs += std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count();
-      counters_.references += 1;
-      counters_.rays += ref.stats.primaryRays + ref.stats.shadowRays;
+      const Reference ref = Render(rq);
       const double pixel = std::ldexp(1.0, level);
       s = MeasureShape(ref.objectMask, pixel,
                        Vec2((ref.origin_px.x - ref.rect.x) / pixel, (ref.origin_px.y - ref.rect.y) / pixel));
@@ -134,21 +129,14 @@ void Search::ChooseLevels() {
   int level = 0, featureLevel = 0;
   if (options_.pyramid) {
     level = options_.coarsestLevel >= 0 ? options_.coarsestLevel : 0;
-    if (options_.coarsestLevel < 0) {
-      ShapeScale largest;
-      largest.diameter_px = maxDiameter_px_;
-      largest.thickness_px = std::numeric_limits<double>::infinity();
-      level = CoarsestLevelFor(largest, options_.maxLevel, options_.minObjectPx, 0.0);
-    }
+    if (options_.coarsestLevel < 0) level = LevelKeeping(maxDiameter_px_, options_.maxLevel, options_.minObjectPx);
     while (level > 0 && (camera.width() >> level) < 24) --level;
     featureLevel = level;
     if (options_.coarsestLevel < 0 && options_.shapeAdaptive) {
       const int sizeLevel = level;
       for (const ShapeScale& s : shapes_) {
-        ShapeScale features = s;
-        features.diameter_px = std::numeric_limits<double>::infinity();
-        featureLevel = std::min(featureLevel, CoarsestLevelFor(features, sizeLevel, 0.0, options_.minFeaturePx));
-        level = std::min(level, CoarsestLevelFor(features, sizeLevel, 0.0, options_.minLocaliseFeaturePx));
+        featureLevel = std::min(featureLevel, LevelKeeping(s.thickness_px, sizeLevel, options_.minFeaturePx));
+        level = std::min(level, LevelKeeping(s.thickness_px, sizeLevel, options_.minLocaliseFeaturePx));
       }
     }
   }
@@ -180,8 +168,16 @@ double Search::CoarseStep(int model, int pass) const {
   return SnapAzimuthStep(std::min(step, limit_deg), conditions_.search.azimuthStep_deg);
 }
 
-Reference Search::RenderAt(int model, const Pose& pose, int level, int samplesPerSide, bool skyTwin) {
+Reference Search::Render(const ReferenceRequest& rq) {
   const auto t0 = Clock::now();
+  Reference r = RenderReference(rq);
+  counters_.renderNs += std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count();
+  counters_.references += 1;
+  counters_.rays += r.stats.primaryRays + r.stats.shadowRays;
+  return r;
+}
+
+Reference Search::RenderAt(int model, const Pose& pose, int level, int samplesPerSide, bool skyTwin) {
   ReferenceRequest rq;
   rq.stage = &stage_;
   rq.skyTwin = skyTwin;
@@ -191,11 +187,7 @@ Reference Search::RenderAt(int model, const Pose& pose, int level, int samplesPe
   rq.samplesPerSide = samplesPerSide;
   rq.psfSigma_px = psfSigma_px_;
   rq.margin_px = 3 << level;
-  Reference r = RenderReference(rq);
-  counters_.renderNs += std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count();
-  counters_.references += 1;
-  counters_.rays += r.stats.primaryRays + r.stats.shadowRays;
-  return r;
+  return Render(rq);
 }
 
 int Search::ClimbLevel() const {

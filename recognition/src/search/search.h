@@ -63,13 +63,14 @@ class Search {
   // The reference of model `model` at `pose`, at pyramid `level`, n×n samples per pixel (with its sky-only
   // twin from the same trace when asked).
   Reference RenderAt(int model, const Pose& pose, int level, int samplesPerSide, bool skyTwin = false);
-  // RefineAt, then — with the photometric fit — the match redone with the template fitted from the
-  // reference and its sky-only twin (photometric_fit.h).
-  void RefineFitAt(Candidate& c, int level, int samplesPerSide, double radius_px);
-  // Re-matches the candidate with the template fitted from `ref` and its sky-only twin image `sky`.
-  void MatchFitted(Candidate& c, const Reference& ref, const cv::Mat& sky, int level, double radius_px);
-  // Re-renders the candidate at the ground point its match implies and re-matches it within radius_px.
-  void RefineAt(Candidate& c, int level, int samplesPerSide, double radius_px);
+  // Renders a request, counting its time, reference and rays.
+  Reference Render(const ReferenceRequest& rq);
+  // Re-renders the candidate at the ground point its match implies and re-matches it within radius_px —
+  // with `fitLight` and the photometric fit on, through MatchAndFit with the reference's sky-only twin.
+  void RefineAt(Candidate& c, int level, int samplesPerSide, double radius_px, bool fitLight = false);
+  // MatchNear, then, for a reference with a sky-only twin, the match redone with the template fitted to the
+  // photo where it matched (photometric_fit.h).
+  void MatchAndFit(Candidate& c, const Reference& ref, int level, double radius_px);
   // Matches `ref` (of `level`) within radius_px of the candidate and moves it to the best placement (score −1
   // when there is none).
   void MatchNear(Candidate& c, const Reference& ref, int level, double radius_px);

@@ -35,12 +35,15 @@ ShapeScale MeasureShape(const cv::Mat& objectMask, double pixelSize_px, const Ve
   return s;
 }
 
-int CoarsestLevelFor(const ShapeScale& s, int maxLevel, double minObjectPx, double minFeaturePx) {
+int LevelKeeping(double length_px, int maxLevel, double minPx) {
   int level = 0;
-  while (level < maxLevel && s.diameter_px / std::ldexp(1.0, level + 1) >= minObjectPx &&
-         s.thickness_px / std::ldexp(1.0, level + 1) >= minFeaturePx)
-    ++level;
+  while (level < maxLevel && length_px / std::ldexp(1.0, level + 1) >= minPx) ++level;
   return level;
+}
+
+int CoarsestLevelFor(const ShapeScale& s, int maxLevel, double minObjectPx, double minFeaturePx) {
+  return std::min(LevelKeeping(s.diameter_px, maxLevel, minObjectPx),
+                  LevelKeeping(s.thickness_px, maxLevel, minFeaturePx));
 }
 
 double SnapAzimuthStep(double limit_deg, double floor_deg) {

@@ -38,9 +38,10 @@ struct ShapeScale {
 // pixel coordinates. An empty mask gives zero thickness and reach.
 ShapeScale MeasureShape(const cv::Mat& objectMask, double pixelSize_px, const Vec2& origin);
 
-// The coarsest level at which a feature of `thickness_px` still spans `minFeaturePx` level pixels and the
-// part `minObjectPx`, capped by maxLevel: the largest level L with diameter/2^L ≥ minObjectPx … (the search's
-// level rule) and thickness/2^L ≥ minFeaturePx.
+// The largest level L ≤ maxLevel at which `length_px` still spans `minPx` level pixels (length/2^L ≥ minPx;
+// 0 when even level 0 falls short).
+int LevelKeeping(double length_px, int maxLevel, double minPx);
+// The coarsest level keeping both the part (diameter ≥ minObjectPx) and its feature (thickness ≥ minFeaturePx).
 int CoarsestLevelFor(const ShapeScale& s, int maxLevel, double minObjectPx, double minFeaturePx);
 
 // The largest step of {360/n} (n = 1, 2, 3, 4, 5, 6, 8, 9, 10, 12, 15, 16, 18, 20, 24, 30, 36, 40, 45, 48, 60, 72) not
