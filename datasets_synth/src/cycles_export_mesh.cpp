@@ -125,13 +125,20 @@ void Band(PolyMesh& m, const std::vector<int>& a, const std::vector<int>& b, int
 }
 
 // A cone frustum (a cylinder when the radii are equal). The polygon's vertices lie outside the circle and its
-// edge midpoints inside, by the same amount r tan²(π/2n).
+// edge midpoints inside, by the same amount r tan²(π/2n). A pointed end is a ring of radius kApexRing·r, not
+// one vertex: Blender's smooth shading averages a vertex's face normals, and one apex vertex shared by all
+// the side faces would get the axis as its normal — the sides near the apex shaded as if they faced along
+// the axis (a cone lit like a dome). A tiny ring keeps each side's normal along its own generator; its cap
+// meets the sides at more than the auto-smooth angle, so it stays sharp and out of their normals.
 PolyMesh MeshCone(const synth::ConeFrustum& c, int n) {
+  constexpr double kApexRing = 1e-3;
   const Vec3 a = glm::normalize(c.top - c.base), u = Perpendicular(a), w = glm::cross(a, u);
   const double inflate = 2.0 / (1.0 + std::cos(kPi / n));
+  const double rMax = std::max(c.baseRadius, c.topRadius);
+  auto ringRadius = [&](double r) { return std::max(r, kApexRing * rMax) * inflate; };
   PolyMesh m;
-  const std::vector<int> base = Ring(m, c.base, c.baseRadius * inflate, u, w, n);
-  const std::vector<int> top = Ring(m, c.top, c.topRadius * inflate, u, w, n);
+  const std::vector<int> base = Ring(m, c.base, ringRadius(c.baseRadius), u, w, n);
+  const std::vector<int> top = Ring(m, c.top, ringRadius(c.topRadius), u, w, n);
   if (base.size() > 1) m.faces.emplace_back(base.rbegin(), base.rend());  // seen from −a
   if (top.size() > 1) m.faces.push_back(top);
   Band(m, base, top, n);

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -114,6 +115,46 @@ TEST(CyclesMesh, ConeToAnApexAndSkewedEllipsoid) {
   EXPECT_TRUE(ClosedAndOriented(*e));
   const double volume = 4.0 / 3.0 * kPi * 0.035 * 0.015 * 0.02;
   EXPECT_NEAR(SignedVolume(*e), volume, 3e-3 * volume);
+}
+
+// Smooth shading gives a vertex the mean of the normals of the faces that meet at it within the auto-smooth
+// angle (30°, as the script sets). Near a cone's point those normals must follow the cone's sides: one apex
+// vertex shared by every side face would get the axis as its normal and shade the cone like a dome.
+TEST(CyclesMesh, SmoothNormalsNearAConesPointFollowItsSides) {
+  const Scene cone = SceneOf(R"({"cone": {"base": [0, 0, 0], "base_radius": 0.035, "top": [0, 0, 0.07],
+      "top_radius": 0}})");
+  std::string why;
+  const auto m = MeshPrimitive(cone.primitives()[0], ViewOf(cone), why);
+  ASSERT_TRUE(m) << why;
+  std::vector<Vec3> faceNormal;
+  for (const auto& f : m->faces) {
+    Vec3 n(0.0);
+    for (size_t k = 1; k + 1 < f.size(); ++k) {
+      const Vec3& a = m->vertices[static_cast<size_t>(f[0])];
+      n += glm::cross(m->vertices[static_cast<size_t>(f[k])] - a, m->vertices[static_cast<size_t>(f[k + 1])] - a);
+    }
+    faceNormal.push_back(glm::length(n) > 0 ? glm::normalize(n) : n);
+  }
+  const double sideNz = 0.035 / std::hypot(0.035, 0.07);  // the true normal's z on the sides: sin(atan(r/h))
+  int checked = 0;
+  for (size_t v = 0; v < m->vertices.size(); ++v) {
+    if (m->vertices[v].z < 0.069) continue;  // the vertices at the point
+    for (size_t f = 0; f < m->faces.size(); ++f) {
+      const auto& face = m->faces[f];
+      if (std::find(face.begin(), face.end(), static_cast<int>(v)) == face.end()) continue;
+      if (faceNormal[f].z > 0.99) continue;  // the point's cap: sharp against the sides, not smoothed with them
+      Vec3 smooth(0.0);
+      for (size_t g = 0; g < m->faces.size(); ++g) {
+        const auto& other = m->faces[g];
+        if (std::find(other.begin(), other.end(), static_cast<int>(v)) == other.end()) continue;
+        if (glm::dot(faceNormal[g], faceNormal[f]) >= std::cos(30.0 * kPi / 180.0)) smooth += faceNormal[g];
+      }
+      smooth = glm::normalize(smooth);
+      EXPECT_NEAR(smooth.z, sideNz, 0.01) << "vertex " << v << " face " << f;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 8);
 }
 
 TEST(CyclesExport, UnsupportedPrimitiveIsAClearError) {
