@@ -2,6 +2,7 @@
 # the seeded RNG, atomic file writing, small planar geometry and the one Gaussian kernel. Every other module depends on it.
 etalon_add_module(NAME core
   SOURCES
+    src/allocator.cpp
     src/atomic_file.cpp
     src/colour.cpp
     src/datetime.cpp

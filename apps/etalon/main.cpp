@@ -12,6 +12,7 @@
 #include <string_view>
 
 #include "commands.h"
+#include "etalon/core/allocator.h"
 #include "etalon/core/error.h"
 
 namespace {
@@ -52,6 +53,7 @@ std::string ChosenSubcommand(const CLI::App& app) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  etalon::KeepFreedFramesForReuse();  // frame-sized buffers reused instead of re-faulted (core/allocator.h)
   CLI::App app{
       "etalon — recognises which known object is in a photo, at which azimuth and where, by rendering\n"
       "reference images of every candidate under the photo's own capture conditions (CSG ray tracing)\n"

@@ -1,5 +1,6 @@
 etalon_add_test(NAME core_tests LABELS unit
   SOURCES
+    allocator_test.cpp
     atomic_file_test.cpp
     colour_test.cpp
     datetime_test.cpp
