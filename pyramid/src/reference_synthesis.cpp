@@ -7,6 +7,7 @@
 
 #include "etalon/core/colour.h"
 #include "etalon/core/gaussian.h"
+#include "etalon/renderer/camera_physics.h"
 #include "etalon/renderer/render.h"
 #include "etalon/renderer/stage.h"
 
@@ -32,6 +33,12 @@ struct NodeGrid {
   std::vector<std::uint8_t> shadow;
   std::vector<std::uint8_t> trace;  // 1: still to be traced
   size_t At(int a, int b) const { return static_cast<size_t>(b) * static_cast<size_t>(gw) + static_cast<size_t>(a); }
+  // Node k's image point (pixel centres at integer coordinates).
+  Vec2 Point(size_t k) const {
+    const int s = 1 << level;
+    const int a = static_cast<int>(k % static_cast<size_t>(gw)), b = static_cast<int>(k / static_cast<size_t>(gw));
+    return {x0 - 0.5 + 0.5 * a * s, y0 - 0.5 + 0.5 * b * s};
+  }
 };
 
 NodeGrid NewGrid(int level, const cv::Rect& window, bool skyTwin) {
@@ -125,7 +132,6 @@ RenderStats TraceNodes(const Scene& scene, NodeGrid& g) {
   for (size_t k = 0; k < g.trace.size(); ++k)
     if (g.trace[k]) todo.push_back(k);
   if (todo.empty()) return stats;
-  const int s = 1 << g.level;
   VisibleSurfaces vs;
   vs.width = static_cast<int>(todo.size());
   vs.height = 1;
@@ -133,25 +139,27 @@ RenderStats TraceNodes(const Scene& scene, NodeGrid& g) {
   vs.window = RenderWindow{0, 0, vs.width, 1, 1};
   vs.samples.resize(todo.size());
   tbb::parallel_for(size_t(0), todo.size(), [&](size_t t) {
-    const size_t k = todo[t];
-    const int a = static_cast<int>(k % static_cast<size_t>(g.gw)), b = static_cast<int>(k / static_cast<size_t>(g.gw));
-    const double x = g.x0 - 0.5 + 0.5 * a * s, y = g.y0 - 0.5 + 0.5 * b * s;
-    vs.samples[t] = TraceRay(scene, scene.camera.PrimaryRay(x, y));
+    const Vec2 p = g.Point(todo[t]);
+    vs.samples[t] = TraceRay(scene, scene.camera.PrimaryRay(p.x, p.y));
   });
-  const ShadedImage sh = Shade(scene, scene.lighting, vs);
+  // The nodes are not a window's receptors: shaded before the optics, each then scaled by the optics'
+  // factor at its own image point.
+  const ShadedImage sh = ShadeSurfaces(scene, scene.lighting, vs);
   const float* rad = sh.radiance.ptr<float>(0);
   ShadedImage sky;
   if (!g.skyLum.empty() && scene.lighting.sun) {
     Lighting skyOnly = scene.lighting;
     skyOnly.sun->irradiance = Rgb(0.0);
-    sky = Shade(scene, skyOnly, vs);
+    sky = ShadeSurfaces(scene, skyOnly, vs);
   }
   for (size_t t = 0; t < todo.size(); ++t) {
     const size_t k = todo[t];
-    g.lum[k] = Luminance(rad[3 * t], rad[3 * t + 1], rad[3 * t + 2]);
+    const float optics =
+        scene.optics ? static_cast<float>(CameraOpticsFactorAt(scene.camera, *scene.optics, g.Point(k))) : 1.f;
+    g.lum[k] = optics * Luminance(rad[3 * t], rad[3 * t + 1], rad[3 * t + 2]);
     if (!sky.radiance.empty()) {
       const float* r = sky.radiance.ptr<float>(0) + 3 * t;
-      g.skyLum[k] = Luminance(r[0], r[1], r[2]);
+      g.skyLum[k] = optics * Luminance(r[0], r[1], r[2]);
     } else if (!g.skyLum.empty()) {
       g.skyLum[k] = g.lum[k];  // no sun: the sky is all the light
     }

@@ -27,17 +27,16 @@ double FieldFalloff(const CameraOptics& o, double dx, double dy, double f_px, do
   return g;
 }
 
-void ApplyCameraOptics(cv::Mat& radiance, const Camera& camera, const RenderWindow& window, const CameraOptics& o) {
-  const double gain = OpticsGain(o);
+double CameraOpticsFactorAt(const Camera& camera, const CameraOptics& o, const Vec2& p) {
   const double cx = 0.5 * (camera.width() - 1), cy = 0.5 * (camera.height() - 1);
-  const double rc = std::hypot(cx, cy);
+  return OpticsGain(o) * FieldFalloff(o, p.x - cx, p.y - cy, camera.focal_px(), std::hypot(cx, cy));
+}
+
+void ApplyCameraOptics(cv::Mat& radiance, const Camera& camera, const RenderWindow& window, const CameraOptics& o) {
   for (int i = 0; i < radiance.rows; ++i) {
     auto* row = radiance.ptr<cv::Vec3f>(i);
-    for (int j = 0; j < radiance.cols; ++j) {
-      const Vec2 p = window.Receptor(i, j);
-      const auto k = static_cast<float>(gain * FieldFalloff(o, p.x - cx, p.y - cy, camera.focal_px(), rc));
-      row[j] *= k;
-    }
+    for (int j = 0; j < radiance.cols; ++j)
+      row[j] *= static_cast<float>(CameraOpticsFactorAt(camera, o, window.Receptor(i, j)));
   }
 }
 

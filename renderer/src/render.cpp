@@ -79,6 +79,13 @@ VisibleSurfaces TraceVisible(const Scene& scene, const RenderWindow& window, con
 
 ShadedImage Shade(const Scene& scene, const Lighting& lighting, const VisibleSurfaces& vs,
                   const RenderOptions& options) {
+  ShadedImage img = ShadeSurfaces(scene, lighting, vs, options);
+  if (scene.optics) ApplyCameraOptics(img.radiance, scene.camera, vs.window, *scene.optics);
+  return img;
+}
+
+ShadedImage ShadeSurfaces(const Scene& scene, const Lighting& lighting, const VisibleSurfaces& vs,
+                          const RenderOptions& options) {
   const detail::Shader shader(scene, lighting);
   ShadedImage img;
   img.radiance = FrameBuffer(options.framePool, vs.height, vs.width, CV_32FC3);
@@ -93,7 +100,6 @@ ShadedImage Shade(const Scene& scene, const Lighting& lighting, const VisibleSur
         total.Add(st);
       });
   img.stats = total.Get();
-  if (scene.optics) ApplyCameraOptics(img.radiance, scene.camera, vs.window, *scene.optics);
   return img;
 }
 

@@ -6,6 +6,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include "etalon/pyramid/image_pyramid.h"
+#include "etalon/renderer/camera_physics.h"
+#include "etalon/renderer/render_window.h"
 #include "etalon/renderer/scene_io.h"
 #include "etalon/renderer/stage.h"
 #include "pyramid/support/reference_conditions.h"
@@ -104,6 +106,47 @@ TEST(ReferenceSynthesizer, SkyTwinIsTheSynthesisWithADarkSun) {
       cv::minMaxLoc(excess, nullptr, &maxExcess);
       EXPECT_LE(maxExcess, 1e-6) << "level " << level;
     }
+  }
+}
+
+// With camera.optics (cos⁴ falloff, strong vignetting) every synthesised pixel is the reference without
+// optics times the optics' factor at that pixel (to the factor's variation across one pixel: ≤ 1 %), on an
+// off-centre part where the falloff varies across the window — as RenderReference's receptors are.
+TEST(ReferenceSynthesizer, CameraOpticsScaleEachNodeAtItsOwnImagePoint) {
+  SceneDescription withOptics = test::ReferenceConditions();
+  CameraOptics optics;
+  optics.fNumber = 4;
+  optics.vignetting = 0.8;
+  withOptics.optics = optics;
+  const Stage plain = BuildStage(test::ReferenceConditions()), lens = BuildStage(withOptics);
+  const Model m = LoadModel(ETALON_SOURCE_DIR "/models/parts/bracket.json");
+  for (int level : {0, 1}) {
+    ReferenceRequest rq = Request(plain, m);
+    rq.pose.ground = Vec3(0.09, 0.05, 0);  // towards a corner of the image
+    rq.psfSigma_px = 0;                    // no blur: the factor is compared pixel by pixel
+    ReferenceRequest rl = rq;
+    rl.stage = &lens;
+    ReferenceSynthesizer a(rq, SynthesisOptions{false, false, 0.02}), b(rl, SynthesisOptions{false, false, 0.02});
+    for (int l = 2; l > level; --l) {
+      a.Level(l);
+      b.Level(l);
+    }
+    const Reference p = a.Level(level), q = b.Level(level);
+    ASSERT_TRUE(p.visible);
+    ASSERT_EQ(p.rect, q.rect);
+    const Camera& cam = lens.camera;
+    const RenderWindow w{p.rect.x, p.rect.y, p.rect.width, p.rect.height, 1 << level};
+    double worst = 0, lo = 1e9, hi = 0;
+    for (int i = 0; i < p.image.rows; ++i)
+      for (int j = 0; j < p.image.cols; ++j) {
+        const double f = CameraOpticsFactorAt(cam, optics, w.Receptor(i, j));
+        lo = std::min(lo, f);
+        hi = std::max(hi, f);
+        const double expect = f * static_cast<double>(p.image.at<float>(i, j)), got = q.image.at<float>(i, j);
+        worst = std::max(worst, std::fabs(got - expect) / std::max(expect, 1e-12));
+      }
+    EXPECT_LE(worst, 0.01) << "level " << level;
+    EXPECT_GT(hi / lo, 1.05) << "the falloff does not vary across the window: the test proves nothing";
   }
 }
 

@@ -29,6 +29,9 @@ double OpticsGain(const CameraOptics& o);
 // G(w) = k(w) cos⁴ w = k(w) / [1 + (x² + y²)/f²]² at image offset (dx, dy) from the principal point (pixels,
 // focal length f_px in pixels); rCorner_px is the principal point's distance to the image corner.
 double FieldFalloff(const CameraOptics& o, double dx, double dy, double f_px, double rCorner_px);
+// OpticsGain × FieldFalloff at the image point p (pixel centres at integer coordinates, as RenderWindow's
+// receptors) of `camera`.
+double CameraOpticsFactorAt(const Camera& camera, const CameraOptics& o, const Vec2& p);
 // Multiplies a CV_32FC3 radiance image (a window of `camera`) by OpticsGain × FieldFalloff in place.
 void ApplyCameraOptics(cv::Mat& radiance, const Camera& camera, const RenderWindow& window, const CameraOptics& o);
 

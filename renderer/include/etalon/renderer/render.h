@@ -18,6 +18,11 @@ namespace etalon {
 VisibleSurfaces TraceVisible(const Scene& scene, const RenderWindow& window, const RenderOptions& options = {});
 ShadedImage Shade(const Scene& scene, const Lighting& lighting, const VisibleSurfaces& visible,
                   const RenderOptions& options = {});
+// Shade before the camera's optics: the radiance leaving the visible surfaces towards the camera, without
+// `camera.optics` (Shade = ShadeSurfaces, then ApplyCameraOptics over the window). For samples that are not
+// a window's receptors (the reference synthesiser's nodes), which apply CameraOpticsFactorAt themselves.
+ShadedImage ShadeSurfaces(const Scene& scene, const Lighting& lighting, const VisibleSurfaces& visible,
+                          const RenderOptions& options = {});
 RenderOutput Render(const Scene& scene, const RenderWindow& window, const RenderOptions& options = {});
 inline RenderOutput Render(const Scene& scene) { return Render(scene, RenderWindow::Full(scene.camera)); }
 
