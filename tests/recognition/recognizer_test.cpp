@@ -8,6 +8,8 @@
 #include "etalon/core/image_io.h"
 #include "etalon/core/json_interop.h"
 #include "etalon/recognition/evaluation.h"
+#include "etalon/recognition/photometry.h"
+#include "etalon/recognition/psf.h"
 #include "etalon/renderer/render.h"
 #include "etalon/renderer/stage.h"
 
@@ -94,6 +96,23 @@ TEST(Recognize, FindsTypeAzimuthAndPositionOfABracket) {
   // The photo's only edges are the part's and its shadow's (no test chart): the slanted-edge estimate is
   // looser than on a clean edge (docs/psf.md), but close enough for the references.
   EXPECT_NEAR(r.psfSigma_px, 1.0, 0.5);
+}
+
+// A PSF given in the conditions replaces the estimate: it is used as given, not estimated (the edge search
+// is skipped), and the noise is still measured — the same figure the estimator gives.
+TEST(Recognize, AGivenPsfIsUsedAndOnlyTheNoiseIsMeasured) {
+  Conditions c = MakeConditions(320, 240);
+  const auto bank = Bank({"cube", "bracket"});
+  const Vec3 at(0.02, 0.015, 0);
+  const cv::Mat photo = Photo(c, *bank[1].model, at, 63, 1.0, 1.5, 11);
+  c.psfSigma_px = 1.0;
+  const RecognitionResult r = Recognize(photo, 8, c, bank);
+  ASSERT_TRUE(r.detected);
+  EXPECT_EQ(r.best.type, "bracket");
+  EXPECT_FALSE(r.psfEstimated);
+  EXPECT_EQ(r.psfSigma_px, 1.0);
+  EXPECT_NEAR(r.noiseSigma, EstimatePsf(GreyInPhotoUnits(photo)).noiseSigma, 1e-9);
+  EXPECT_GT(r.noiseSigma, 0.5);
 }
 
 TEST(Recognize, RejectsAnObjectFreePhoto) {

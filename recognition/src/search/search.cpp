@@ -8,6 +8,7 @@
 
 #include "etalon/core/error.h"
 #include "etalon/pyramid/image_pyramid.h"
+#include "etalon/recognition/noise.h"
 #include "etalon/recognition/photometry.h"
 #include "etalon/recognition/psf.h"
 
@@ -57,13 +58,14 @@ RecognitionResult Search::Run() {
 void Search::MeasurePhoto() {
   // Photometry: linear luminance, the domain the references are rendered in.
   linear_ = LinearLuminance(photo_, bitDepth_, conditions_.response);
-  // The photo's optical quality (§6.2.4): a given PSF overrides the estimate.
+  // The photo's optical quality (§6.2.4): a given PSF replaces the estimate (only the noise is measured).
   const auto tPsf = Clock::now();
-  const PsfEstimate est = EstimatePsf(GreyInPhotoUnits(photo_));
-  result_.noiseSigma = est.noiseSigma;
   if (conditions_.psfSigma_px) {
+    result_.noiseSigma = EstimateNoiseSigma(GreyInPhotoUnits(photo_));
     result_.psfSigma_px = *conditions_.psfSigma_px;
   } else {
+    const PsfEstimate est = EstimatePsf(GreyInPhotoUnits(photo_));
+    result_.noiseSigma = est.noiseSigma;
     result_.psfEstimated = true;
     result_.psfSigma_px = est.edgeFound ? est.psf.sigma_px : 1.0;
   }
