@@ -101,13 +101,16 @@ Reference RenderReference(const ReferenceRequest& req) {
   }
   ref.mask = cv::Mat(vs.height, vs.width, CV_8U);
   ref.objectMask = cv::Mat(vs.height, vs.width, CV_8U);
+  ref.fixedMask = cv::Mat(vs.height, vs.width, CV_8U);
   const int aov = vs.AovSample();
   for (int i = 0; i < vs.height; ++i)
     for (int j = 0; j < vs.width; ++j) {
       const SurfaceSample& a = vs.At(i, j, aov);
-      ref.objectMask.at<std::uint8_t>(i, j) = a.id >= 2 ? 255 : 0;
-      ref.mask.at<std::uint8_t>(i, j) = (a.id >= 2 || (a.id == 1 && sh.shadow.at<std::uint8_t>(i, j))) ? 255 : 0;
+      ref.objectMask.at<std::uint8_t>(i, j) = a.id == kCandidateId ? 255 : 0;
+      ref.fixedMask.at<std::uint8_t>(i, j) = a.id > kCandidateId ? 255 : 0;
+      ref.mask.at<std::uint8_t>(i, j) = (a.id == kCandidateId || (a.id == 1 && sh.shadow.at<std::uint8_t>(i, j))) ? 255 : 0;
     }
+  if (cv::countNonZero(ref.fixedMask) == 0) ref.fixedMask.release();
   ref.visible = cv::countNonZero(ref.mask) > 0;
   return ref;
 }

@@ -174,11 +174,12 @@ RenderStats TraceNodes(const Scene& scene, NodeGrid& g) {
 
 // The level's pixels: the 3 × 3 node cubature over each block; the mask from the block's centre node.
 void Cubature(const NodeGrid& g, int ow, int oh, cv::Mat& image, cv::Mat& mask, cv::Mat& objectMask,
-              cv::Mat& skyImage) {
+              cv::Mat& fixedMask, cv::Mat& skyImage) {
   image.create(oh, ow, CV_32F);
   if (!g.skyLum.empty()) skyImage.create(oh, ow, CV_32F);
   mask.create(oh, ow, CV_8U);
   objectMask.create(oh, ow, CV_8U);
+  fixedMask.create(oh, ow, CV_8U);
   static const float w[3] = {0.25f, 0.5f, 0.25f};
   for (int i = 0; i < oh; ++i)
     for (int j = 0; j < ow; ++j) {
@@ -193,8 +194,9 @@ void Cubature(const NodeGrid& g, int ow, int oh, cv::Mat& image, cv::Mat& mask, 
         skyImage.at<float>(i, j) = u;
       }
       const size_t c = g.At(2 * j + 1, 2 * i + 1);
-      mask.at<std::uint8_t>(i, j) = (g.id[c] >= 2 || (g.id[c] == 1 && g.shadow[c])) ? 255 : 0;
-      objectMask.at<std::uint8_t>(i, j) = g.id[c] >= 2 ? 255 : 0;
+      mask.at<std::uint8_t>(i, j) = (g.id[c] == kCandidateId || (g.id[c] == 1 && g.shadow[c])) ? 255 : 0;
+      objectMask.at<std::uint8_t>(i, j) = g.id[c] == kCandidateId ? 255 : 0;
+      fixedMask.at<std::uint8_t>(i, j) = g.id[c] > kCandidateId ? 255 : 0;
     }
 }
 
@@ -250,7 +252,9 @@ Reference ReferenceSynthesizer::Level(int level) {
   nodesInterpolated_ += taken.interpolated;
   raysTraced_ += ref.stats.primaryRays + ref.stats.shadowRays;
   cv::Mat image, skyImage;
-  Cubature(g, ref.rect.width >> level, ref.rect.height >> level, image, ref.mask, ref.objectMask, skyImage);
+  Cubature(g, ref.rect.width >> level, ref.rect.height >> level, image, ref.mask, ref.objectMask, ref.fixedMask,
+           skyImage);
+  if (cv::countNonZero(ref.fixedMask) == 0) ref.fixedMask.release();
   ref.image = GaussianBlur(image, NodeLevelSigma(m.req.psfSigma_px, level));
   if (!skyImage.empty()) ref.skyImage = GaussianBlur(skyImage, NodeLevelSigma(m.req.psfSigma_px, level));
   ref.visible = m.originSeen && cv::countNonZero(ref.mask) > 0;

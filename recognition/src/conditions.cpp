@@ -9,9 +9,9 @@ namespace etalon {
 Conditions ParseConditions(const JsonReader& j) {
   Conditions c;
   j.ExpectObject();
-  if (j.Has("objects"))
-    j["objects"].Fail("a conditions file describes the capture, not the objects: remove \"objects\"");
-  c.scene = ParseSceneDescription(j, {"search", "psf", "camera_response"}, /*allowObjects=*/false);
+  // `objects` are known fixed content (a fixture on the belt, the buildings around a landmark): rendered
+  // into every reference, never reported.
+  c.scene = ParseSceneDescription(j, {"search", "psf", "camera_response"}, /*allowObjects=*/true);
   if (j.Has("search")) {
     const JsonReader s = j["search"];
     s.CheckKeys({"azimuth_step_deg", "azimuth_range_deg", "region"});

@@ -14,7 +14,6 @@
 namespace etalon {
 
 std::string ConditionsToJson(const Conditions& c, const SceneWriteOptions& options) {
-  ETALON_CHECK(c.scene.objects.empty(), "a conditions file describes the capture, not the objects");
   const SearchSpec dflt;
   const SearchSpec& s = c.search;
   ETALON_CHECK(s.fullCircle == (s.azimuthTo_deg - s.azimuthFrom_deg >= 360),

@@ -6,13 +6,23 @@
 
 namespace etalon {
 
-cv::Mat CorrelateNormed(const cv::Mat& image, const cv::Mat& templ) {
+cv::Mat CorrelateNormed(const cv::Mat& image, const cv::Mat& templ, const cv::Mat& support) {
   if (templ.empty() || image.cols < templ.cols || image.rows < templ.rows) return {};
   cv::Scalar mean, sd;
-  cv::meanStdDev(templ, mean, sd);
+  cv::meanStdDev(templ, mean, sd, support);
   // A template of (numerically) constant brightness correlates with nothing.
   if (!(sd[0] > 1e-7 * (std::fabs(mean[0]) + 1e-12))) return {};
   cv::Mat r;
+  if (!support.empty()) {
+    // Masked: OpenCV's own guards against flat windows do not apply; non-finite cells (a window flat over
+    // the support) become 0.
+    cv::matchTemplate(image, templ, r, cv::TM_CCOEFF_NORMED, support);
+    for (int i = 0; i < r.rows; ++i) {
+      float* rp = r.ptr<float>(i);
+      for (int j = 0; j < r.cols; ++j) rp[j] = std::isfinite(rp[j]) ? std::clamp(rp[j], -1.f, 1.f) : 0.f;
+    }
+    return r;
+  }
   cv::matchTemplate(image, templ, r, cv::TM_CCOEFF_NORMED);
   // OpenCV divides by the window's energy: flat photo windows give 0/0 or a huge value. Recompute the
   // window variance and zero those cells; clamp the rest to [−1, 1].

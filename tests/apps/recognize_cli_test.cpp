@@ -205,4 +205,31 @@ TEST_F(RecognizeCli, PartWhoseShadowLeavesTheImageIsFound) {
   EXPECT_NEAR(j["position_world"][1].get<double>(), -0.08706, 0.002);
 }
 
+// Known fixed content (conditions `objects`): a tall fixture stands beside the part and hides a corner of
+// it. With the fixture in the conditions every reference has it in place, the part is found at its pose,
+// and the fixture itself is never reported.
+TEST_F(RecognizeCli, FixedContentInTheConditionsHidesAndIsNeverReported) {
+  nlohmann::json cond = nlohmann::json::parse(Conditions(45, 320, 240));
+  cond["objects"] = {{{"model",
+                       {{"name", "fixture"},
+                        {"csg", {{"box", {{"min", {-0.012, -0.05, 0}}, {"max", {0.012, 0.05, 0.09}}}}}}}},
+                      {"position", {0.045, -0.035, 0}},
+                      {"azimuth_deg", 0}}};
+  nlohmann::json scene = cond;
+  scene.erase("search");
+  scene["objects"].push_back({{"model", kParts + "bracket.json"}, {"position", {0, 0, 0}}, {"azimuth_deg", 120}});
+  scene["render"] = {{"samples_per_pixel", 4}};
+  MakePhoto(scene.dump());
+  Write("cond.json", cond.dump());
+  const RunResult r = Recognize({kParts + "cube.json", kParts + "bracket.json", kParts + "prism.json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(std::ifstream(dir_ / "out.json"));
+  EXPECT_TRUE(j["detected"].get<bool>());
+  EXPECT_EQ(j["type"], "bracket");
+  EXPECT_LT(std::fabs(std::remainder(j["azimuth_deg"].get<double>() - 120.0, 360.0)), 2.0) << j["azimuth_deg"];
+  EXPECT_NEAR(j["position_world"][0].get<double>(), 0.0, 0.002);
+  EXPECT_NEAR(j["position_world"][1].get<double>(), 0.0, 0.002);
+  for (const auto& c : j["candidates"]) EXPECT_NE(c["type"], "fixture");
+}
+
 }  // namespace

@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include "etalon/core/colour.h"
+#include "etalon/core/json_interop.h"
 #include "etalon/pyramid/image_pyramid.h"
+#include "etalon/renderer/model_io.h"
 #include "etalon/renderer/render.h"
 #include "etalon/renderer/scene_io.h"
 #include "etalon/renderer/stage.h"
@@ -43,6 +45,36 @@ TEST(RenderReference, WindowIsAlignedToTheLevelGridAndCoversObjectAndShadow) {
 
 // The sky-only twin shaded from the reference's own trace is the reference rendered on a stage whose sun is
 // dark, and lies below the sunlit image everywhere (the sun only adds light).
+// Known fixed content (a stage's objects) is rendered into every reference — it hides the candidate and
+// casts its shadow as in the photo — but its pixels are neither the candidate's (objectMask) nor its.
+TEST(RenderReference, FixedContentIsInTheImageButNotTheCandidatesMasks) {
+  SceneDescription d = ReferenceConditions();
+  const Stage bare = BuildStage(d);
+  SceneDescription withFixture = d;
+  const nlohmann::json fj = ParseJsonText(
+      R"({"name": "fixture", "csg": {"box": {"min": [-0.02, -0.02, 0], "max": [0.02, 0.02, 0.05]}}})", "fixture.json");
+  auto fixture = std::make_shared<Model>(ParseModel(ReadJson(fj, "fixture.json", "")));
+  withFixture.objects.push_back(PlacedModel{fixture, Vec3(0.045, 0.02, 0), 0});
+  const Stage fixed = BuildStage(withFixture);
+  const Model m = LoadModel(ETALON_SOURCE_DIR "/models/parts/cube.json");
+  ReferenceRequest rq;
+  rq.stage = &bare;
+  rq.model = &m;
+  rq.pose = Pose{Vec3(0.0, 0.02, 0), 30};
+  const Reference a = RenderReference(rq);
+  rq.stage = &fixed;
+  const Reference b = RenderReference(rq);
+  ASSERT_TRUE(a.visible && b.visible);
+  ASSERT_EQ(a.rect, b.rect);
+  // The fixture is in the image: some pixels change.
+  EXPECT_GT(cv::norm(a.image, b.image, cv::NORM_INF), 0.01 * cv::mean(a.image)[0]);
+  // Never counted as the candidate: objectMask only loses pixels (those the fixture hides), never gains.
+  cv::Mat gained;
+  cv::compare(b.objectMask, a.objectMask, gained, cv::CMP_GT);
+  EXPECT_EQ(cv::countNonZero(gained), 0);
+  EXPECT_GT(cv::countNonZero(b.objectMask), 0);
+}
+
 TEST(RenderReference, SkyTwinIsTheReferenceWithADarkSun) {
   const Stage stage = BuildStage(ReferenceConditions());
   ASSERT_TRUE(stage.lighting.sun.has_value());

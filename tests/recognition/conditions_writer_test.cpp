@@ -98,6 +98,20 @@ TEST(ConditionsWriter, EveryConditionsFileOfASynthSetRoundTrips) {
   }
 }
 
+// Known fixed content: a conditions file's objects are read as a scene's and written back as such.
+TEST(ConditionsWriter, FixedContentObjectsRoundTrip) {
+  const Conditions c = ConditionsFromText(R"({"camera": {"position": [0, -0.3, 0.4], "look_at": [0, 0, 0],
+      "width": 64, "height": 48, "hfov_deg": 40}, "sun": {"azimuth_deg": 200, "elevation_deg": 45},
+      "ground": {"height": 0}, "search": {"azimuth_step_deg": 5},
+      "objects": [{"model": {"name": "fixture", "csg": {"box": {"min": [0.05, 0.05, 0], "max": [0.08, 0.07, 0.04]}}},
+                   "position": [0.01, 0, 0], "azimuth_deg": 15}]})",
+                                          "fixed.json");
+  ASSERT_EQ(c.scene.objects.size(), 1u);
+  EXPECT_EQ(c.scene.objects[0].model->name, "fixture");
+  const std::vector<std::string> diff = ConditionsDifferences(c, ConditionsFromText(ConditionsToJson(c), "w.json"));
+  EXPECT_TRUE(diff.empty()) << Join(diff);
+}
+
 TEST(ConditionsWriter, WritesOnlyWhatDiffersFromTheDefaults) {
   Conditions c;
   c.scene.camera.hfov_deg = 50;

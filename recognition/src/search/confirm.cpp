@@ -24,7 +24,8 @@ void Search::ConfirmAt(Candidate& c, double radius_px) {
   rq.skyTwin = fitLight_;  // the sky-only twin from the same node samples (photometric_fit.h)
   ReferenceSynthesizer synthesizer(rq);
   for (int level = std::min(coarsestLevel_, 2); level >= 1; --level) synthesizer.Level(level);
-  const Reference ref = synthesizer.Level(0);
+  Reference ref = synthesizer.Level(0);
+  MaskFixedShadow(ref, 0);
   counters_.renderNs += std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count();
   counters_.references += 1;
   counters_.rays += synthesizer.raysTraced();

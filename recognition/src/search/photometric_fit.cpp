@@ -26,6 +26,7 @@ PhotometricFit FitLightComponents(const Reference& full, const cv::Mat& sky, con
   for (int y = inside.y; y < inside.y + inside.height; ++y) {
     const float* p = photoLevel.ptr<float>(y);
     for (int x = inside.x; x < inside.x + inside.width; ++x) {
+      if (!full.fixedMask.empty() && full.fixedMask.at<unsigned char>(y - v, x - u)) continue;  // not the candidate's
       const cv::Vec<double, 5> a = regressors(x - u, y - v);
       ata += a * a.t();
       atb += a * static_cast<double>(p[x]);

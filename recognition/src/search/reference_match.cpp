@@ -60,7 +60,11 @@ void CorrelateWindow(const Reference& ref, const cv::Mat& photoLevel, int level,
   const cv::Rect want(p.u0 + k.x, p.v0 + k.y, p.u1 - p.u0 + templ.cols, p.v1 - p.v0 + templ.rows);
   const cv::Rect search = want & cv::Rect(0, 0, photoLevel.cols, photoLevel.rows);
   if (search.width < templ.cols || search.height < templ.rows) return;
-  const cv::Mat corr = CorrelateNormed(photoLevel(search), templ);
+  // Fixed content in the window is left out: it is where the photo has it only at the reference's own
+  // placement, and would pull every placement towards that one.
+  cv::Mat support;
+  if (!ref.fixedMask.empty()) cv::bitwise_not(ref.fixedMask(k), support);
+  const cv::Mat corr = CorrelateNormed(photoLevel(search), templ, support);
   if (corr.empty()) return;
   if (corrOut && corrOut->empty()) *corrOut = corr;
   const Vec2 first = Vec2(search.x * s, search.y * s) + dk;

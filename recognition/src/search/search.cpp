@@ -5,12 +5,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 
 #include "etalon/core/error.h"
 #include "etalon/pyramid/image_pyramid.h"
 #include "etalon/recognition/noise.h"
 #include "etalon/recognition/photometry.h"
 #include "etalon/recognition/psf.h"
+#include "etalon/renderer/render.h"
 
 namespace etalon::search {
 
@@ -156,6 +158,46 @@ void Search::ChooseLevels() {
     result_.plans.push_back(plan);
   }
   pyramid_ = BuildPyramid(linear_, localiseLevel_ + 1);
+  RenderFixedContent();
+}
+
+void Search::RenderFixedContent() {
+  if (stage_.fixedObjects.empty()) return;
+  const Scene alone = PlaceOnStage(stage_);
+  const RenderOutput r = etalon::Render(alone);
+  cv::Mat shadow = (r.shadow > 0) & (r.id == 1);  // the ground the fixed content shades
+  if (cv::countNonZero(shadow) == 0) return;
+  // Level k: a level pixel is masked when any of its 2^k × 2^k receptors is (the mask errs on leaving out).
+  for (size_t k = 0; k < pyramid_.size(); ++k) {
+    if (k > 0) {
+      cv::Mat f;
+      shadow.convertTo(f, CV_32F);
+      const int s = 1 << k;
+      cv::Mat block = f(cv::Rect(0, 0, (f.cols / s) * s, (f.rows / s) * s));
+      cv::Mat down;
+      cv::resize(block, down, pyramid_[k].size(), 0, 0, cv::INTER_AREA);
+      fixedShadow_.push_back(down > 0);
+    } else {
+      fixedShadow_.push_back(shadow);
+    }
+  }
+}
+
+void Search::MaskFixedShadow(Reference& ref, int level) const {
+  if (fixedShadow_.empty() || ref.image.empty() || static_cast<size_t>(level) >= fixedShadow_.size()) return;
+  const int s = 1 << level;
+  const cv::Mat& fs = fixedShadow_[static_cast<size_t>(level)];
+  const cv::Rect win(ref.rect.x / s, ref.rect.y / s, ref.image.cols, ref.image.rows);
+  const cv::Rect in = win & cv::Rect(0, 0, fs.cols, fs.rows);
+  if (in.empty()) return;
+  cv::Mat add = cv::Mat::zeros(ref.image.size(), CV_8U);
+  fs(in).copyTo(add(in - win.tl()));
+  add.setTo(0, ref.objectMask);
+  if (cv::countNonZero(add) == 0) return;
+  if (ref.fixedMask.empty())
+    ref.fixedMask = add;
+  else
+    ref.fixedMask |= add;
 }
 
 double Search::CoarseStep(int model, int pass) const {
@@ -173,6 +215,7 @@ double Search::CoarseStep(int model, int pass) const {
 Reference Search::Render(const ReferenceRequest& rq) {
   const auto t0 = Clock::now();
   Reference r = RenderReference(rq);
+  MaskFixedShadow(r, rq.level);
   counters_.renderNs += std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count();
   counters_.references += 1;
   counters_.rays += r.stats.primaryRays + r.stats.shadowRays;

@@ -65,6 +65,12 @@ class Search {
   Reference RenderAt(int model, const Pose& pose, int level, int samplesPerSide, bool skyTwin = false);
   // Renders a request, counting its time, reference and rays.
   Reference Render(const ReferenceRequest& rq);
+  // With fixed content on the stage: what the photo shows of it regardless of the candidate — its
+  // objects and the ground in its shadow — rendered once (the stage alone), per pyramid level.
+  void RenderFixedContent();
+  // Adds the fixed content's shadow on the ground (outside the candidate) to a level's reference's
+  // fixedMask: both are left out of the correlation (reference_match.cpp).
+  void MaskFixedShadow(Reference& ref, int level) const;
   // Re-renders the candidate at the ground point its match implies and re-matches it within radius_px —
   // with `fitLight` and the photometric fit on, through MatchAndFit with the reference's sky-only twin.
   void RefineAt(Candidate& c, int level, int samplesPerSide, double radius_px, bool fitLight = false);
@@ -106,6 +112,7 @@ class Search {
   int localiseLevel_ = 0;
   int coarsestLevel_ = 0;
   std::vector<cv::Mat> pyramid_;  // the photo's pyramid, levels 0 … localiseLevel_
+  std::vector<cv::Mat> fixedShadow_;  // per level, CV_8U: the ground in the fixed content's shadow (empty: none)
   // Results and counters.
   RecognitionResult result_;
   WorkCounters counters_;

@@ -2,6 +2,7 @@
 // hypothesised pose, cropped to the object and its shadow, at one pyramid level.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <opencv2/core.hpp>
 
@@ -30,10 +31,16 @@ struct ReferenceRequest {
   bool skyTwin = false;
 };
 
+// The candidate's id in a reference's scene: placement 0 (the stage's fixed content follows it, ids 3, 4, …;
+// 0 is nothing, 1 the ground).
+inline constexpr std::uint16_t kCandidateId = 2;
+
 struct Reference {
-  cv::Mat image;         // CV_32F linear luminance, PSF-adapted (blurred, never noised: §6.2.4)
-  cv::Mat mask;          // CV_8U: 255 where the object or its shadow is seen
-  cv::Mat objectMask;    // CV_8U: 255 where the object itself is seen (id ≥ 2), without its shadow
+  cv::Mat image;         // CV_32F linear luminance, PSF-adapted (blurred, never noised: §6.2.4); the stage's
+                         // fixed content is in it (it hides and shades the candidate as in the photo)
+  cv::Mat mask;          // CV_8U: 255 where the candidate or a shadow on the ground is seen
+  cv::Mat objectMask;    // CV_8U: 255 where the candidate itself is seen, without shadow or fixed content
+  cv::Mat fixedMask;     // CV_8U: 255 where the stage's fixed content is seen; empty when none is in the window
   cv::Mat skyImage;      // with ReferenceRequest::skyTwin: `image` lit by the sky alone (same blur), else empty
   cv::Rect rect;         // the window in full-resolution receptors; rect.x, rect.y are multiples of 2^level
   Vec2 origin_px{0.0};   // full-resolution image position of the model origin

@@ -8,8 +8,9 @@ namespace etalon {
 
 // TM_CCOEFF_NORMED of `templ` over `image` (both CV_32F). Flat windows (zero variance in the image or
 // the template) give 0, never NaN/inf; values are clamped to [−1, 1]. Empty when templ is larger than
-// image or flat.
-cv::Mat CorrelateNormed(const cv::Mat& image, const cv::Mat& templ);
+// image or flat. With `support` (CV_8U, templ's size, non-empty), only the template pixels where it is
+// non-zero take part (OpenCV's masked matchTemplate: means and energies over those pixels alone).
+cv::Mat CorrelateNormed(const cv::Mat& image, const cv::Mat& templ, const cv::Mat& support = {});
 
 struct Peak {
   cv::Point2d at;  // sub-pixel position in the correlation map
