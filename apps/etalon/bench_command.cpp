@@ -1,8 +1,6 @@
 // `etalon bench [--quick | --full] --out DIR [--photo-set NAME=DIR]...`: run time against error over seeded
 // synthetic sets and sets read from disk, with the baselines of docs/benchmarks.md in the same run (docs/cli.md).
 #include <fmt/format.h>
-#include <tbb/global_control.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <filesystem>
@@ -17,6 +15,8 @@
 #include "etalon/core/atomic_file.h"
 #include "etalon/core/error.h"
 #include "photo_input.h"
+#include "progress.h"
+#include "search_options.h"
 
 namespace etalon::app {
 namespace {
@@ -51,11 +51,6 @@ std::string MachineDescription() {
                      std::thread::hardware_concurrency(), load.empty() ? "?" : load);
 }
 
-std::string Duration(double s) {
-  const int t = static_cast<int>(std::lround(std::max(0.0, s)));
-  return t >= 60 ? fmt::format("{}m{:02d}s", t / 60, t % 60) : fmt::format("{}s", t);
-}
-
 BenchSetOptions SetOptionsOf(const BenchArgs& a) {
   BenchSetOptions so;
   so.seed = a.seed;
@@ -73,38 +68,6 @@ BenchSetOptions SetOptionsOf(const BenchArgs& a) {
   }
   return so;
 }
-
-// Progress of the run: a bar with the time left on a terminal, one line per photo in a log.
-class BenchProgress {
- public:
-  BenchProgress(const BenchArgs& a, const std::vector<BenchConfig>& configs, size_t totalRuns)
-      : quiet_(a.quiet), tty_(!a.quiet && ::isatty(2)), configs_(configs), totalRuns_(totalRuns) {}
-  bool tty() const { return tty_; }
-
-  void operator()(size_t config, size_t photo, size_t photos) {
-    ++done_;
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    const double eta = elapsed / static_cast<double>(done_) * static_cast<double>(totalRuns_ - done_);
-    if (!tty_) {  // a log: one line per photo, once every configuration has recognised it
-      if (!quiet_ && done_ % configs_.size() == 0)
-        std::cerr << fmt::format("bench: photo {}/{} done ({} elapsed, ETA {})\n", photo + 1, photos, Duration(elapsed),
-                                 Duration(eta));
-      return;
-    }
-    constexpr int kBar = 30;
-    const int filled = static_cast<int>(kBar * done_ / totalRuns_);
-    std::cerr << fmt::format("\r[{}{}] {}/{}  config {}/{} {:<22} photo {}/{}  ETA {}   ", std::string(filled, '#'),
-                             std::string(kBar - filled, '.'), done_, totalRuns_, config + 1, configs_.size(),
-                             configs_[config].name, photo + 1, photos, Duration(eta))
-              << std::flush;
-  }
-
- private:
-  bool quiet_, tty_;
-  const std::vector<BenchConfig>& configs_;
-  size_t totalRuns_, done_ = 0;
-  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
-};
 
 // The --photo-set sets, read before anything is generated or written (bad input fails at once).
 BenchSets ReadPhotoSets(const BenchArgs& a) {
@@ -172,11 +135,7 @@ int RunBench(const BenchArgs& a) {
   PrepareOutputDirectory(a.out);           // fail before the long run, not after it
   // One worker thread by default: the process CPU time per photo is then the work behind the latency, without
   // the waiting and the idle spinning of a thread pool shared with other programs' load.
-  std::unique_ptr<tbb::global_control> threadLimit;
-  if (a.threads > 0)
-    threadLimit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
-                                                        static_cast<size_t>(a.threads));
-  if (a.threads > 0) cv::setNumThreads(a.threads);  // OpenCV's own pool (resize, matchTemplate) alike
+  const ThreadLimit threadLimit(a.threads);
   const BenchSetOptions so = SetOptionsOf(a);
   if (!a.quiet) std::cerr << "bench: generating the sets…\n";
   BenchSets sets = MakeBenchSets(so);
@@ -190,12 +149,17 @@ int RunBench(const BenchArgs& a) {
     const BenchCase& c = sets.cases.front();
     (void)Recognize(c.photo, c.bitDepth, c.conditions, sets.banks[static_cast<size_t>(c.bank)], RecognizeOptions{});
   }
-  BenchProgress progress(a, configs, configs.size() * sets.cases.size());  // recognitions (repeats not counted)
+  // One item a recognition (repeats not counted); in a log a line a photo, once every configuration has it.
+  Progress::Options po;
+  po.mode = Progress::ModeFor(a.quiet);
+  po.every = configs.size();
+  Progress progress("bench", configs.size() * sets.cases.size(), po);
   const int repeats = a.repeats > 0 ? a.repeats : (a.full ? 2 : 1);
-  std::vector<BenchRecord> records =
-      RunConfigs(configs, sets, repeats, [&](size_t c, size_t p, size_t n) { progress(c, p, n); });
-  if (progress.tty()) std::cerr << "\n";
-  if (!a.quiet && !progress.tty())
+  std::vector<BenchRecord> records = RunConfigs(configs, sets, repeats, [&](size_t c, size_t p, size_t n) {
+    progress.Step(fmt::format("config {}/{} {}, photo {}/{}", c + 1, configs.size(), configs[c].name, p + 1, n));
+  });
+  progress.Finish();
+  if (!a.quiet && progress.mode() == Progress::Mode::kLog)
     for (size_t i = 0; i < records.size(); ++i) {
       const BenchRecord& r = records[i];
       std::cerr << fmt::format(
@@ -213,8 +177,8 @@ int RunBench(const BenchArgs& a) {
   std::cout << fmt::format(
       "bench: {} configurations × {} photos in {}; default {} the wrong-answer Pareto front (time "
       "gap {:+.0f} %), {} the joint front of every error measure (time gap {:+.0f} %); results in {}\n",
-      records.size(), sets.cases.size(), Duration(info.totalMs / 1000), ps.onFront ? "on" : "not on", 100 * ps.timeGap,
-      pj.onFront ? "on" : "not on", 100 * pj.timeGap, a.out);
+      records.size(), sets.cases.size(), FormatDuration(info.totalMs / 1000), ps.onFront ? "on" : "not on",
+      100 * ps.timeGap, pj.onFront ? "on" : "not on", 100 * pj.timeGap, a.out);
   return 0;
 }
 
@@ -231,9 +195,8 @@ void AddBenchCommand(CLI::App& root, Action& action) {
   c->add_option("--cases", args->cases, "Part photos of the conveyor set (the other subsets scale with it)")
       ->check(CLI::Range(1, 10000));
   c->add_option("--seed", args->seed, "Seed of the generated sets");
-  c->add_option("--threads", args->threads,
-                "Worker threads (0: all cores). Default 1: the CPU time per photo is then the work itself")
-      ->check(CLI::Range(0, 1024));
+  AddThreadsOption(c, args->threads,
+                   "Worker threads (0: all cores). Default 1: the CPU time per photo is then the work itself");
   c->add_option("--repeats", args->repeats,
                 "Times each recognition is repeated; the least CPU time is kept (default: 2 in full mode, 1 in quick)")
       ->check(CLI::Range(1, 100));

@@ -8,6 +8,7 @@
 #include "etalon/core/error.h"
 #include "etalon/demo/conveyor.h"
 #include "etalon/demo/landing.h"
+#include "search_options.h"
 
 namespace etalon::app {
 namespace {
@@ -16,12 +17,14 @@ struct DemoArgs {
   demo::ConveyorOptions conveyor;
   demo::LandingOptions landing;
   bool noPictures = false, quiet = false;
+  int threads = 0;
 };
 
-// Prints to stdout unless quiet (the result files are written either way).
-int RunWith(bool quiet, auto&& run) {
+// Prints to stdout unless quiet (the result files are written either way); --threads bounds the workers.
+int RunWith(const DemoArgs& a, auto&& run) {
+  const ThreadLimit threadLimit(a.threads);
   std::ostringstream sink;
-  run(quiet ? static_cast<std::ostream&>(sink) : std::cout);
+  run(a.quiet ? static_cast<std::ostream&>(sink) : std::cout);
   return 0;
 }
 
@@ -51,11 +54,12 @@ void AddDemoCommand(CLI::App& root, Action& action) {
   c->add_option("--mm-per-px", co.mmPerPx, "Belt sampling at the image centre, mm per pixel (default 0.5)");
   c->add_option("--camera-height", co.cameraHeight_m, "Camera height above the belt, m (default 0.6)");
   c->add_flag("--no-pictures", args->noPictures, "Write only grasps.jsonl and summary.json");
+  AddThreadsOption(c, args->threads, "Worker threads (0: all cores, the default)");
   c->add_flag("-q,--quiet", args->quiet, "Print nothing");
   c->callback([args, &action] {
     action = [args] {
       args->conveyor.pictures = !args->noPictures;
-      return RunWith(args->quiet, [&](std::ostream& log) { demo::RunConveyor(args->conveyor, log); });
+      return RunWith(*args, [&](std::ostream& log) { demo::RunConveyor(args->conveyor, log); });
     };
   });
 
@@ -70,11 +74,12 @@ void AddDemoCommand(CLI::App& root, Action& action) {
   l->add_option("--to-m", lo.toDistance_m, "Distance to the threshold at the last frame, m (default 1500)");
   l->add_option("--width", lo.width_px, "Image width, px; the height is 3/4 of it (default 800)");
   l->add_flag("--no-pictures", args->noPictures, "Write only fixes.jsonl and summary.json");
+  AddThreadsOption(l, args->threads, "Worker threads (0: all cores, the default)");
   l->add_flag("-q,--quiet", args->quiet, "Print nothing");
   l->callback([args, &action] {
     action = [args] {
       args->landing.pictures = !args->noPictures;
-      return RunWith(args->quiet, [&](std::ostream& log) { demo::RunLanding(args->landing, log); });
+      return RunWith(*args, [&](std::ostream& log) { demo::RunLanding(args->landing, log); });
     };
   });
 }

@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <ctime>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -16,6 +17,8 @@
 #include "etalon/core/image_io.h"
 #include "etalon/recognition/evaluation.h"
 #include "photo_input.h"
+#include "progress.h"
+#include "search_options.h"
 
 namespace etalon::app {
 namespace {
@@ -23,14 +26,9 @@ namespace {
 struct EvaluateArgs {
   std::string set, out, outcomes;
   std::vector<std::string> models;
-  int limit = 0;
-  bool flat = false, noPsf = false, quiet = false, compareFlat = false, noReuse = false;
-  double threshold = -1;
-  int finalSamples = 0;
-  double scaleChange = 0;
-  double localiseStep = -1, sweepStep = -1;
-  bool noShapeAdaptive = false, noPhotometricFit = false, noFitClimb = false;
-  double typePrune = -1, minFeature = -1, minLocaliseFeature = -1, localiseTurn = -1, sweepTurn = -1;
+  int limit = 0, threads = 0;
+  bool quiet = false, compareFlat = false;
+  SearchKnobs knobs;
 };
 
 nlohmann::json TimingJson(const RecognitionTiming& t) {
@@ -49,27 +47,6 @@ bool SameAnswer(const RecognitionResult& a, const RecognitionResult& b, const st
          glm::length(a.best.position_px - b.best.position_px) <= 1.5;
 }
 
-RecognizeOptions OptionsOf(const EvaluateArgs& a) {
-  RecognizeOptions opt;
-  opt.pyramid = !a.flat;
-  opt.psfAdaptation = !a.noPsf;
-  opt.reuseSamples = !a.noReuse;
-  if (a.threshold >= 0) opt.detectThreshold = a.threshold;
-  if (a.finalSamples > 0) opt.finalSamplesPerSide = a.finalSamples;
-  if (a.scaleChange > 0) opt.maxScaleChange = a.scaleChange;
-  if (a.localiseStep >= 0) opt.localiseStep_deg = a.localiseStep;
-  if (a.sweepStep >= 0) opt.sweepStep_deg = a.sweepStep;
-  opt.shapeAdaptive = !a.noShapeAdaptive;
-  opt.photometricFit = !a.noPhotometricFit;
-  opt.photometricFitClimb = !a.noFitClimb;
-  if (a.minFeature >= 0) opt.minFeaturePx = a.minFeature;
-  if (a.typePrune >= 0) opt.typePruneMargin = a.typePrune;
-  if (a.minLocaliseFeature >= 0) opt.minLocaliseFeaturePx = a.minLocaliseFeature;
-  if (a.localiseTurn >= 0) opt.localiseTurn = a.localiseTurn;
-  if (a.sweepTurn >= 0) opt.sweepTurn = a.sweepTurn;
-  return opt;
-}
-
 // What the set's cases produced, in case order.
 struct Evaluation {
   std::vector<Outcome> outcomes, flatOutcomes;
@@ -81,7 +58,11 @@ struct Evaluation {
 
 // Recognises case `c` of the set (and, with --compare-flat, by the flat search too) and records it.
 void EvaluateCase(const EvaluateArgs& a, const SetIndexCase& c, const std::vector<LoadedModel>& models,
-                  const RecognizeOptions& opt, Evaluation& e) {
+                  RecognizeOptions opt, Evaluation& e) {
+  if (!a.knobs.dumpCorrelation.empty()) {
+    opt.dumpDir = (std::filesystem::path(a.knobs.dumpCorrelation) / c.id).string();
+    PrepareDumpDirectory(opt.dumpDir);
+  }
   const Truth truth = ReadTruthFile(c.truth);
   const Conditions cond = LoadConditions(c.conditions);
   int bits = 8;
@@ -178,15 +159,20 @@ int RunEvaluate(const EvaluateArgs& a) {
   if (a.models.empty() && index.models.empty())
     throw InputError(index.file, "models", "the set lists no models; pass --models");
   const std::vector<LoadedModel> models = LoadModelFiles(a.models.empty() ? index.models : a.models);
-  const RecognizeOptions opt = OptionsOf(a);
+  const ThreadLimit threadLimit(a.threads);
+  const RecognizeOptions opt = RecognizeOptionsOf(a.knobs);
   const size_t n =
       a.limit > 0 ? std::min<size_t>(static_cast<size_t>(a.limit), index.cases.size()) : index.cases.size();
   Evaluation e;
+  Progress::Options po;
+  po.mode = Progress::ModeFor(a.quiet);
+  po.every = 10;
+  Progress progress("evaluate", n, po);
   for (size_t i = 0; i < n; ++i) {
     EvaluateCase(a, index.cases[i], models, opt, e);
-    if (!a.quiet) std::cerr << fmt::format("\r[{}/{}] {}   ", i + 1, n, index.cases[i].id) << std::flush;
+    progress.Step(index.cases[i].id);
   }
-  if (!a.quiet) std::cerr << "\n";
+  progress.Finish();
   const nlohmann::json j = SummaryJson(e, a.compareFlat);
   if (!a.outcomes.empty()) {
     std::string text;
@@ -209,51 +195,11 @@ void AddEvaluateCommand(CLI::App& root, Action& action) {
   c->add_option("--limit", args->limit, "Use only the first N cases")->check(CLI::Range(0, 1000000));
   c->add_option("-o,--output", args->out, "Write the metrics JSON here");
   c->add_option("--outcomes", args->outcomes, "Write one JSON line per case here");
-  c->add_option("--threshold", args->threshold, "Detection threshold")->check(CLI::Range(-1.0, 1.0));
-  c->add_flag("--flat", args->flat, "No pyramid (the flat full-resolution baseline)");
-  c->add_option("--final-samples", args->finalSamples,
-                "n×n sensor-area samples of the full-resolution references (default 1)")
-      ->check(CLI::Range(1, 8));
-  c->add_option("--max-scale-change", args->scaleChange,
-                "Hypothesis cells split until the part's scale varies less than this (default 0.25)")
-      ->check(CLI::Range(0.01, 10.0));
-  c->add_option("--localise-step", args->localiseStep,
-                "Azimuth step of the first (localising) coarse pass, degrees (default 90; 0: the azimuth step)")
-      ->check(CLI::Range(0.0, 360.0));
-  c->add_option("--sweep-step", args->sweepStep,
-                "Azimuth step of the second coarse pass at the places found, degrees (default 15; 0: the azimuth step)")
-      ->check(CLI::Range(0.0, 360.0));
-  c->add_flag("--no-photometric-fit", args->noPhotometricFit,
-              "The climb and the confirmation correlate the references as rendered, without fitting the photo's "
-              "sun/sky balance and gains");
-  c->add_flag("--no-fit-climb", args->noFitClimb,
-              "The photometric fit at the full-resolution confirmation only, not in the azimuth climb");
-  c->add_flag("--no-shape-adaptive", args->noShapeAdaptive,
-              "Coarse level by the parts' size and every type in the fixed coarse steps (the search before shape "
-              "adaptation)");
-  c->add_option("--type-prune-margin", args->typePrune,
-                "Finer levels keep every type's best candidate within this of the best (default 0.15)")
-      ->check(CLI::Range(0.0, 2.0));
-  c->add_option("--min-feature", args->minFeature,
-                "The coarsest level keeps every type's typical feature at least this wide, px (default 2.5)")
-      ->check(CLI::Range(0.0, 64.0));
-  c->add_option("--min-localise-feature", args->minLocaliseFeature,
-                "The first (localising) pass's level keeps every type's typical feature at least this wide, px "
-                "(default 2.5)")
-      ->check(CLI::Range(0.0, 64.0));
-  c->add_option(
-       "--localise-turn", args->localiseTurn,
-       "First-pass half step turns a type's farthest feature by at most this × its thickness (default 0: no limit)")
-      ->check(CLI::Range(0.0, 100.0));
-  c->add_option("--sweep-turn", args->sweepTurn,
-                "Second-pass half step turns a type's farthest feature by at most this × its thickness (default 0.2)")
-      ->check(CLI::Range(0.0, 100.0));
   c->add_flag("--compare-flat", args->compareFlat,
               "Also run the flat full-resolution search on every photo: print both runs' agreement and the speed-up");
-  c->add_flag("--no-reuse", args->noReuse,
-              "Full-resolution confirmation by a plain render instead of the sample-reusing synthesis");
-  c->add_flag("--no-psf", args->noPsf, "References without PSF adaptation");
-  c->add_flag("-q,--quiet", args->quiet, "No progress line");
+  AddThreadsOption(c, args->threads, "Worker threads (0: all cores, the default)");
+  c->add_flag("-q,--quiet", args->quiet, "No progress on stderr");
+  AddSearchOptions(c, args->knobs);
   c->callback([args, &action] { action = [args] { return RunEvaluate(*args); }; });
 }
 

@@ -10,6 +10,7 @@
 #include <new>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "commands.h"
 #include "etalon/core/allocator.h"
@@ -69,20 +70,29 @@ int main(int argc, char** argv) {
   etalon::app::AddSynthCommand(app, action);
   etalon::app::AddDemoCommand(app, action);
   etalon::app::AddBenchCommand(app, action);
+  // `etalon help [COMMAND [SUBCOMMAND]]` is `etalon [COMMAND [SUBCOMMAND]] --help` (rewritten below); the
+  // subcommand is here so that the listings name it.
+  app.add_subcommand("help", "Print the help of etalon, or of one command: etalon help [COMMAND]")->allow_extras();
+  std::vector<char*> args(argv, argv + argc);
+  std::string helpFlag = "--help";
+  if (args.size() > 1 && std::string_view(args[1]) == "help") {
+    args.erase(args.begin() + 1);
+    args.push_back(helpFlag.data());
+  }
 
   std::string commands;
   for (const CLI::App* sub : app.get_subcommands({})) commands += (commands.empty() ? "" : ", ") + sub->get_name();
   // CLI11 would report an unknown first word as "A subcommand is required"; name it instead.
-  if (argc > 1 && argv[1][0] != '-') {
+  if (args.size() > 1 && args[1][0] != '-') {
     bool known = false;
-    for (const CLI::App* sub : app.get_subcommands({})) known = known || sub->check_name(argv[1]);
+    for (const CLI::App* sub : app.get_subcommands({})) known = known || sub->check_name(args[1]);
     if (!known)
-      return Report(fmt::format("unknown command \"{}\" (expected one of: {}; see etalon --help)", argv[1], commands),
+      return Report(fmt::format("unknown command \"{}\" (expected one of: {}; see etalon --help)", args[1], commands),
                     2);
   }
 
   try {
-    app.parse(argc, argv);
+    app.parse(static_cast<int>(args.size()), args.data());
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {

@@ -1,6 +1,8 @@
 // `etalon recognize --photo P --conditions C.json --models M1.json …`: type and pose of the object (§6.2).
 #include <fmt/format.h>
+#include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -15,19 +17,20 @@
 #include "etalon/recognition/recognizer.h"
 #include "etalon/renderer/stage.h"
 #include "photo_input.h"
+#include "search_options.h"
 
 namespace etalon::app {
 namespace {
 
 struct RecognizeArgs {
-  std::string photo, conditions, out, overlay, dump;
+  std::string photo, conditions, out, overlay;
   std::vector<std::string> models;
-  bool flat = false, noPsf = false, quiet = false;
-  double threshold = -1;
-  int level = -1;
+  SearchKnobs knobs;
+  int threads = 0;
+  bool quiet = false, json = false, human = false;
 };
 
-nlohmann::json CandidateJson(const Candidate& c) {
+nlohmann::ordered_json CandidateJson(const Candidate& c) {
   return {{"type", c.type},
           {"azimuth_deg", c.azimuth_deg},
           {"position_px", {c.position_px.x, c.position_px.y}},
@@ -84,34 +87,9 @@ void WriteOverlay(const std::string& path, const cv::Mat& photo, int bits, const
   WriteImage(path, rgb);
 }
 
-int RunRecognize(const RecognizeArgs& a) {
-  if (a.models.empty()) throw InputError("", "--models", "give at least one candidate model file");
-  if (!a.overlay.empty() && ExtensionOf(a.overlay) != ".png")
-    throw InputError(a.overlay, "", "--overlay must be a .png file");
-  const Conditions cond = LoadConditions(a.conditions);
-  std::vector<LoadedModel> models;
-  for (const std::string& f : a.models) models.push_back({f, std::make_shared<Model>(LoadModel(f))});
-  int bits = 8;
-  const cv::Mat photo = ReadPhoto(a.photo, &bits);
-  if (photo.cols != cond.scene.camera.width || photo.rows != cond.scene.camera.height)
-    throw InputError(a.photo, "",
-                     fmt::format("the photo is {}x{} but {} says camera {}x{}", photo.cols, photo.rows, a.conditions,
-                                 cond.scene.camera.width, cond.scene.camera.height));
-  if (!a.dump.empty()) {
-    std::error_code ec;
-    std::filesystem::create_directories(a.dump, ec);
-    if (ec) throw InputError(a.dump, "", "cannot create the correlation dump directory: " + ec.message());
-  }
-  RecognizeOptions opt;
-  opt.pyramid = !a.flat;
-  opt.psfAdaptation = !a.noPsf;
-  opt.dumpDir = a.dump;
-  if (a.threshold >= 0) opt.detectThreshold = a.threshold;
-  if (a.level >= 0) opt.coarsestLevel = a.level;
-  const RecognitionResult r = Recognize(photo, bits, cond, models, opt);
-
-  nlohmann::json j;
-  j["detected"] = r.detected;
+// The result, the answer's keys first (what a reader looks for), the candidates last.
+nlohmann::ordered_json ResultJson(const RecognitionResult& r, const std::vector<LoadedModel>& models) {
+  nlohmann::ordered_json j;
   if (!r.candidates.empty()) {
     const Candidate& b = r.best;
     j["type"] = b.type;
@@ -119,19 +97,18 @@ int RunRecognize(const RecognizeArgs& a) {
     j["position_px"] = {b.position_px.x, b.position_px.y};
     j["position_world"] = {b.ground.x, b.ground.y, b.ground.z};
     j["score"] = b.score;
-    j["symmetry_deg"] = models[static_cast<size_t>(b.model)].model->symmetry_deg;
     if (r.runnerUp) {
       j["margin"] = r.margin;
       j["runner_up"] = CandidateJson(*r.runnerUp);
     }
   }
-  j["candidates"] = nlohmann::json::array();
-  for (const Candidate& c : r.candidates) j["candidates"].push_back(CandidateJson(c));
+  j["detected"] = r.detected;
+  if (!r.candidates.empty()) j["symmetry_deg"] = models[static_cast<size_t>(r.best.model)].model->symmetry_deg;
   j["psf"] = {{"model", "gaussian"}, {"sigma_px", r.psfSigma_px}, {"estimated", r.psfEstimated}};
   j["noise_sigma"] = r.noiseSigma;
   j["pyramid"] = {
       {"coarsest_level", r.coarsestLevel}, {"hypothesis_cells", r.hypothesisCells}, {"second_pass", r.secondPass}};
-  j["pyramid"]["types"] = nlohmann::json::array();
+  j["pyramid"]["types"] = nlohmann::ordered_json::array();
   for (const TypePlan& p : r.plans)
     j["pyramid"]["types"].push_back({{"type", p.type},
                                      {"diameter_px", p.diameter_px},
@@ -144,10 +121,66 @@ int RunRecognize(const RecognizeArgs& a) {
                     {"azimuth", r.timing.azimuth_ms}};
   j["work"] = {
       {"references", r.timing.references}, {"rays", r.timing.rays}, {"rays_saved_by_reuse", r.timing.raysSavedByReuse}};
-  const std::string text = j.dump(2) + "\n";
+  j["candidates"] = nlohmann::ordered_json::array();
+  for (const Candidate& c : r.candidates) j["candidates"].push_back(CandidateJson(c));
+  return j;
+}
+
+// A few lines for a person at a terminal (docs/cli.md "etalon recognize").
+std::string HumanSummary(const RecognitionResult& r, const std::vector<LoadedModel>& models, double threshold,
+                         const std::string& out) {
+  std::string s;
+  if (r.candidates.empty()) {
+    s += "nothing    no candidate survived the search\n";
+  } else {
+    const Candidate& b = r.best;
+    s += r.detected ? fmt::format("detected   {} (score {:.3f} >= threshold {:.2f})\n", b.type, b.score, threshold)
+                    : fmt::format("rejected   best guess {} (score {:.3f} < threshold {:.2f}): no credible object\n",
+                                  b.type, b.score, threshold);
+    const double sym = models[static_cast<size_t>(b.model)].model->symmetry_deg;
+    s += fmt::format("azimuth    {:.2f} deg{}\n", b.azimuth_deg,
+                     sym <= 0    ? std::string(" (any: a body of revolution)")
+                     : sym < 360 ? fmt::format(" (period {:g} deg)", sym)
+                                 : std::string());
+    const auto shown = [](double v) { return std::fabs(v) < 5e-5 ? 0.0 : v; };  // no "-0.0000"
+    s += fmt::format("position   ({:.1f}, {:.1f}) px; world ({:.4f}, {:.4f}, {:.4f})\n", b.position_px.x,
+                     b.position_px.y, shown(b.ground.x), shown(b.ground.y), shown(b.ground.z));
+    if (r.runnerUp)
+      s += fmt::format("runner-up  {} (score {:.3f}), margin {:.3f}\n", r.runnerUp->type, r.runnerUp->score, r.margin);
+  }
+  s += fmt::format("time       {:.0f} ms, {} references\n", r.timing.total_ms, r.timing.references);
+  s += out.empty() ? "json       not written (-o FILE or --json)\n" : fmt::format("json       {}\n", out);
+  return s;
+}
+
+int RunRecognize(const RecognizeArgs& a) {
+  const ThreadLimit threadLimit(a.threads);
+  if (a.models.empty()) throw InputError("", "--models", "give at least one candidate model file");
+  if (!a.overlay.empty() && ExtensionOf(a.overlay) != ".png")
+    throw InputError(a.overlay, "", "--overlay must be a .png file");
+  const Conditions cond = LoadConditions(a.conditions);
+  std::vector<LoadedModel> models;
+  for (const std::string& f : a.models) models.push_back({f, std::make_shared<Model>(LoadModel(f))});
+  int bits = 8;
+  const cv::Mat photo = ReadPhoto(a.photo, &bits);
+  if (photo.cols != cond.scene.camera.width || photo.rows != cond.scene.camera.height)
+    throw InputError(a.photo, "",
+                     fmt::format("the photo is {}x{} but {} says camera {}x{}", photo.cols, photo.rows, a.conditions,
+                                 cond.scene.camera.width, cond.scene.camera.height));
+  if (!a.knobs.dumpCorrelation.empty()) PrepareDumpDirectory(a.knobs.dumpCorrelation);
+  RecognizeOptions opt = RecognizeOptionsOf(a.knobs);
+  opt.dumpDir = a.knobs.dumpCorrelation;
+  const RecognitionResult r = Recognize(photo, bits, cond, models, opt);
+
+  const std::string text = ResultJson(r, models).dump(2) + "\n";
   if (!a.out.empty()) WriteFileAtomically(a.out, text);
   if (!a.overlay.empty()) WriteOverlay(a.overlay, photo, bits, cond, models, r);
-  if (!a.quiet) std::cout << text;
+  if (a.quiet) return 0;
+  // A person at a terminal reads the summary; a program (a pipe, a file) gets the JSON.
+  if (a.json || (!a.human && !::isatty(1)))
+    std::cout << text;
+  else
+    std::cout << HumanSummary(r, models, opt.detectThreshold, a.out);
   return 0;
 }
 
@@ -163,16 +196,16 @@ void AddRecognizeCommand(CLI::App& root, Action& action) {
                 "Capture conditions: a scene file without objects (+ search, psf, camera_response)")
       ->required();
   c->add_option("--models", args->models, "Candidate model files (JSON)")->required()->expected(1, -1);
-  c->add_option("-o,--output", args->out, "Also write the result JSON here");
+  c->add_option("-o,--output", args->out,
+                "Write the result JSON to this file (on stdout only off a terminal, or with --json)");
   c->add_option("--overlay", args->overlay, "Write a PNG of the photo with the found outline, type, azimuth and score");
-  c->add_option("--dump-correlation", args->dump, "Write every coarse correlation map (EXR) into this directory");
-  c->add_option("--threshold", args->threshold, "Detection threshold on the final correlation (default 0.55)")
-      ->check(CLI::Range(-1.0, 1.0));
-  c->add_option("--coarsest-level", args->level, "Coarsest pyramid level (default: automatic)")
-      ->check(CLI::Range(0, 5));
-  c->add_flag("--flat", args->flat, "No pyramid: search at full resolution (slow; the baseline)");
-  c->add_flag("--no-psf", args->noPsf, "Do not blur references by the photo's PSF (a baseline)");
+  CLI::Option* json = c->add_flag(
+      "--json", args->json, "Print the result JSON on stdout even on a terminal (the default when stdout is not one)");
+  c->add_flag("--human", args->human, "Print the short summary even when stdout is not a terminal (the default on one)")
+      ->excludes(json);
+  AddThreadsOption(c, args->threads, "Worker threads (0: all cores, the default)");
   c->add_flag("-q,--quiet", args->quiet, "Do not print the result");
+  AddSearchOptions(c, args->knobs);
   c->callback([args, &action] { action = [args] { return RunRecognize(*args); }; });
 }
 

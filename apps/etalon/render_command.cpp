@@ -20,6 +20,7 @@
 #include "etalon/renderer/render.h"
 #include "etalon/renderer/scene_io.h"
 #include "etalon/renderer/stage.h"
+#include "search_options.h"
 
 namespace etalon::app {
 namespace {
@@ -173,6 +174,7 @@ int RunRender(const RenderArgs& a) {
   }
   CheckDistinctOutputs(outputs);
 
+  const ThreadLimit threadLimit(a.threads);
   const auto t0 = std::chrono::steady_clock::now();
   SceneDescription d = LoadSceneDescription(a.scene);
   if (a.width > 0 || a.height > 0) ResizeCamera(a, d.camera);
@@ -242,8 +244,7 @@ void AddRenderCommand(CLI::App& root, Action& action) {
   c->add_option("--roi", args->roi, "Render only the window x,y,w,h of the camera image")->delimiter(',')->expected(4);
   c->add_option("--step", args->step, "Sample every k-th receptor (a pyramid level: k = 2^level)")
       ->check(CLI::Range(1, 64));
-  c->add_option("--threads", args->threads, "Worker threads (0: all cores); the image is identical for any count")
-      ->check(CLI::Range(0, 1024));
+  AddThreadsOption(c, args->threads, "Worker threads (0: all cores); the image is identical for any count");
   c->add_flag("-q,--quiet", args->quiet, "Print nothing on success");
   c->callback([args, &action] { action = [args] { return RunRender(*args); }; });
 }

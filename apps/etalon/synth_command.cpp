@@ -16,6 +16,8 @@
 #include "commands.h"
 #include "etalon/core/error.h"
 #include "etalon/datasets_synth/synth.h"
+#include "progress.h"
+#include "search_options.h"
 
 namespace etalon::app {
 namespace {
@@ -143,6 +145,7 @@ int RunSynth(const SynthArgs& a) {
   if (std::filesystem::exists(a.out, ec) && !std::filesystem::is_directory(a.out, ec))
     throw InputError(a.out, "", "--out must be a directory, and this is a file");
 
+  const ThreadLimit threadLimit(o.threads);
   const auto t0 = std::chrono::steady_clock::now();
   std::string bankLine;
   if (o.randomBank) {
@@ -152,7 +155,12 @@ int RunSynth(const SynthArgs& a) {
                            o.randomBank->count, o.randomBank->seed, o.randomBank->thinParts ? ", thin parts" : "", dir,
                            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   }
-  const nlohmann::json index = WriteSet(o, a.out);
+  Progress::Options po;
+  po.mode = Progress::ModeFor(a.quiet);
+  po.every = 25;
+  Progress progress("synth", static_cast<size_t>(CaseCount(o)), po);
+  const nlohmann::json index = WriteSet(o, a.out, [&] { progress.Step(); });
+  progress.Finish();
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!a.quiet) {
     std::cout << bankLine;
@@ -215,7 +223,7 @@ void AddSynthCommand(CLI::App& root, Action& action) {
               "lamp of 0.53 deg; exposure metered from the frame) instead of etalon; the same scenes, conditions,\n"
               "truth and photo chain (needs blender; slow)");
   c->add_option("--cycles-samples", args->cyclesSamples, "Cycles paths per pixel (default 64)")->type_name("N");
-  c->add_flag("-q,--quiet", args->quiet, "Print nothing on success");
+  c->add_flag("-q,--quiet", args->quiet, "Print nothing on success (no progress either)");
   c->callback([args, &action] { action = [args] { return RunSynth(*args); }; });
 }
 

@@ -57,7 +57,7 @@ nlohmann::json OptionsJson(const SynthOptions& o) {
 
 }  // namespace
 
-nlohmann::json WriteSet(const SynthOptions& options, const std::string& dir) {
+nlohmann::json WriteSet(const SynthOptions& options, const std::string& dir, const std::function<void()>& caseWritten) {
   PrepareOutputDirectory(dir);
   SynthOptions inner = options;
   inner.threads = 0;  // the renders join the set's arena
@@ -75,6 +75,7 @@ nlohmann::json WriteSet(const SynthOptions& options, const std::string& dir) {
                                          {"photo", c.id + ".png"},
                                          {"conditions", c.id + ".conditions.json"},
                                          {"truth", c.id + ".truth.json"}};
+      if (caseWritten) caseWritten();
     });
   };
   if (options.threads > 0)

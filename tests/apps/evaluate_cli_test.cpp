@@ -3,7 +3,9 @@
 // printed. No timed assertion: the ratio is reported, never required.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -39,6 +41,39 @@ TEST_F(EvaluateCli, PyramidAndFlatSearchesAgreeOnATinySet) {
   EXPECT_TRUE(j.contains("timing_median_ms"));
   std::printf("tiny set: pyramid vs flat agreement %d/3, flat/pyramid median time ratio %.2f\n",
               j["flat"]["same_answer"].get<int>(), j["flat"]["speedup_median"].get<double>());
+}
+
+// `evaluate` takes the knobs `recognize` has (one option group): --coarsest-level, --dump-correlation (one
+// subdirectory of maps per case) and --threads. Off a terminal (stderr is a pipe here) the progress of synth
+// and evaluate is plain lines, never "\r".
+TEST_F(EvaluateCli, AcceptsTheRecognizeKnobsAndLogsPlainProgress) {
+  const std::string parts = std::string(ETALON_SOURCE_DIR) + "/models/parts/";
+  const RunResult s =
+      RunEtalon({"synth", "--out", "set", "--count", "1", "--object-free", "0", "--seed", "5", "--width", "160",
+                 "--height", "120", "--supersample", "2", "--models", parts + "cube.json", parts + "bracket.json"},
+                dir_);
+  ASSERT_EQ(s.code, 0) << s.err;
+  EXPECT_EQ(s.err.rfind("synth: 1/1 (100%), ", 0), 0u) << s.err;
+  const RunResult r = RunEtalon(
+      {"evaluate", "--set", "set", "--coarsest-level", "1", "--dump-correlation", "maps", "--threads", "1"}, dir_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err.rfind("evaluate: 1/1 (100%), ", 0), 0u) << r.err;
+  const std::string ending = "elapsed  part_00000\n";
+  ASSERT_GE(r.err.size(), ending.size());
+  EXPECT_EQ(r.err.substr(r.err.size() - ending.size()), ending) << r.err;
+  for (const std::string* err : {&s.err, &r.err}) {
+    EXPECT_EQ(err->find('\r'), std::string::npos) << *err;
+    EXPECT_EQ(std::count(err->begin(), err->end(), '\n'), 1) << *err;
+  }
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_DOUBLE_EQ(j["type_accuracy"].get<double>(), 1.0);
+  int maps = 0;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir_ / "maps"))
+    if (e.path().extension() == ".exr") {
+      ++maps;
+      EXPECT_EQ(e.path().parent_path().filename().string().rfind("part_", 0), 0u) << e.path();
+    }
+  EXPECT_GT(maps, 0);
 }
 
 }  // namespace

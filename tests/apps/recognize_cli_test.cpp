@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
@@ -35,10 +36,11 @@ std::string Conditions(double sunElevation_deg, int width = 160, int height = 12
 }
 
 // The same conditions as a scene with a bracket at azimuth 120°, for `etalon render` to make the photo.
-std::string PhotoScene(double sunElevation_deg, int width = 160, int height = 120) {
+std::string PhotoScene(double sunElevation_deg, int width = 160, int height = 120,
+                       const std::string& model = "bracket") {
   nlohmann::json s = nlohmann::json::parse(Conditions(sunElevation_deg, width, height));
   s.erase("search");
-  s["objects"] = {{{"model", kParts + "bracket.json"}, {"position", {0, 0, 0}}, {"azimuth_deg", 120}}};
+  s["objects"] = {{{"model", kParts + model + ".json"}, {"position", {0, 0, 0}}, {"azimuth_deg", 120}}};
   s["render"] = {{"samples_per_pixel", 4}};
   return s.dump();
 }
@@ -203,6 +205,99 @@ TEST_F(RecognizeCli, PartWhoseShadowLeavesTheImageIsFound) {
   EXPECT_LT(std::fabs(std::remainder(j["azimuth_deg"].get<double>() - 255.79, 360.0)), 2.0) << j["azimuth_deg"];
   EXPECT_NEAR(j["position_world"][0].get<double>(), 0.35188, 0.002);
   EXPECT_NEAR(j["position_world"][1].get<double>(), -0.08706, 0.002);
+}
+
+// Off a terminal (here: a pipe) the result JSON is printed as before, with the answer's keys first and the
+// candidates last (issue 17); the -o file holds the same text. A cone among cone and bracket candidates: the
+// bracket stays the runner-up (margin and runner_up are present).
+TEST_F(RecognizeCli, JsonOffATerminalHasTheAnswerFirst) {
+  MakePhoto(PhotoScene(40, 160, 120, "cone"));
+  Write("cond.json", Conditions(40));
+  const RunResult r = RunEtalon({"recognize", "--photo", "photo.png", "--conditions", "cond.json", "--models",
+                                 kParts + "cone.json", kParts + "bracket.json", "-o", "out.json"},
+                                dir_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::ordered_json j = nlohmann::ordered_json::parse(r.out);
+  std::vector<std::string> keys;
+  for (const auto& item : j.items()) keys.push_back(item.key());
+  const std::vector<std::string> first = {"type",  "azimuth_deg", "position_px", "position_world",
+                                          "score", "margin",      "runner_up",   "detected"};
+  ASSERT_GE(keys.size(), first.size() + 1);
+  EXPECT_EQ(std::vector<std::string>(keys.begin(), keys.begin() + static_cast<long>(first.size())), first);
+  EXPECT_EQ(keys.back(), "candidates");
+  for (const char* k : {"symmetry_deg", "psf", "noise_sigma", "pyramid", "timing_ms", "work"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_EQ(keys.size(), first.size() + 7);  // nothing else
+  // A candidate's own keys in the same order.
+  std::vector<std::string> candidateKeys;
+  for (const auto& item : j["candidates"][0].items()) candidateKeys.push_back(item.key());
+  EXPECT_EQ(candidateKeys, (std::vector<std::string>{"type", "azimuth_deg", "position_px", "position_world", "score",
+                                                     "joint_score", "level_scores"}));
+  EXPECT_EQ(r.out, etalon::test::ReadFile(dir_ / "out.json"));
+  EXPECT_EQ(j["type"], "cone");
+  EXPECT_EQ(j["runner_up"]["type"], "bracket");
+}
+
+// --human: the summary a terminal gets (type, azimuth, position in px and world, score, margin to the
+// runner-up, time), and no JSON; --json and --human exclude each other.
+TEST_F(RecognizeCli, HumanSummary) {
+  MakePhoto(PhotoScene(40, 160, 120, "cone"));
+  Write("cond.json", Conditions(40));
+  const RunResult r = RunEtalon({"recognize", "--photo", "photo.png", "--conditions", "cond.json", "--models",
+                                 kParts + "cone.json", kParts + "bracket.json", "--human"},
+                                dir_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::printf("%s", r.out.c_str());
+  EXPECT_EQ(r.out.rfind("detected   cone (score 0.", 0), 0u) << r.out;
+  EXPECT_EQ(r.out.find('{'), std::string::npos) << r.out;
+  EXPECT_CONTAINS(r.out, "\nazimuth    0.00 deg (any: a body of revolution)\n");
+  EXPECT_CONTAINS(r.out, " px; world (");
+  EXPECT_CONTAINS(r.out, "\nrunner-up  bracket (score ");
+  EXPECT_CONTAINS(r.out, "), margin 0.");
+  EXPECT_CONTAINS(r.out, "\ntime       ");
+  EXPECT_CONTAINS(r.out, "\njson       not written (-o FILE or --json)\n");
+  const RunResult both = RunEtalon({"recognize", "--photo", "photo.png", "--conditions", "cond.json", "--models",
+                                    kParts + "cube.json", "--human", "--json"},
+                                   dir_);
+  etalon::test::ExpectOneLineBadInput(both, "--json");
+}
+
+// The search knobs of `evaluate` are accepted by `recognize` too (one option group), with --threads.
+TEST_F(RecognizeCli, AcceptsTheSharedSearchKnobsAndThreads) {
+  MakePhoto(PhotoScene(40));
+  Write("cond.json", Conditions(40));
+  const RunResult r = RunEtalon({"recognize",
+                                 "--photo",
+                                 "photo.png",
+                                 "--conditions",
+                                 "cond.json",
+                                 "--models",
+                                 kParts + "bracket.json",
+                                 "--threads",
+                                 "1",
+                                 "--localise-step",
+                                 "45",
+                                 "--sweep-step",
+                                 "10",
+                                 "--no-reuse",
+                                 "--final-samples",
+                                 "1",
+                                 "--type-prune-margin",
+                                 "0.2",
+                                 "--max-scale-change",
+                                 "0.3",
+                                 "--coarsest-level",
+                                 "2",
+                                 "--json"},
+                                dir_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["detected"].get<bool>());
+  EXPECT_EQ(j["pyramid"]["coarsest_level"], 2);
+  etalon::test::ExpectOneLineBadInput(RunEtalon({"recognize", "--photo", "photo.png", "--conditions", "cond.json",
+                                                 "--models", kParts + "bracket.json", "--threads", "-1"},
+                                                dir_),
+                                      "--threads");
 }
 
 }  // namespace

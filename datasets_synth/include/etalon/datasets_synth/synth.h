@@ -13,6 +13,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
@@ -137,8 +138,10 @@ std::vector<SynthCase> GenerateSet(const SynthOptions& options);
 // Writes dir/<id>.png, dir/<id>.conditions.json and dir/<id>.truth.json, each atomically. dir must exist.
 void WriteCase(const SynthCase& c, const std::string& dir);
 // Generates every case in parallel and writes it as soon as it is done (photos are not kept in memory),
-// then dir/index.json; creates dir when needed. Returns the index.
-nlohmann::json WriteSet(const SynthOptions& options, const std::string& dir);
+// then dir/index.json; creates dir when needed. Returns the index. `caseWritten`, when given, is called
+// after each case is written, from the worker threads (it must be thread-safe).
+nlohmann::json WriteSet(const SynthOptions& options, const std::string& dir,
+                        const std::function<void()>& caseWritten = {});
 
 // Writes JSON (2-space indent, trailing newline) to a temporary file beside `path`, then renames it.
 void WriteJsonAtomic(const std::string& path, const nlohmann::json& j);
