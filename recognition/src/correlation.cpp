@@ -6,23 +6,13 @@
 
 namespace etalon {
 
-cv::Mat CorrelateNormed(const cv::Mat& image, const cv::Mat& templ, const cv::Mat& support) {
+cv::Mat CorrelateNormed(const cv::Mat& image, const cv::Mat& templ) {
   if (templ.empty() || image.cols < templ.cols || image.rows < templ.rows) return {};
   cv::Scalar mean, sd;
-  cv::meanStdDev(templ, mean, sd, support);
+  cv::meanStdDev(templ, mean, sd);
   // A template of (numerically) constant brightness correlates with nothing.
   if (!(sd[0] > 1e-7 * (std::fabs(mean[0]) + 1e-12))) return {};
   cv::Mat r;
-  if (!support.empty()) {
-    // Masked: OpenCV's own guards against flat windows do not apply; non-finite cells (a window flat over
-    // the support) become 0.
-    cv::matchTemplate(image, templ, r, cv::TM_CCOEFF_NORMED, support);
-    for (int i = 0; i < r.rows; ++i) {
-      float* rp = r.ptr<float>(i);
-      for (int j = 0; j < r.cols; ++j) rp[j] = std::isfinite(rp[j]) ? std::clamp(rp[j], -1.f, 1.f) : 0.f;
-    }
-    return r;
-  }
   cv::matchTemplate(image, templ, r, cv::TM_CCOEFF_NORMED);
   // OpenCV divides by the window's energy: flat photo windows give 0/0 or a huge value. Recompute the
   // window variance and zero those cells; clamp the rest to [−1, 1].
@@ -40,6 +30,51 @@ cv::Mat CorrelateNormed(const cv::Mat& image, const cv::Mat& templ, const cv::Ma
       float v = rp[j];
       if (!(var > 1e-10 * (m * m + 1e-12)) || !std::isfinite(v)) v = 0.f;
       rp[j] = std::clamp(v, -1.f, 1.f);
+    }
+  }
+  return r;
+}
+
+namespace {
+
+cv::Mat Ccorr(const cv::Mat& image, const cv::Mat& templ) {
+  cv::Mat r;
+  cv::matchTemplate(image, templ, r, cv::TM_CCORR);
+  return r;
+}
+
+}  // namespace
+
+cv::Mat CorrelateNormedMasked(const cv::Mat& image, const cv::Mat& templ, const cv::Mat& imageSupport,
+                              const cv::Mat& templSupport, double minOverlap) {
+  if (templ.empty() || image.cols < templ.cols || image.rows < templ.rows) return {};
+  cv::Mat mi, mt;
+  imageSupport.convertTo(mi, CV_32F, 1.0 / 255.0);
+  cv::threshold(mi, mi, 0.0, 1.0, cv::THRESH_BINARY);
+  templSupport.convertTo(mt, CV_32F, 1.0 / 255.0);
+  cv::threshold(mt, mt, 0.0, 1.0, cv::THRESH_BINARY);
+  // Each side centred on its own supported mean first: the sums below then stay small and their
+  // differences do not cancel in single precision.
+  const double ci = cv::countNonZero(imageSupport) ? cv::mean(image, imageSupport)[0] : 0.0;
+  const double ct = cv::countNonZero(templSupport) ? cv::mean(templ, templSupport)[0] : 0.0;
+  const cv::Mat I = (image - ci).mul(mi), T = (templ - ct).mul(mt);
+  const cv::Mat n = Ccorr(mi, mt), sI = Ccorr(I, mt), sI2 = Ccorr(I.mul(I), mt);
+  const cv::Mat sT = Ccorr(mi, T), sT2 = Ccorr(mi, T.mul(T)), sIT = Ccorr(I, T);
+  const double need = std::max(2.0, minOverlap * cv::countNonZero(templSupport));
+  cv::Mat r(n.size(), CV_32F);
+  for (int y = 0; y < r.rows; ++y) {
+    float* rp = r.ptr<float>(y);
+    for (int x = 0; x < r.cols; ++x) {
+      const double k = std::round(n.at<float>(y, x));  // a count: the correlation of two 0/1 masks
+      double v = 0;
+      if (k >= need) {
+        const double a = sI.at<float>(y, x), b = sT.at<float>(y, x);
+        const double vi = sI2.at<float>(y, x) - a * a / k, vt = sT2.at<float>(y, x) - b * b / k;
+        // Flat over the overlap (relative to the pixels' own energy there): no correlation.
+        if (vi > 1e-7 * (sI2.at<float>(y, x) + 1e-30) && vt > 1e-7 * (sT2.at<float>(y, x) + 1e-30))
+          v = (sIT.at<float>(y, x) - a * b / k) / std::sqrt(vi * vt);
+      }
+      rp[x] = std::isfinite(v) ? static_cast<float>(std::clamp(v, -1.0, 1.0)) : 0.f;
     }
   }
   return r;

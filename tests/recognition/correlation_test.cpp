@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <opencv2/imgproc.hpp>
 #include <random>
 
@@ -50,6 +51,70 @@ TEST(CorrelateNormed, SaturatedAndTinyTemplatesStayInRange) {
     EXPECT_TRUE(cv::checkRange(c, true, nullptr, -1.0, 1.0 + 1e-6));
   }
   EXPECT_TRUE(CorrelateNormed(img(cv::Rect(0, 0, 4, 4)), img).empty());  // template larger than the image
+}
+
+// The two-sided masked correlation against its definition, evaluated directly at every placement: random
+// images, templates and supports (seeded; the seed is printed on failure).
+TEST(CorrelateNormedMasked, EqualsTheCorrelationOverTheSupportedOverlap) {
+  constexpr unsigned kSeed = 4242;
+  std::mt19937 g(kSeed);
+  std::uniform_real_distribution<float> u(0, 1);
+  for (int trial = 0; trial < 5; ++trial) {
+    SCOPED_TRACE(testing::Message() << "seed " << kSeed << ", trial " << trial);
+    cv::Mat img(40 + trial * 7, 50 + trial * 5, CV_32F), t(9 + trial, 13 + trial, CV_32F);
+    cv::Mat mi(img.size(), CV_8U), mt(t.size(), CV_8U);
+    for (auto it = img.begin<float>(); it != img.end<float>(); ++it) *it = 100 + 10 * u(g);  // far from 0
+    for (auto it = t.begin<float>(); it != t.end<float>(); ++it) *it = 0.2f + u(g);
+    for (auto it = mi.begin<uchar>(); it != mi.end<uchar>(); ++it) *it = u(g) < 0.75 ? 255 : 0;
+    for (auto it = mt.begin<uchar>(); it != mt.end<uchar>(); ++it) *it = u(g) < 0.7 ? 255 : 0;
+    const cv::Mat r = CorrelateNormedMasked(img, t, mi, mt, 0.0);
+    ASSERT_EQ(r.size(), cv::Size(img.cols - t.cols + 1, img.rows - t.rows + 1));
+    double worst = 0;
+    for (int y = 0; y < r.rows; ++y)
+      for (int x = 0; x < r.cols; ++x) {
+        double n = 0, si = 0, st = 0, sii = 0, stt = 0, sit = 0;
+        for (int i = 0; i < t.rows; ++i)
+          for (int j = 0; j < t.cols; ++j) {
+            if (!mt.at<uchar>(i, j) || !mi.at<uchar>(y + i, x + j)) continue;
+            const double a = img.at<float>(y + i, x + j), b = t.at<float>(i, j);
+            n += 1;
+            si += a;
+            st += b;
+            sii += a * a;
+            stt += b * b;
+            sit += a * b;
+          }
+        const double v = (sit - si * st / n) / std::sqrt((sii - si * si / n) * (stt - st * st / n));
+        worst = std::max(worst, std::fabs(v - r.at<float>(y, x)));
+      }
+    EXPECT_LT(worst, 1e-4);  // single-precision sums over ≤ 400 pixels
+  }
+}
+
+// Full supports give the unmasked coefficient; a template hidden by the image's support (too little
+// overlap) gives 0; an embedded template is found exactly even with a third of the image masked over it.
+TEST(CorrelateNormedMasked, AgreesUnmaskedAndFindsAPartlyHiddenTemplate) {
+  std::mt19937 g(7);
+  std::uniform_real_distribution<float> u(0, 1);
+  cv::Mat img(60, 80, CV_32F);
+  for (auto it = img.begin<float>(); it != img.end<float>(); ++it) *it = u(g);
+  cv::GaussianBlur(img, img, cv::Size(0, 0), 1.5);
+  const cv::Mat t = img(cv::Rect(30, 20, 21, 15)).clone();
+  const cv::Mat all(img.size(), CV_8U, cv::Scalar(255)), allT(t.size(), CV_8U, cv::Scalar(255));
+  const cv::Mat plain = CorrelateNormed(img, t), masked = CorrelateNormedMasked(img, t, all, allT, 0.5);
+  EXPECT_LT(cv::norm(plain, masked, cv::NORM_INF), 1e-4);
+  cv::Mat mi = all.clone();
+  mi(cv::Rect(30, 20, 7, 15)).setTo(0);  // a third of the template's place hidden
+  img(cv::Rect(30, 20, 7, 15)).setTo(5.0f);  // and something else there
+  const cv::Mat r = CorrelateNormedMasked(img, t, mi, allT, 0.5);
+  double best;
+  cv::Point at;
+  cv::minMaxLoc(r, nullptr, &best, nullptr, &at);
+  EXPECT_EQ(at, cv::Point(30, 20));
+  EXPECT_GT(best, 0.9999);
+  cv::Mat none = all.clone();
+  none(cv::Rect(25, 15, 30, 25)).setTo(0);
+  EXPECT_EQ(CorrelateNormedMasked(img, t, none, allT, 0.5).at<float>(20, 30), 0.f);
 }
 
 TEST(SubpixelPeak, RecoversAParabolaVertex) {

@@ -47,12 +47,16 @@ cv::Rect CutWindow(const Reference& ref, const PlacementRange& p, int W, int H) 
   return keep;
 }
 
+// A placement must keep this share of the template's own pixels in view of the photo's support (the rest
+// hidden by fixed content) to be scored.
+constexpr double kMinSupportedOverlap = 0.5;
+
 // Correlates the template window `k` over the region's placements and appends its peaks to `out`.
 // `reach` holds the origins the whole template reaches (set by the whole template's call); a cut window
 // (`addOnly`) keeps only the peaks outside it.
-void CorrelateWindow(const Reference& ref, const cv::Mat& photoLevel, int level, const PlacementRange& p,
-                     const cv::Rect& k, bool addOnly, int maxPeaks, std::optional<cv::Rect2d>& reach, cv::Mat* corrOut,
-                     std::vector<Match>& out) {
+void CorrelateWindow(const Reference& ref, const cv::Mat& photoLevel, const cv::Mat* photoSupport, int level,
+                     const PlacementRange& p, const cv::Rect& k, bool addOnly, int maxPeaks,
+                     std::optional<cv::Rect2d>& reach, cv::Mat* corrOut, std::vector<Match>& out) {
   const double s = std::ldexp(1.0, level);
   const Vec2 d = ref.origin_px - Vec2(ref.rect.x, ref.rect.y);  // origin relative to the template's corner
   const Vec2 dk = d - Vec2(k.x * s, k.y * s);
@@ -60,11 +64,20 @@ void CorrelateWindow(const Reference& ref, const cv::Mat& photoLevel, int level,
   const cv::Rect want(p.u0 + k.x, p.v0 + k.y, p.u1 - p.u0 + templ.cols, p.v1 - p.v0 + templ.rows);
   const cv::Rect search = want & cv::Rect(0, 0, photoLevel.cols, photoLevel.rows);
   if (search.width < templ.cols || search.height < templ.rows) return;
-  // Fixed content in the window is left out: it is where the photo has it only at the reference's own
-  // placement, and would pull every placement towards that one.
-  cv::Mat support;
-  if (!ref.fixedMask.empty()) cv::bitwise_not(ref.fixedMask(k), support);
-  const cv::Mat corr = CorrelateNormed(photoLevel(search), templ, support);
+  // Known fixed content is left out on both sides: in the photo where it stands (and shades the ground),
+  // in the template where the reference has it — at any other placement than the reference's own the two
+  // would not coincide, and its pixels would pull every placement towards that one.
+  cv::Mat corr;
+  const bool photoHasFixed = photoSupport && cv::countNonZero((*photoSupport)(search)) < search.area();
+  if (photoHasFixed || !ref.fixedMask.empty()) {
+    cv::Mat templSupport(templ.size(), CV_8U, cv::Scalar(255));
+    if (!ref.fixedMask.empty()) cv::bitwise_not(ref.fixedMask(k), templSupport);
+    const cv::Mat imageSupport =
+        photoSupport ? (*photoSupport)(search) : cv::Mat(search.size(), CV_8U, cv::Scalar(255));
+    corr = CorrelateNormedMasked(photoLevel(search), templ, imageSupport, templSupport, kMinSupportedOverlap);
+  } else {
+    corr = CorrelateNormed(photoLevel(search), templ);
+  }
   if (corr.empty()) return;
   if (corrOut && corrOut->empty()) *corrOut = corr;
   const Vec2 first = Vec2(search.x * s, search.y * s) + dk;
@@ -82,7 +95,7 @@ void CorrelateWindow(const Reference& ref, const cv::Mat& photoLevel, int level,
 
 std::vector<Match> MatchReference(const Reference& ref, const cv::Mat& photoLevel, int level,
                                   const cv::Rect2d& originRegion, int maxPeaks, WorkCounters& counters,
-                                  cv::Mat* corrOut) {
+                                  cv::Mat* corrOut, const cv::Mat* photoSupport) {
   std::vector<Match> out;
   if (!ref.visible || ref.image.empty()) return out;
   const auto t0 = std::chrono::steady_clock::now();
@@ -101,8 +114,8 @@ std::vector<Match> MatchReference(const Reference& ref, const cv::Mat& photoLeve
   const cv::Rect whole(0, 0, ref.image.cols, ref.image.rows);
   const cv::Rect keep = CutWindow(ref, p, photoLevel.cols, photoLevel.rows);
   std::optional<cv::Rect2d> reach;
-  CorrelateWindow(ref, photoLevel, level, p, whole, false, maxPeaks, reach, corrOut, out);
-  if (keep != whole) CorrelateWindow(ref, photoLevel, level, p, keep, true, maxPeaks, reach, corrOut, out);
+  CorrelateWindow(ref, photoLevel, photoSupport, level, p, whole, false, maxPeaks, reach, corrOut, out);
+  if (keep != whole) CorrelateWindow(ref, photoLevel, photoSupport, level, p, keep, true, maxPeaks, reach, corrOut, out);
   std::stable_sort(out.begin(), out.end(), [](const Match& a, const Match& b) { return a.score > b.score; });
   if (static_cast<int>(out.size()) > maxPeaks) out.resize(static_cast<size_t>(maxPeaks));
   counters.correlateNs +=

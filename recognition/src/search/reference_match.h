@@ -26,9 +26,11 @@ struct Match {
 // inside `originRegion` (full-resolution px) and returns the best `maxPeaks` placements, best first.
 // Placements that would push the template over the photo's border are searched with a cut template (the
 // part inside the photo), as long as it keeps 60 % of the object. `corrOut` (optional) receives the whole
-// template's correlation map.
+// template's correlation map. `photoSupport` (optional, CV_8U, the level's size): the photo's pixels that
+// may take part — with known fixed content, all but it and its shadow; the reference's own fixed content
+// (Reference::fixedMask) is then left out too (CorrelateNormedMasked).
 std::vector<Match> MatchReference(const Reference& ref, const cv::Mat& photoLevel, int level,
                                   const cv::Rect2d& originRegion, int maxPeaks, WorkCounters& counters,
-                                  cv::Mat* corrOut = nullptr);
+                                  cv::Mat* corrOut = nullptr, const cv::Mat* photoSupport = nullptr);
 
 }  // namespace etalon::search

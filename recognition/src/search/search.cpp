@@ -163,24 +163,30 @@ void Search::ChooseLevels() {
 
 void Search::RenderFixedContent() {
   if (stage_.fixedObjects.empty()) return;
-  const Scene alone = PlaceOnStage(stage_);
-  const RenderOutput r = etalon::Render(alone);
-  cv::Mat shadow = (r.shadow > 0) & (r.id == 1);  // the ground the fixed content shades
-  if (cv::countNonZero(shadow) == 0) return;
-  // Level k: a level pixel is masked when any of its 2^k × 2^k receptors is (the mask errs on leaving out).
+  const RenderOutput r = etalon::Render(PlaceOnStage(stage_));
+  const cv::Mat shadow = (r.shadow > 0) & (r.id == 1);  // the ground the fixed content shades
+  const cv::Mat fixed = shadow | (r.id > 1);             // ... and the fixed content itself
+  if (cv::countNonZero(fixed) == 0) return;
+  // Level k: a level pixel is the fixed content's when any of its 2^k × 2^k receptors is (errs on leaving
+  // out).
+  auto atLevel = [&](const cv::Mat& full, size_t k) -> cv::Mat {
+    if (k == 0) return full.clone();
+    const int s = 1 << k;
+    cv::Mat f, down;
+    full(cv::Rect(0, 0, (full.cols / s) * s, (full.rows / s) * s)).convertTo(f, CV_32F);
+    cv::resize(f, down, pyramid_[k].size(), 0, 0, cv::INTER_AREA);
+    return down > 0;
+  };
   for (size_t k = 0; k < pyramid_.size(); ++k) {
-    if (k > 0) {
-      cv::Mat f;
-      shadow.convertTo(f, CV_32F);
-      const int s = 1 << k;
-      cv::Mat block = f(cv::Rect(0, 0, (f.cols / s) * s, (f.rows / s) * s));
-      cv::Mat down;
-      cv::resize(block, down, pyramid_[k].size(), 0, 0, cv::INTER_AREA);
-      fixedShadow_.push_back(down > 0);
-    } else {
-      fixedShadow_.push_back(shadow);
-    }
+    fixedShadow_.push_back(atLevel(shadow, k));
+    cv::Mat support;
+    cv::bitwise_not(atLevel(fixed, k), support);
+    photoSupport_.push_back(support);
   }
+}
+
+const cv::Mat* Search::PhotoSupport(int level) const {
+  return static_cast<size_t>(level) < photoSupport_.size() ? &photoSupport_[static_cast<size_t>(level)] : nullptr;
 }
 
 void Search::MaskFixedShadow(Reference& ref, int level) const {

@@ -68,6 +68,8 @@ class Search {
   // With fixed content on the stage: what the photo shows of it regardless of the candidate — its
   // objects and the ground in its shadow — rendered once (the stage alone), per pyramid level.
   void RenderFixedContent();
+  // The level's photo support for MatchReference: null without fixed content in view.
+  const cv::Mat* PhotoSupport(int level) const;
   // Adds the fixed content's shadow on the ground (outside the candidate) to a level's reference's
   // fixedMask: both are left out of the correlation (reference_match.cpp).
   void MaskFixedShadow(Reference& ref, int level) const;
@@ -112,7 +114,8 @@ class Search {
   int localiseLevel_ = 0;
   int coarsestLevel_ = 0;
   std::vector<cv::Mat> pyramid_;  // the photo's pyramid, levels 0 … localiseLevel_
-  std::vector<cv::Mat> fixedShadow_;  // per level, CV_8U: the ground in the fixed content's shadow (empty: none)
+  std::vector<cv::Mat> fixedShadow_;   // per level, CV_8U: the ground in the fixed content's shadow (empty: none)
+  std::vector<cv::Mat> photoSupport_;  // per level, CV_8U: the photo without the fixed content and its shadow
   // Results and counters.
   RecognitionResult result_;
   WorkCounters counters_;

@@ -8,9 +8,18 @@ namespace etalon {
 
 // TM_CCOEFF_NORMED of `templ` over `image` (both CV_32F). Flat windows (zero variance in the image or
 // the template) give 0, never NaN/inf; values are clamped to [−1, 1]. Empty when templ is larger than
-// image or flat. With `support` (CV_8U, templ's size, non-empty), only the template pixels where it is
-// non-zero take part (OpenCV's masked matchTemplate: means and energies over those pixels alone).
-cv::Mat CorrelateNormed(const cv::Mat& image, const cv::Mat& templ, const cv::Mat& support = {});
+// image or flat.
+cv::Mat CorrelateNormed(const cv::Mat& image, const cv::Mat& templ);
+
+// The correlation coefficient of `templ` over `image` (both CV_32F) over the pixels both supports admit
+// (CV_8U, non-zero: use; `imageSupport` the image's size, `templSupport` the template's): at each placement
+// the means, energies and products are taken over the overlap of the template's support with the image's
+// support under it — the masked normalised cross-correlation of Padfield (IEEE TIP 2012), as six plain
+// correlations (OpenCV TM_CCORR) of the masked image, its square and its mask with the masked template, its
+// square and its mask. A placement whose overlap is below minOverlap × the template's support, or flat over
+// it, gives 0; never NaN/inf, clamped to [−1, 1]. Empty when templ is larger than image.
+cv::Mat CorrelateNormedMasked(const cv::Mat& image, const cv::Mat& templ, const cv::Mat& imageSupport,
+                              const cv::Mat& templSupport, double minOverlap);
 
 struct Peak {
   cv::Point2d at;  // sub-pixel position in the correlation map
