@@ -20,6 +20,7 @@ target_link_libraries(etalon_core PRIVATE PNG::PNG JPEG::JPEG ${CMAKE_DL_LIBS})
 # the PNG/JPEG path does not take. Built beside the etalon executable, where image_io looks first.
 add_library(etalon_oiio MODULE src/oiio_module.cpp)
 target_link_libraries(etalon_oiio PRIVATE OpenImageIO::OpenImageIO etalon_options)
+target_include_directories(etalon_oiio PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)  # etalon/core/limits.h
 set_target_properties(etalon_oiio PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin
                       CXX_VISIBILITY_PRESET hidden)
 add_dependencies(etalon_core etalon_oiio)

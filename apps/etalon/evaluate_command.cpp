@@ -87,7 +87,8 @@ void EvaluateCase(const EvaluateArgs& a, const SetIndexCase& c, const std::vecto
   int bits = 8;
   const auto t0 = std::chrono::steady_clock::now();
   const std::clock_t c0 = std::clock();
-  const cv::Mat photo = ReadPhoto(c.photo, &bits);
+  const cv::Mat photo =
+      ReadCameraPhoto(c.photo, &bits, cond.scene.camera.width, cond.scene.camera.height, c.conditions);
   const RecognitionResult r = Recognize(photo, bits, cond, models, opt);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   // CPU time of all threads: on a machine shared with other work the wall time alone says little.

@@ -41,4 +41,10 @@ cv::Mat ReadPhoto(const std::string& path, int* bitDepth) {
   return ReadImage(path, bitDepth);
 }
 
+cv::Mat ReadCameraPhoto(const std::string& path, int* bitDepth, int width, int height, const std::string& source) {
+  const SilencedStderr quiet;
+  CheckPhotoSize(path, width, height, source);
+  return ReadImage(path, bitDepth);
+}
+
 }  // namespace etalon::app

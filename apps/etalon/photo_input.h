@@ -12,4 +12,8 @@ namespace etalon::app {
 // reason. Not thread-safe with respect to other output on stderr (the commands read before they compute).
 cv::Mat ReadPhoto(const std::string& path, int* bitDepth);
 
+// ReadPhoto of the photo of a camera of width x height (given by the file `source`): a photo of another size
+// is refused from its header, before it is decoded (CheckPhotoSize, image_io.h).
+cv::Mat ReadCameraPhoto(const std::string& path, int* bitDepth, int width, int height, const std::string& source);
+
 }  // namespace etalon::app

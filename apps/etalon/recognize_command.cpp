@@ -92,11 +92,8 @@ int RunRecognize(const RecognizeArgs& a) {
   std::vector<LoadedModel> models;
   for (const std::string& f : a.models) models.push_back({f, std::make_shared<Model>(LoadModel(f))});
   int bits = 8;
-  const cv::Mat photo = ReadPhoto(a.photo, &bits);
-  if (photo.cols != cond.scene.camera.width || photo.rows != cond.scene.camera.height)
-    throw InputError(a.photo, "",
-                     fmt::format("the photo is {}x{} but {} says camera {}x{}", photo.cols, photo.rows, a.conditions,
-                                 cond.scene.camera.width, cond.scene.camera.height));
+  const cv::Mat photo =
+      ReadCameraPhoto(a.photo, &bits, cond.scene.camera.width, cond.scene.camera.height, a.conditions);
   if (!a.dump.empty()) {
     std::error_code ec;
     std::filesystem::create_directories(a.dump, ec);

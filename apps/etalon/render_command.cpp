@@ -16,6 +16,7 @@
 #include "commands.h"
 #include "etalon/core/atomic_file.h"
 #include "etalon/core/image_io.h"
+#include "etalon/core/limits.h"
 #include "etalon/renderer/frame_pool.h"
 #include "etalon/renderer/render.h"
 #include "etalon/renderer/scene_io.h"
@@ -68,11 +69,10 @@ class StagedOutputs {
   }
 
   void Write(const std::string& path, const cv::Mat& image) {
-    const std::filesystem::path target(path);
-    std::filesystem::path dir = target.parent_path();
-    const std::string stage =
-        (dir / fmt::format(".{}.etalon-{}-{}{}", target.stem().string(), ::getpid(), items_.size(), ExtensionOf(path)))
-            .string();
+    CheckWritable(path);
+    // The staging file is the atomic writer's temporary beside the target (written atomically itself).
+    const std::string stage = CreateTemporaryBeside(path);
+    items_.push_back({stage, path, false});  // removed by the destructor unless committed
     try {
       WriteImage(stage, image);
     } catch (const InputError& e) {
@@ -81,7 +81,6 @@ class StagedOutputs {
         problem.replace(pos, stage.size(), path);
       throw InputError(path, e.jsonPath(), problem);
     }
-    items_.push_back({stage, path, false});
   }
 
   void Commit() {
@@ -129,11 +128,16 @@ void ResizeCamera(const RenderArgs& a, CameraSpec& camera) {
   // and 100 px high at --height 10 would be 0 px wide).
   const double w = a.width > 0 ? a.width : std::round(original.width() * double(a.height) / original.height());
   const double h = a.height > 0 ? a.height : std::round(original.height() * double(a.width) / original.width());
-  if (!(w >= 1 && h >= 1 && w <= 32768 && h <= 32768))
-    throw InputError("", a.width > 0 ? "--width" : "--height",
+  const char* flag = a.width > 0 ? "--width" : "--height";
+  if (!(w >= 1 && h >= 1 && w <= kMaxCameraSide && h <= kMaxCameraSide))
+    throw InputError("", flag,
                      fmt::format("keeping the camera's {}x{} aspect ratio gives a {}x{} image (each side must be 1 to "
-                                 "32768); give both --width and --height",
-                                 original.width(), original.height(), w, h));
+                                 "{}); give both --width and --height",
+                                 original.width(), original.height(), w, h, kMaxCameraSide));
+  if (w * h > static_cast<double>(kMaxImagePixels))
+    throw InputError("", flag,
+                     fmt::format("a {}x{} image has {} pixels, more than the limit of {} (16384x16384)", w, h,
+                                 static_cast<std::int64_t>(w * h), kMaxImagePixels));
   camera.width = static_cast<int>(w);
   camera.height = static_cast<int>(h);
   camera.hfov_deg =
@@ -230,8 +234,8 @@ void AddRenderCommand(CLI::App& root, Action& action) {
                 "Output image: .exr (linear float radiance), .png or .tif (sRGB, 8 or 16 bit)")
       ->required();
   c->add_option("--width", args->width, "Override the image width (the field of view is kept)")
-      ->check(CLI::Range(1, 32768));
-  c->add_option("--height", args->height, "Override the image height")->check(CLI::Range(1, 32768));
+      ->check(CLI::Range(1, kMaxCameraSide));
+  c->add_option("--height", args->height, "Override the image height")->check(CLI::Range(1, kMaxCameraSide));
   c->add_option("--id", args->id, "Object-id image, 16-bit PNG: 0 nothing, 1 ground, 2+i objects[i]");
   c->add_option("--shadow", args->shadow,
                 "Shadow mask, 8-bit PNG: 255 where the visible point gets no direct sunlight");

@@ -4,9 +4,11 @@
 #include <png.h>
 
 #include "etalon/core/error.h"
+#include "etalon/core/limits.h"
 // jpeglib.h needs FILE and size_t declared before it.
 #include <jpeglib.h>
 
+#include <algorithm>
 #include <array>
 #include <cerrno>
 #include <csetjmp>
@@ -62,7 +64,8 @@ void CheckOpened(const File& f, const std::string& path) {
 struct PngJob {
   std::jmp_buf jump;
   char message[200] = "";
-  cv::Mat raw;  // CV_8UC(n) / CV_16UC(n), as decoded
+  ImageInfo info;  // from the header
+  cv::Mat raw;     // CV_8UC(n) / CV_16UC(n), as decoded
   std::vector<png_bytep> rows;
 };
 
@@ -74,9 +77,18 @@ void PngError(png_structp png, png_const_charp msg) {
 
 void PngWarning(png_structp, png_const_charp) {}  // not fatal, and stderr stays clean
 
-enum class Outcome { kDone, kDeclined, kFailed };
+// kRefused: the header declares an image over the limits (job.message says which).
+enum class Outcome { kDone, kDeclined, kFailed, kRefused };
 
-Outcome DecodePng(FILE* f, PngJob& job) {
+// Whether the image of `info` (from the header) is within the limits; else the problem in `message`.
+bool WithinLimits(const ImageInfo& info, char* message, size_t size) {
+  const std::string problem = SizeProblem(info.width, info.height, info.channels);
+  std::snprintf(message, size, "%s", problem.c_str());
+  return problem.empty();
+}
+
+// With headerOnly, stops after the header (job.info) and returns kDone.
+Outcome DecodePng(FILE* f, PngJob& job, bool headerOnly) {
   png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &job, PngError, PngWarning);
   if (!png) {
     std::snprintf(job.message, sizeof job.message, "out of memory");
@@ -93,11 +105,21 @@ Outcome DecodePng(FILE* f, PngJob& job) {
     return Outcome::kFailed;
   }
   png_init_io(png, f);
+  // libpng's own width and height limits (10^6 by default) would refuse a large IHDR as a libpng error; the
+  // size is checked below against etalon's limits, with their message.
+  png_set_user_limits(png, PNG_UINT_31_MAX, PNG_UINT_31_MAX);
   png_read_info(png, info);
   const png_uint_32 width = png_get_image_width(png, info), height = png_get_image_height(png, info);
   const int colour = png_get_color_type(png, info);
   const int depth = png_get_bit_depth(png, info);
-  if ((colour & PNG_COLOR_MASK_ALPHA) || png_get_valid(png, info, PNG_INFO_tRNS)) {
+  const bool alpha = (colour & PNG_COLOR_MASK_ALPHA) || png_get_valid(png, info, PNG_INFO_tRNS);
+  job.info = {static_cast<int>(width), static_cast<int>(height), ((colour & PNG_COLOR_MASK_COLOR) ? 3 : 1) + alpha};
+  const bool refused = !WithinLimits(job.info, job.message, sizeof job.message);
+  if (headerOnly || refused) {
+    png_destroy_read_struct(&png, &info, nullptr);
+    return refused && !headerOnly ? Outcome::kRefused : Outcome::kDone;
+  }
+  if (alpha) {
     png_destroy_read_struct(&png, &info, nullptr);
     return Outcome::kDeclined;
   }
@@ -154,7 +176,8 @@ Outcome EncodePng(FILE* f, const cv::Mat& image, PngJob& job) {
 struct JpegJob {
   jpeg_error_mgr err{};
   std::jmp_buf jump;
-  char message[JMSG_LENGTH_MAX] = "";
+  char message[JMSG_LENGTH_MAX + 200] = "";
+  ImageInfo info;  // from the header
   cv::Mat raw;
 };
 
@@ -174,7 +197,8 @@ void JpegInitErrors(JpegJob& job) {
   job.err.emit_message = JpegEmit;
 }
 
-Outcome DecodeJpeg(FILE* f, JpegJob& job) {
+// With headerOnly, stops after the header (job.info) and returns kDone.
+Outcome DecodeJpeg(FILE* f, JpegJob& job, bool headerOnly) {
   jpeg_decompress_struct cinfo{};
   JpegInitErrors(job);
   cinfo.err = &job.err;
@@ -186,6 +210,13 @@ Outcome DecodeJpeg(FILE* f, JpegJob& job) {
   jpeg_create_decompress(&cinfo);
   jpeg_stdio_src(&cinfo, f);
   jpeg_read_header(&cinfo, TRUE);
+  job.info = {static_cast<int>(cinfo.image_width), static_cast<int>(cinfo.image_height),
+              cinfo.jpeg_color_space == JCS_GRAYSCALE ? 1 : cinfo.num_components};
+  const bool refused = !WithinLimits(job.info, job.message, sizeof job.message);
+  if (headerOnly || refused) {
+    jpeg_destroy_decompress(&cinfo);
+    return refused && !headerOnly ? Outcome::kRefused : Outcome::kDone;
+  }
   if (cinfo.jpeg_color_space == JCS_CMYK || cinfo.jpeg_color_space == JCS_YCCK) {
     jpeg_destroy_decompress(&cinfo);
     return Outcome::kDeclined;
@@ -239,6 +270,20 @@ cv::Mat ToFloat(const cv::Mat& raw) {
 
 }  // namespace
 
+std::string SizeProblem(std::int64_t width, std::int64_t height, int channels) {
+  const std::int64_t pixels = width * height;
+  if (pixels > kMaxImagePixels)
+    return fmt::format("image too large: {}x{} pixels, more than the limit of {} (16384x16384)", width, height,
+                       kMaxImagePixels);
+  const std::int64_t bytes = pixels * std::max(channels, 1) * static_cast<std::int64_t>(sizeof(float));
+  if (bytes > kMaxImageBytes)
+    return fmt::format(
+        "image too large: {}x{} pixels of {} channels take {:.1f} GiB as floats, more than the limit "
+        "of {} GiB",
+        width, height, channels, static_cast<double>(bytes) / (1 << 30), kMaxImageBytes >> 30);
+  return "";
+}
+
 bool LooksLikePng(const std::string& path) {
   static const unsigned char kSig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
   return StartsWith(path, kSig, 8);
@@ -253,9 +298,10 @@ bool ReadPng(const std::string& path, cv::Mat* image, int* bitDepth) {
   File f(path, "rb");
   CheckOpened(f, path);
   PngJob job;
-  const Outcome o = DecodePng(f.get(), job);
+  const Outcome o = DecodePng(f.get(), job, false);
   if (o == Outcome::kDeclined) return false;
   if (o == Outcome::kFailed) Corrupt(path, job.message);
+  if (o == Outcome::kRefused) throw InputError(path, "", job.message);
   *image = ToFloat(job.raw);
   *bitDepth = job.raw.depth() == CV_16U ? 16 : 8;
   return true;
@@ -265,12 +311,29 @@ bool ReadJpeg(const std::string& path, cv::Mat* image, int* bitDepth) {
   File f(path, "rb");
   CheckOpened(f, path);
   JpegJob job;
-  const Outcome o = DecodeJpeg(f.get(), job);
+  const Outcome o = DecodeJpeg(f.get(), job, false);
   if (o == Outcome::kDeclined) return false;
   if (o == Outcome::kFailed) Corrupt(path, job.message);
+  if (o == Outcome::kRefused) throw InputError(path, "", job.message);
   *image = ToFloat(job.raw);
   *bitDepth = 8;
   return true;
+}
+
+ImageInfo ReadPngInfo(const std::string& path) {
+  File f(path, "rb");
+  CheckOpened(f, path);
+  PngJob job;
+  if (DecodePng(f.get(), job, true) != Outcome::kDone) Corrupt(path, job.message);
+  return job.info;
+}
+
+ImageInfo ReadJpegInfo(const std::string& path) {
+  File f(path, "rb");
+  CheckOpened(f, path);
+  JpegJob job;
+  if (DecodeJpeg(f.get(), job, true) != Outcome::kDone) Corrupt(path, job.message);
+  return job.info;
 }
 
 bool CanWrite(const std::string& ext, const cv::Mat& image) {

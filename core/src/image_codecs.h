@@ -9,13 +9,21 @@
 //   JPEG read: grey / YCbCr (→ RGB); declined: CMYK / YCCK.
 //   JPEG write: CV_8U with 1 or 3 channels, quality 98, 4:2:0 (OpenImageIO's defaults); declined: the rest.
 // Errors (corrupt file, I/O failure) throw InputError(path, "", "cannot read image (corrupt?): <reason>") or
-// return the reason of a failed write; nothing is printed on stderr.
+// return the reason of a failed write; nothing is printed on stderr. An image beyond the limits of
+// etalon/core/limits.h is refused from its header, before a row is decoded: InputError(path, "", SizeProblem).
 #pragma once
 
+#include <cstdint>
 #include <opencv2/core.hpp>
 #include <string>
 
+#include "etalon/core/image_io.h"
+
 namespace etalon::codec {
+
+// "" when a width x height image of `channels` channels is within kMaxImagePixels and kMaxImageBytes (as
+// 32-bit floats), else the problem ("image too large: ...").
+std::string SizeProblem(std::int64_t width, std::int64_t height, int channels);
 
 // Whether the file starts with the PNG / JPEG signature.
 bool LooksLikePng(const std::string& path);
@@ -24,6 +32,10 @@ bool LooksLikeJpeg(const std::string& path);
 // Reads `path` into CV_32F (R, G, B) in the file's units; false when the layout is declined.
 bool ReadPng(const std::string& path, cv::Mat* image, int* bitDepth);
 bool ReadJpeg(const std::string& path, cv::Mat* image, int* bitDepth);
+
+// The size and channels of `path` from its header alone (PNG: the IHDR chunk; JPEG: up to the first SOF).
+ImageInfo ReadPngInfo(const std::string& path);
+ImageInfo ReadJpegInfo(const std::string& path);
 
 // Whether the light writers take this image (depth and channel count) for the given extension.
 bool CanWrite(const std::string& ext, const cv::Mat& image);

@@ -162,18 +162,33 @@ void WriteImage(const std::string& path, const cv::Mat& image) {
 
 namespace {
 
-// Through OpenImageIO: its float data scaled back to the file's units.
-cv::Mat ReadThroughOiio(const std::string& path, int* bits) {
-  const EtalonOiioApi& oiio = Oiio(path);
-  EtalonOiioImage img{};
-  char err[512] = "";
-  const int status = oiio.read(path.c_str(), &img, err, sizeof err);
-  std::string msg = err;
+// Throws the InputError of a failed OpenImageIO read or info call.
+void CheckOiioStatus(const std::string& path, int status, std::string msg) {
   std::replace(msg.begin(), msg.end(), '\n', ' ');
   if (status == kEtalonOiioCannotOpen)
     throw InputError(path, "", fmt::format("cannot read image: {}", msg.empty() ? "not a readable image" : msg));
   if (status == kEtalonOiioEmpty) throw InputError(path, "", "the image is empty");
   if (status != kEtalonOiioOk) throw InputError(path, "", fmt::format("cannot read image (corrupt?): {}", msg));
+}
+
+// The header through OpenImageIO (no pixel read).
+ImageInfo InfoThroughOiio(const std::string& path) {
+  EtalonOiioImage img{};
+  char err[512] = "";
+  CheckOiioStatus(path, Oiio(path).info(path.c_str(), &img, err, sizeof err), err);
+  return {img.width, img.height, std::min(img.channels, 4)};
+}
+
+// Through OpenImageIO: its float data scaled back to the file's units. The size is checked from the header
+// before OpenImageIO allocates the pixels.
+cv::Mat ReadThroughOiio(const std::string& path, int* bits) {
+  const EtalonOiioApi& oiio = Oiio(path);
+  EtalonOiioImage img{};
+  char err[512] = "";
+  CheckOiioStatus(path, oiio.info(path.c_str(), &img, err, sizeof err), err);
+  if (const std::string problem = codec::SizeProblem(img.width, img.height, img.channels); !problem.empty())
+    throw InputError(path, "", problem);
+  CheckOiioStatus(path, oiio.read(path.c_str(), &img, err, sizeof err), err);
   const std::unique_ptr<float, void (*)(float*)> owned(img.pixels, oiio.free);
   const double scale = img.bits == 8 ? 255.0 : img.bits == 16 ? 65535.0 : 1.0;
   const bool integer = img.bits != 32;
@@ -199,11 +214,34 @@ cv::Mat ReadThroughOiio(const std::string& path, int* bits) {
 
 }  // namespace
 
-cv::Mat ReadImage(const std::string& path, int* bitDepth) {
+namespace {
+
+void CheckImageFile(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw InputError(path, "", "cannot open image: no such file");
   if (std::filesystem::is_regular_file(path, ec) && std::filesystem::file_size(path, ec) == 0)
     throw InputError(path, "", "cannot read image: the file is empty");
+}
+
+}  // namespace
+
+ImageInfo ReadImageInfo(const std::string& path) {
+  CheckImageFile(path);
+  if (codec::LooksLikePng(path)) return codec::ReadPngInfo(path);
+  if (codec::LooksLikeJpeg(path)) return codec::ReadJpegInfo(path);
+  return InfoThroughOiio(path);
+}
+
+void CheckPhotoSize(const std::string& path, int width, int height, const std::string& source) {
+  const ImageInfo info = ReadImageInfo(path);
+  if (info.width != width || info.height != height)
+    throw InputError(
+        path, "",
+        fmt::format("the photo is {}x{} but {} says camera {}x{}", info.width, info.height, source, width, height));
+}
+
+cv::Mat ReadImage(const std::string& path, int* bitDepth) {
+  CheckImageFile(path);
   cv::Mat m;
   int bits = 8;
   // PNG and JPEG (recognised by their signature, whatever the name) through the light path; the layouts it

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "etalon/core/json_interop.h"
+#include "etalon/core/limits.h"
 
 namespace etalon {
 namespace {
@@ -188,8 +189,6 @@ namespace {
 // errors found while parsing (a number too large for a double, a duplicate key, nesting too deep) name it.
 class PathTrackingBuilder final : public nlohmann::json_sax<nlohmann::json> {
  public:
-  static constexpr size_t kMaxDepth = 256;
-
   nlohmann::json root;
   // Set when parsing stopped.
   bool syntaxError = false;
@@ -282,9 +281,9 @@ class PathTrackingBuilder final : public nlohmann::json_sax<nlohmann::json> {
 
   bool Open(nlohmann::json&& container) {
     const std::string path = NextPath();
-    if (stack_.size() >= kMaxDepth) {
+    if (stack_.size() >= kMaxJsonDepth) {
       errorPath = path;
-      errorProblem = fmt::format("nested more than {} levels deep", kMaxDepth);
+      errorProblem = fmt::format("nested more than {} levels deep", kMaxJsonDepth);
       return false;
     }
     nlohmann::json* v = Put(std::move(container));
@@ -338,18 +337,22 @@ namespace {
 
 // The text of a JSON file, with the file named in every error.
 std::string ReadJsonText(const std::string& file) {
-  constexpr std::uintmax_t kMaxBytes = 256u << 20;
+  const std::string tooLarge =
+      fmt::format("file too large for a JSON scene or model (over {} MiB)", kMaxJsonBytes >> 20);
   if (file.empty()) throw InputError("", "", "cannot open a JSON file with an empty name");
   std::error_code ec;
   const auto status = std::filesystem::status(file, ec);
   if (std::filesystem::is_directory(status)) throw InputError(file, "", "cannot read: this is a directory, not a file");
+  // A regular file is measured before a byte is read; a pipe or device is stopped at the limit.
+  if (std::filesystem::is_regular_file(status) && std::filesystem::file_size(file, ec) > kMaxJsonBytes && !ec)
+    throw InputError(file, "", tooLarge);
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(file, "", fmt::format("cannot open file: {}", std::strerror(errno)));
   std::string text;
   char buf[1 << 16];
   while (in.read(buf, sizeof buf) || in.gcount() > 0) {
     text.append(buf, static_cast<size_t>(in.gcount()));
-    if (text.size() > kMaxBytes) throw InputError(file, "", "file too large for a JSON scene or model (over 256 MiB)");
+    if (text.size() > kMaxJsonBytes) throw InputError(file, "", tooLarge);
   }
   if (in.bad()) throw InputError(file, "", "cannot read file");
   if (text.find_first_not_of(" \t\r\n") == std::string::npos) throw InputError(file, "", "file is empty");

@@ -6,7 +6,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <memory>
 #include <string>
+
+#include "etalon/core/limits.h"
 
 namespace {
 
@@ -15,17 +18,44 @@ int Fail(int status, const std::string& message, char* error, size_t errorSize) 
   return status;
 }
 
-int Read(const char* path, EtalonOiioImage* out, char* error, size_t errorSize) {
+// Opens `path` and fills `out` from its header; nullptr (and the status in *status) when it fails.
+std::unique_ptr<OIIO::ImageInput> Open(const char* path, EtalonOiioImage* out, int* status, char* error,
+                                       size_t errorSize) {
   auto in = OIIO::ImageInput::open(path);
-  if (!in) return Fail(kEtalonOiioCannotOpen, OIIO::geterror(), error, errorSize);
+  if (!in) {
+    *status = Fail(kEtalonOiioCannotOpen, OIIO::geterror(), error, errorSize);
+    return nullptr;
+  }
   const OIIO::ImageSpec& spec = in->spec();
-  if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0) return Fail(kEtalonOiioEmpty, "", error, errorSize);
+  if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0) {
+    *status = Fail(kEtalonOiioEmpty, "", error, errorSize);
+    return nullptr;
+  }
   out->width = spec.width;
   out->height = spec.height;
   out->channels = spec.nchannels;
   out->bits = spec.format == OIIO::TypeDesc::UINT8 ? 8 : spec.format == OIIO::TypeDesc::UINT16 ? 16 : 32;
-  const size_t n =
-      static_cast<size_t>(spec.width) * static_cast<size_t>(spec.height) * static_cast<size_t>(spec.nchannels);
+  out->pixels = nullptr;
+  *status = kEtalonOiioOk;
+  return in;
+}
+
+int Info(const char* path, EtalonOiioImage* out, char* error, size_t errorSize) {
+  int status = kEtalonOiioOk;
+  Open(path, out, &status, error, errorSize);
+  return status;
+}
+
+int Read(const char* path, EtalonOiioImage* out, char* error, size_t errorSize) {
+  int status = kEtalonOiioOk;
+  auto in = Open(path, out, &status, error, errorSize);
+  if (!in) return status;
+  const OIIO::ImageSpec& spec = in->spec();
+  const size_t pixels = static_cast<size_t>(spec.width) * static_cast<size_t>(spec.height);
+  const size_t n = pixels * static_cast<size_t>(spec.nchannels);
+  if (pixels > static_cast<size_t>(etalon::kMaxImagePixels) ||
+      n * sizeof(float) > static_cast<size_t>(etalon::kMaxImageBytes))
+    return Fail(kEtalonOiioFailed, "image too large", error, errorSize);
   out->pixels = static_cast<float*>(std::malloc(n * sizeof(float)));
   if (!out->pixels) return Fail(kEtalonOiioFailed, "out of memory", error, errorSize);
   if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, out->pixels)) {
@@ -55,7 +85,7 @@ int Write(const char* path, int width, int height, int channels, int depth, cons
   return kEtalonOiioOk;
 }
 
-const EtalonOiioApi kApi = {ETALON_OIIO_ABI, Read, Free, Write};
+const EtalonOiioApi kApi = {ETALON_OIIO_ABI, Read, Free, Write, Info};
 
 }  // namespace
 

@@ -9,7 +9,7 @@
 extern "C" {
 
 // Version of this interface; image_io refuses a module that reports another.
-#define ETALON_OIIO_ABI 1
+#define ETALON_OIIO_ABI 2
 
 enum EtalonOiioStatus {
   kEtalonOiioOk = 0,
@@ -27,11 +27,15 @@ struct EtalonOiioImage {
 
 struct EtalonOiioApi {
   int abi;  // ETALON_OIIO_ABI
+  // read refuses (kEtalonOiioFailed) an image over kMaxImagePixels or kMaxImageBytes before allocating it; the
+  // caller checks the size from info first (with its own message), this guards a file changed in between.
   int (*read)(const char* path, EtalonOiioImage* out, char* error, size_t errorSize);
   void (*free)(float* pixels);
   // depth: 8 (uint8), 16 (uint16) or 32 (float); data: height × width × channels, rows contiguous.
   int (*write)(const char* path, int width, int height, int channels, int depth, const void* data, char* error,
                size_t errorSize);
+  // The header alone (OpenImageIO's open reads no pixel): out->pixels stays null. The same statuses as read.
+  int (*info)(const char* path, EtalonOiioImage* out, char* error, size_t errorSize);
 };
 
 // The module's one exported symbol.

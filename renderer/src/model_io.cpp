@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "etalon/core/limits.h"
 #include "etalon/renderer/shapes.h"
 #include "json_values.h"
 
@@ -19,12 +20,11 @@ class ModelBuilder {
  public:
   explicit ModelBuilder(Model& m) : m_(m) {}
 
-  // Deeper trees are certainly mistakes, and they would exhaust the stack of the recursive tree code.
-  static constexpr int kMaxDepth = 256;
-
   std::int32_t Node(const JsonReader& j, const Affine& parent, int parentMaterial, int depth = 0) {
     if (!j.IsObject()) j.Fail(fmt::format("a CSG node must be an object, got {}", j.Describe()));
-    if (depth >= kMaxDepth) j.Fail(fmt::format("the CSG tree is nested more than {} levels deep", kMaxDepth));
+    if (depth >= kMaxCsgDepth) j.Fail(fmt::format("the CSG tree is nested more than {} levels deep", kMaxCsgDepth));
+    if (++visited_ > kMaxCsgNodes)
+      j.Fail(fmt::format("the model has more than {} CSG nodes (the limit of one model)", kMaxCsgNodes));
     const std::string kind = NodeKind(j);
     const Affine chain = ChainedTransform(j, parent);
     const int material = NodeMaterial(j, parentMaterial);
@@ -216,7 +216,11 @@ class ModelBuilder {
     } else if (b.Has("wrap")) {
       b["wrap"].Fail("applies only to a \"grid\"");
     }
-    return MakePatchSurface(form, patches, b.Bool("closed", false));
+    try {
+      return MakePatchSurface(form, patches, b.Bool("closed", false));
+    } catch (const InputError& e) {
+      b.Fail(e.problem());  // e.g. kMaxPatchesPerSurface: named by the file and the JSON path
+    }
   }
 
   static Primitive MakePrimitive(const std::string& kind, const JsonReader& b) {
@@ -291,6 +295,7 @@ class ModelBuilder {
   }
 
   Model& m_;
+  int visited_ = 0;  // nodes read so far (kMaxCsgNodes)
 };
 
 }  // namespace

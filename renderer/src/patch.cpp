@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "etalon/core/error.h"
+#include "etalon/core/limits.h"
 
 namespace etalon {
 
@@ -176,7 +177,8 @@ PatchGrid SubPatch(const PatchGrid& b, double s0, double s1, double t0, double t
 
 PatchSurface::PatchSurface(std::vector<PatchGrid> bezier, bool closed) : patches_(std::move(bezier)), closed_(closed) {
   if (patches_.empty()) throw InputError("", "", "a bicubic patch surface needs at least one patch");
-  if (patches_.size() > 32767) throw InputError("", "", "too many patches in one surface (at most 32767)");
+  if (patches_.size() > static_cast<size_t>(kMaxPatchesPerSurface))
+    throw InputError("", "", fmt::format("too many patches in one surface (at most {})", kMaxPatchesPerSurface));
   Build();
 }
 

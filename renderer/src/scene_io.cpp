@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <map>
 
+#include "etalon/core/limits.h"
 #include "etalon/renderer/texture.h"
 #include "json_values.h"
 #include "sun_from_json.h"
@@ -52,8 +53,11 @@ CameraSpec ParseCamera(const JsonReader& j) {
     c.up = j["up"].Vec3Value();
     if (!(glm::length(c.up) > 0) || !IsFinite(c.up / glm::length(c.up))) j["up"].Fail("must be a non-zero vector");
   }
-  c.width = j["width"].IntIn(1, 32768);
-  c.height = j["height"].IntIn(1, 32768);
+  c.width = j["width"].IntIn(1, kMaxCameraSide);
+  c.height = j["height"].IntIn(1, kMaxCameraSide);
+  if (static_cast<std::int64_t>(c.width) * c.height > kMaxImagePixels)
+    j.Fail(fmt::format("a {}x{} image has {} pixels, more than the limit of {} (16384x16384)", c.width, c.height,
+                       static_cast<std::int64_t>(c.width) * c.height, kMaxImagePixels));
   std::string projection = "perspective";
   if (j.Has("projection")) {
     projection = j["projection"].String();
@@ -140,7 +144,7 @@ CameraOptics ParseOptics(const JsonReader& j) {
 void AppendExtendedSource(const JsonReader& l, const PointLight& p, std::vector<PointLight>& out) {
   const JsonReader shape = l["shape"];
   shape.CheckKeys({"rectangle", "disc"});
-  const int n = l.Has("samples") ? l["samples"].IntIn(1, 4096) : 16;
+  const int n = l.Has("samples") ? l["samples"].IntIn(1, kMaxLightSamples) : 16;
   if (shape.Has("rectangle") == shape.Has("disc")) shape.Fail("give one of \"rectangle\" or \"disc\"");
   std::vector<Vec3> offsets;
   if (shape.Has("rectangle")) {
@@ -414,7 +418,7 @@ SceneDescription ParseSceneDescription(const JsonReader& j, std::initializer_lis
     }
     d.settings.shadows = r.Bool("shadows", true);
     if (r.Has("samples_per_pixel")) {
-      const int spp = r["samples_per_pixel"].IntIn(1, 1024);
+      const int spp = r["samples_per_pixel"].IntIn(1, kMaxSamplesPerPixel);
       const int n = static_cast<int>(std::lround(std::sqrt(spp)));
       if (n * n != spp)
         r["samples_per_pixel"].Fail(
@@ -422,11 +426,14 @@ SceneDescription ParseSceneDescription(const JsonReader& j, std::initializer_lis
       d.settings.samplesPerPixel = spp;
     }
     if (r.Has("exposure")) d.settings.exposure = r["exposure"].Positive();
-    if (r.Has("max_depth")) d.settings.maxDepth = r["max_depth"].IntIn(0, 64);
+    if (r.Has("max_depth")) d.settings.maxDepth = r["max_depth"].IntIn(0, kMaxRayTreeDepth);
     if (r.Has("min_weight")) d.settings.minWeight = r["min_weight"].NumberIn(0, 1);
   }
   if (allowObjects && j.Has("objects")) {
     const JsonReader objs = j["objects"];
+    if (objs.Size() > static_cast<size_t>(kMaxSceneObjects))
+      objs.Fail(
+          fmt::format("{} objects, more than the limit of {} (object ids are 16-bit)", objs.Size(), kMaxSceneObjects));
     const std::filesystem::path dir = std::filesystem::path(j.file()).parent_path();
     std::map<std::string, std::shared_ptr<const Model>> cache;
     for (size_t i = 0; i < objs.Size(); ++i) {

@@ -13,6 +13,7 @@
 
 #include "etalon/core/image_io.h"
 #include "support/cli_run.h"
+#include "support/image_headers.h"
 
 namespace {
 
@@ -106,6 +107,31 @@ TEST_F(RecognizeCli, PhotoSizeDiffersFromCamera) {
   EXPECT_CONTAINS(msg, "photo.png");
   EXPECT_CONTAINS(msg, "160x120");
   EXPECT_CONTAINS(msg, "200x150");
+}
+
+// Issue 20: sizes are checked from the photo's header, before decoding. The files below are only headers
+// (a few hundred bytes): decoding them would allocate the declared size first and then fail as corrupt.
+TEST_F(RecognizeCli, PhotoSizeDiffersFromCameraIsRefusedFromTheHeader) {
+  Write("cond.json", Conditions(40));
+  Write("big.png", etalon::test::PngDeclaring(16000, 16000, 2));  // 3 GiB as floats, within the limits
+  EXPECT_EQ(BadInput(Recognize({kParts + "cube.json"}, "big.png")),
+            "etalon: big.png: the photo is 16000x16000 but cond.json says camera 160x120\n");
+}
+
+TEST_F(RecognizeCli, PhotoOverThePixelLimitIsRefusedFromTheHeader) {
+  Write("cond.json", Conditions(40));
+  Write("huge.png", etalon::test::PngDeclaring(30000, 30000));
+  Write("huge.jpg", etalon::test::JpegDeclaring(30000, 30000));
+  for (const std::string photo : {"huge.png", "huge.jpg"}) {
+    // `recognize` compares the header with the camera first (it used to decode for 23 s and 4.4 GB first).
+    EXPECT_EQ(BadInput(Recognize({kParts + "cube.json"}, photo)),
+              "etalon: " + photo + ": the photo is 30000x30000 but cond.json says camera 160x120\n");
+    // `etalon psf` knows no camera: the pixel limit refuses it (it used to run for minutes at 18 GB).
+    before_ = Listing(dir_);
+    EXPECT_EQ(
+        BadInput(RunEtalon({"psf", "--photo", photo}, dir_)),
+        "etalon: " + photo + ": image too large: 30000x30000 pixels, more than the limit of 268435456 (16384x16384)\n");
+  }
 }
 
 TEST_F(RecognizeCli, ConditionsWithoutCamera) {

@@ -468,6 +468,26 @@ TEST_F(RenderCli, SizeOverrideThatDegeneratesTheImage) {
             "32768); give both --width and --height");
 }
 
+// Issue 20: the image size limits of a render (docs/limits.md), refused before anything is rendered.
+TEST_F(RenderCli, ImageOverThePixelLimitIsRefused) {
+  const std::string scene =
+      R"({"camera": {"position": [0, -5, 2], "look_at": [0, 0, 0], "width": 32, "height": 24, "hfov_deg": 40}})";
+  EXPECT_EQ(BadInput(Render(scene, {"--width", "20000", "--height", "20000"})),
+            "--width: a 20000x20000 image has 400000000 pixels, more than the limit of 268435456 (16384x16384)");
+  EXPECT_EQ(
+      BadInput(Render(
+          R"({"camera": {"position": [0, -5, 2], "look_at": [0, 0, 0], "width": 32768, "height": 32768, "hfov_deg": 40}})")),
+      "scene.json: camera: a 32768x32768 image has 1073741824 pixels, more than the limit of 268435456 "
+      "(16384x16384)");
+}
+
+TEST_F(RenderCli, JsonOverTheSizeLimitIsRefusedBeforeReading) {
+  Write("scene.json", "{}");
+  fs::resize_file(dir_ / "scene.json", (std::uintmax_t{256} << 20) + 1);  // sparse: nothing is written
+  EXPECT_EQ(BadInput(Run({"render", "scene.json", "-o", "out.png"})),
+            "scene.json: file too large for a JSON scene or model (over 256 MiB)");
+}
+
 // --- the command line -------------------------------------------------------------------------------------
 
 TEST_F(RenderCli, SunBadNumber) {

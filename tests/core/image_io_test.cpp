@@ -16,6 +16,9 @@
 #include <vector>
 
 #include "etalon/core/error.h"
+#include "etalon/core/limits.h"
+#include "support/image_headers.h"
+#include "support/input_error.h"
 #include "support/temp_dir.h"
 
 namespace etalon {
@@ -173,6 +176,49 @@ TEST_F(ImageIo, FormatIsTakenFromTheContentNotTheName) {
   WriteImage(Path("p.png"), img);
   fs::rename(dir_ / "p.png", dir_ / "p_really_png.tif");
   ExpectSameValues(img, ReadImage(Path("p_really_png.tif")));
+}
+
+// Issue 20: the size an image declares is checked from its header, before a row is decoded — a 200-byte
+// file that declares 30000 x 30000 pixels is refused at once, not after allocating gigabytes. Each format
+// path: PNG and JPEG (light path), TIFF (OpenImageIO's header, no pixel read).
+TEST_F(ImageIo, AnImageOverThePixelLimitIsRefusedFromItsHeader) {
+  const std::string expected = "image too large: 30000x30000 pixels, more than the limit of 268435456 (16384x16384)";
+  static_assert(kMaxImagePixels == 268435456, "the message above states the limit");
+  tmp_.Write("huge.png", test::PngDeclaring(30000, 30000));
+  tmp_.Write("huge.jpg", test::JpegDeclaring(30000, 30000));
+  tmp_.Write("huge.tif", test::TiffDeclaring(30000, 30000));
+  for (const char* name : {"huge.png", "huge.jpg", "huge.tif"}) {
+    const ImageInfo info = ReadImageInfo(Path(name));
+    EXPECT_EQ(info.width, 30000) << name;
+    EXPECT_EQ(info.height, 30000) << name;
+    EXPECT_EQ(info.channels, 1) << name;
+    const InputError e = test::ErrorOf([&] { ReadImage(Path(name)); });
+    EXPECT_EQ(e.file(), Path(name));
+    EXPECT_EQ(e.problem(), expected) << name;
+  }
+  // Within the limit, a declared size is only a header: the truncated data are a corrupt image.
+  tmp_.Write("small.png", test::PngDeclaring(64, 48));
+  EXPECT_EQ(ReadImageInfo(Path("small.png")).width, 64);
+  EXPECT_NE(test::ErrorOf([&] { ReadImage(Path("small.png")); }).problem().find("corrupt"), std::string::npos);
+}
+
+TEST_F(ImageIo, AnImageOverTheByteLimitIsRefusedFromItsHeader) {
+  // 134 Mpx is within the pixel limit, but ten channels of floats would take 5 GiB.
+  tmp_.Write("wide.tif", test::TiffDeclaring(16384, 8192, 10));
+  EXPECT_EQ(ReadImageInfo(Path("wide.tif")).channels, 4);  // ReadImage keeps at most R, G, B, A
+  EXPECT_EQ(test::ErrorOf([&] { ReadImage(Path("wide.tif")); }).problem(),
+            "image too large: 16384x8192 pixels of 10 channels take 5.0 GiB as floats, more than the limit of 4 GiB");
+}
+
+TEST_F(ImageIo, APhotoOfAnotherSizeThanItsCameraIsRefusedFromItsHeader) {
+  tmp_.Write("p.png", test::PngDeclaring(30000, 30000));
+  const InputError e = test::ErrorOf([&] { CheckPhotoSize(Path("p.png"), 640, 480, "cond.json"); });
+  EXPECT_EQ(e.file(), Path("p.png"));
+  EXPECT_EQ(e.problem(), "the photo is 30000x30000 but cond.json says camera 640x480");
+  WriteImage(Path("q.png"), cv::Mat(48, 64, CV_8UC3, cv::Scalar(1, 2, 3)));
+  CheckPhotoSize(Path("q.png"), 64, 48, "cond.json");  // no error
+  EXPECT_EQ(ReadImageInfo(Path("q.png")).channels, 3);
+  EXPECT_FALSE(OiioLoaded());
 }
 
 }  // namespace

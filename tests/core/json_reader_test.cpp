@@ -9,7 +9,9 @@
 #include <functional>
 
 #include "etalon/core/json_interop.h"
+#include "etalon/core/limits.h"
 #include "support/input_error.h"
+#include "support/temp_dir.h"
 
 namespace etalon {
 namespace {
@@ -90,6 +92,29 @@ TEST(JsonDocument, LoadReportsTheFile) {
   EXPECT_EQ(ErrorOf([&] { JsonDocument::Load(missing); }).file(), missing);
   EXPECT_EQ(ErrorOf([&] { JsonDocument::Load(dir); }).problem(), "cannot read: this is a directory, not a file");
   std::filesystem::remove(empty);
+}
+
+// Issue 20: a JSON file over kMaxJsonBytes is refused from its size, before a byte is read (a sparse file:
+// the test writes nothing).
+TEST(JsonReader, AFileOverTheSizeLimitIsRefusedBeforeReading) {
+  const test::TempDir tmp("json-size");
+  const std::string big = tmp.File("big.json");
+  tmp.Write("big.json", "{}");
+  std::filesystem::resize_file(big, kMaxJsonBytes + 1);
+  const InputError e = ErrorOf([&] { JsonDocument::Load(big); });
+  EXPECT_EQ(e.file(), big);
+  EXPECT_EQ(e.problem(), "file too large for a JSON scene or model (over 256 MiB)");
+  std::filesystem::resize_file(big, 2);  // "{}" again
+  EXPECT_NO_THROW(JsonDocument::Load(big));
+}
+
+TEST(JsonReader, NestingOverTheDepthLimitIsAnError) {
+  const std::string ok = std::string(kMaxJsonDepth, '[') + std::string(kMaxJsonDepth, ']');
+  EXPECT_NO_THROW(ParseJsonText(ok, "f.json"));
+  const std::string deep = std::string(kMaxJsonDepth + 1, '[') + std::string(kMaxJsonDepth + 1, ']');
+  const InputError e = ErrorOf([&] { ParseJsonText(deep, "f.json"); });
+  EXPECT_EQ(e.file(), "f.json");
+  EXPECT_EQ(e.problem(), "nested more than 256 levels deep");
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 
 #include "etalon/core/datetime.h"
 #include "etalon/core/json_interop.h"
+#include "etalon/core/limits.h"
 #include "etalon/renderer/stage.h"
 #include "etalon/renderer/sun_position.h"
 #include "etalon/renderer/texture.h"
@@ -468,6 +469,77 @@ TEST(SceneIo, TextureErrorsNameTheFileAndJsonPath) {
                   R"(, "ground": {"material": {"texture": {"type": "noise", "size": 1, "albedo2": 0.5}}}})");
   });
   EXPECT_EQ(groundMaterial.jsonPath(), "ground.material.texture");
+}
+
+// --- resource limits (issue 20, docs/limits.md) -------------------------------------------------------------
+
+// Each limit of a scene with its message, one over the limit; and the limit itself is accepted.
+TEST(SceneIo, SceneLimitsAreEnforcedWithTheirMessages) {
+  static_assert(kMaxCameraSide == 32768 && kMaxRayTreeDepth == 64 && kMaxSamplesPerPixel == 1024 &&
+                    kMaxLightSamples == 4096 && kMaxCloudEllipsoids == 64 && kMaxSceneObjects == 65534,
+                "the messages below state the limits");
+  const std::string cam = R"({"camera": {"position": [0, -5, 2], "look_at": [0, 0, 0], )";
+  std::string clouds = R"(, "clouds": [{"ellipsoids": [)";
+  for (int i = 0; i <= kMaxCloudEllipsoids; ++i)
+    clouds += std::string(i ? ", " : "") + R"({"center": [0, 0, 9], "radii": [1, 1, 1]})";
+  clouds += "]}]";
+  std::string objects = R"(, "objects": [)";
+  for (int i = 0; i <= kMaxSceneObjects; ++i) objects += std::string(i ? ", " : "") + R"({"model": "m.json"})";
+  objects += "]";
+  const std::string small = cam + R"("width": 8, "height": 8, "hfov_deg": 40})";
+  struct Case {
+    std::string scene, path, problem;
+  };
+  const std::vector<Case> cases = {
+      {cam + R"("width": 32769, "height": 8, "hfov_deg": 40}})", "camera.width",
+       "must be an integer in [1, 32768], got 32769"},
+      {cam + R"("width": 32768, "height": 16384, "hfov_deg": 40}})", "camera",
+       "a 32768x16384 image has 536870912 pixels, more than the limit of 268435456 (16384x16384)"},
+      {small + R"(, "render": {"max_depth": 65}})", "render.max_depth", "must be an integer in [0, 64], got 65"},
+      {small + R"(, "render": {"samples_per_pixel": 1089}})", "render.samples_per_pixel",
+       "must be an integer in [1, 1024], got 1089"},
+      {small + R"(, "lights": [{"position": [0, 0, 5], "intensity": 1, "samples": 4097,
+                   "shape": {"disc": {"radius": 0.1}}}]})",
+       "lights[0].samples", "must be an integer in [1, 4096], got 4097"},
+      {small + clouds + "}", "clouds[0].ellipsoids", "too many cloud ellipsoids in the scene (at most 64 in all)"},
+      {small + objects + "}", "objects", "65535 objects, more than the limit of 65534 (object ids are 16-bit)"},
+  };
+  for (const Case& c : cases) {
+    const InputError e = ErrorOf([&] { SceneFromText(c.scene); });
+    EXPECT_EQ(e.file(), "s.json") << c.path;
+    EXPECT_EQ(e.jsonPath(), c.path);
+    EXPECT_EQ(e.problem(), c.problem) << c.path;
+  }
+  const SceneDescription d = SceneFromText(cam + R"("width": 16384, "height": 16384, "hfov_deg": 40}})");
+  EXPECT_EQ(d.camera.width, 16384);  // the limit itself: only parsed, not rendered
+}
+
+TEST(SceneIo, AModelOverTheCsgNodeLimitIsAnError) {
+  static_assert(kMaxCsgNodes == 100000, "the message below states the limit");
+  std::string csg = R"({"csg": {"union": [)";
+  for (int i = 0; i < kMaxCsgNodes; ++i) csg += std::string(i ? ", " : "") + R"({"sphere": {"radius": 1}})";
+  csg += "]}}";  // the union and kMaxCsgNodes spheres
+  const InputError e = ErrorOf([&] { ModelFromText(csg); });
+  EXPECT_EQ(e.file(), "m.json");
+  EXPECT_EQ(e.jsonPath(), "csg.union[99999]");
+  EXPECT_EQ(e.problem(), "the model has more than 100000 CSG nodes (the limit of one model)");
+}
+
+TEST(SceneIo, ASurfaceOverThePatchLimitIsAnErrorNamingTheFile) {
+  static_assert(kMaxPatchesPerSurface == 32767, "the message below states the limit");
+  // A B-spline grid of 185 x 185 control points: 182 x 182 = 33124 patches.
+  std::string grid = "[";
+  for (int i = 0; i < 185; ++i) {
+    grid += i ? ", [" : "[";
+    for (int j = 0; j < 185; ++j) grid += fmt::format("{}[{}, {}, 0]", j ? ", " : "", i, j);
+    grid += "]";
+  }
+  grid += "]";
+  const InputError e =
+      ErrorOf([&] { ModelFromText(R"({"csg": {"bezier_patch": {"form": "bspline", "grid": )" + grid + "}}}"); });
+  EXPECT_EQ(e.file(), "m.json");
+  EXPECT_EQ(e.jsonPath(), "csg.bezier_patch");
+  EXPECT_EQ(e.problem(), "too many patches in one surface (at most 32767)");
 }
 
 }  // namespace

@@ -175,8 +175,10 @@ BenchSets LoadPhotoSet(const std::string& name, const std::string& dir, int limi
     c.set = name;
     c.id = ic.id;
     c.bank = 0;
-    c.photo = read ? read(ic.photo, &c.bitDepth) : ReadImage(ic.photo, &c.bitDepth);
     c.conditions = LoadConditions(ic.conditions);
+    // A photo of another size than its camera is refused from its header, before it is decoded.
+    CheckPhotoSize(ic.photo, c.conditions.scene.camera.width, c.conditions.scene.camera.height, ic.conditions);
+    c.photo = read ? read(ic.photo, &c.bitDepth) : ReadImage(ic.photo, &c.bitDepth);
     c.truth = ReadTruthFile(ic.truth);
     sets.cases.push_back(std::move(c));
   }

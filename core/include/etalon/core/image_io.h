@@ -19,8 +19,22 @@ cv::Mat EncodeDisplay(const cv::Mat& radianceRgb, double exposure, int bits);
 
 // Reads an image of any format OpenImageIO knows as float, channels in R, G, B(, A) order, values in
 // the file's own units (8-bit: 0–255, 16-bit: 0–65535, float: as stored). `bitDepth` receives 8, 16 or
-// 32. Throws InputError(path, "", problem) for unreadable, corrupt or empty images.
+// 32. Throws InputError(path, "", problem) for unreadable, corrupt or empty images, and — from the file's
+// header, before decoding — for images over kMaxImagePixels or kMaxImageBytes (etalon/core/limits.h).
 cv::Mat ReadImage(const std::string& path, int* bitDepth = nullptr);
+
+// An image's size and channels (as ReadImage would return them) read from its header alone: no pixel is
+// decoded, so it is cheap whatever the size the file declares. Throws InputError like ReadImage, except that
+// the size limits are ReadImage's to check.
+struct ImageInfo {
+  int width = 0, height = 0, channels = 0;
+};
+ImageInfo ReadImageInfo(const std::string& path);
+
+// A photo of a known camera, checked from its header before it is decoded: throws
+// InputError(path, "", "the photo is WxH but SOURCE says camera wxh") unless it is width x height (`source`:
+// the file that gives the camera, e.g. the conditions file).
+void CheckPhotoSize(const std::string& path, int width, int height, const std::string& source);
 
 // Lower-case file extension including the dot (".png").
 std::string ExtensionOf(const std::string& path);

@@ -6,13 +6,11 @@
 #include <optional>
 #include <vector>
 
+#include "etalon/core/limits.h"  // kMaxCloudEllipsoids: scene_io checks it
 #include "etalon/core/math.h"
 #include "etalon/renderer/lighting.h"
 
 namespace etalon {
-
-// The most ellipsoids all clouds of a scene may have together (scene_io checks it).
-inline constexpr int kMaxCloudEllipsoids = 64;
 
 struct CloudEllipsoid {
   Vec3 center{0.0};
