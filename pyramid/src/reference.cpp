@@ -108,7 +108,8 @@ Reference RenderReference(const ReferenceRequest& req) {
       const SurfaceSample& a = vs.At(i, j, aov);
       ref.objectMask.at<std::uint8_t>(i, j) = a.id == kCandidateId ? 255 : 0;
       ref.fixedMask.at<std::uint8_t>(i, j) = a.id > kCandidateId ? 255 : 0;
-      ref.mask.at<std::uint8_t>(i, j) = (a.id == kCandidateId || (a.id == 1 && sh.shadow.at<std::uint8_t>(i, j))) ? 255 : 0;
+      ref.mask.at<std::uint8_t>(i, j) =
+          (a.id == kCandidateId || (a.id == 1 && sh.shadow.at<std::uint8_t>(i, j))) ? 255 : 0;
     }
   if (cv::countNonZero(ref.fixedMask) == 0) ref.fixedMask.release();
   ref.visible = cv::countNonZero(ref.mask) > 0;

@@ -173,8 +173,8 @@ RenderStats TraceNodes(const Scene& scene, NodeGrid& g) {
 }
 
 // The level's pixels: the 3 × 3 node cubature over each block; the mask from the block's centre node.
-void Cubature(const NodeGrid& g, int ow, int oh, cv::Mat& image, cv::Mat& mask, cv::Mat& objectMask,
-              cv::Mat& fixedMask, cv::Mat& skyImage) {
+void Cubature(const NodeGrid& g, int ow, int oh, cv::Mat& image, cv::Mat& mask, cv::Mat& objectMask, cv::Mat& fixedMask,
+              cv::Mat& skyImage) {
   image.create(oh, ow, CV_32F);
   if (!g.skyLum.empty()) skyImage.create(oh, ow, CV_32F);
   mask.create(oh, ow, CV_8U);

@@ -69,10 +69,10 @@ cv::Mat CorrelateNormedMasked(const cv::Mat& image, const cv::Mat& templ, const 
       double v = 0;
       if (k >= need) {
         const double a = sI.at<float>(y, x), b = sT.at<float>(y, x);
-        const double vi = sI2.at<float>(y, x) - a * a / k, vt = sT2.at<float>(y, x) - b * b / k;
+        const double ii = sI2.at<float>(y, x), tt = sT2.at<float>(y, x), it = sIT.at<float>(y, x);
+        const double vi = ii - a * a / k, vt = tt - b * b / k;
         // Flat over the overlap (relative to the pixels' own energy there): no correlation.
-        if (vi > 1e-7 * (sI2.at<float>(y, x) + 1e-30) && vt > 1e-7 * (sT2.at<float>(y, x) + 1e-30))
-          v = (sIT.at<float>(y, x) - a * b / k) / std::sqrt(vi * vt);
+        if (vi > 1e-7 * (ii + 1e-30) && vt > 1e-7 * (tt + 1e-30)) v = (it - a * b / k) / std::sqrt(vi * vt);
       }
       rp[x] = std::isfinite(v) ? static_cast<float>(std::clamp(v, -1.0, 1.0)) : 0.f;
     }

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <nlohmann/json.hpp>
@@ -324,32 +325,56 @@ TEST_F(RecognizeCli, AcceptsTheSharedSearchKnobsAndThreads) {
                                                  "--models", kParts + "bracket.json", "--threads", "-1"},
                                                 dir_),
                                       "--threads");
+}
 
-// Known fixed content (conditions `objects`): a tall fixture stands beside the part and hides a corner of
-// it. With the fixture in the conditions every reference has it in place, the part is found at its pose,
-// and the fixture itself is never reported.
+// Known fixed content (conditions `objects`): a fixture 60 mm tall stands 65 mm from the part, on four
+// sides — in front of it (hiding a third of it from the camera), behind it, and beside it in its shadow or
+// casting one. With the fixture in the conditions every reference has it in place, the correlation leaves
+// it and its shadow out on both sides, the part is found at its pose, and the fixture is never reported.
+// (Without the fixture in the conditions, 0 of 8 such placements gave the right answer.)
 TEST_F(RecognizeCli, FixedContentInTheConditionsHidesAndIsNeverReported) {
-  nlohmann::json cond = nlohmann::json::parse(Conditions(45, 320, 240));
-  cond["objects"] = {{{"model",
-                       {{"name", "fixture"},
-                        {"csg", {{"box", {{"min", {-0.012, -0.05, 0}}, {"max", {0.012, 0.05, 0.09}}}}}}}},
-                      {"position", {0.045, -0.035, 0}},
-                      {"azimuth_deg", 0}}};
-  nlohmann::json scene = cond;
-  scene.erase("search");
-  scene["objects"].push_back({{"model", kParts + "bracket.json"}, {"position", {0, 0, 0}}, {"azimuth_deg", 120}});
-  scene["render"] = {{"samples_per_pixel", 4}};
-  MakePhoto(scene.dump());
+  for (const double side_deg : {0.0, 90.0, 180.0, 270.0}) {
+    SCOPED_TRACE(side_deg);
+    const double fx = 0.065 * std::cos(side_deg * M_PI / 180), fy = 0.065 * std::sin(side_deg * M_PI / 180);
+    nlohmann::json cond = nlohmann::json::parse(Conditions(45, 320, 240));
+    cond["objects"] = {
+        {{"model",
+          {{"name", "fixture"}, {"csg", {{"box", {{"min", {-0.012, -0.03, 0}}, {"max", {0.012, 0.03, 0.06}}}}}}}},
+         {"position", {fx, fy, 0}},
+         {"azimuth_deg", 0}}};
+    nlohmann::json scene = cond;
+    scene.erase("search");
+    scene["objects"].push_back({{"model", kParts + "bracket.json"}, {"position", {0, 0, 0}}, {"azimuth_deg", 120}});
+    scene["render"] = {{"samples_per_pixel", 4}};
+    MakePhoto(scene.dump());
+    Write("cond.json", cond.dump());
+    const RunResult r = Recognize({kParts + "cube.json", kParts + "bracket.json", kParts + "prism.json"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    const nlohmann::json j = nlohmann::json::parse(std::ifstream(dir_ / "out.json"));
+    EXPECT_TRUE(j["detected"].get<bool>());
+    EXPECT_EQ(j["type"], "bracket");
+    EXPECT_LT(std::fabs(std::remainder(j["azimuth_deg"].get<double>() - 120.0, 360.0)), 1.0) << j["azimuth_deg"];
+    EXPECT_NEAR(j["position_world"][0].get<double>(), 0.0, 0.001);
+    EXPECT_NEAR(j["position_world"][1].get<double>(), 0.0, 0.001);
+    for (const auto& c : j["candidates"]) EXPECT_NE(c["type"], "fixture");
+  }
+}
+
+// Fixed content whose model fails to load or parse is bad input of the conditions file: one line naming
+// the file and the JSON path, exit 2, no output.
+TEST_F(RecognizeCli, FixedContentWhoseModelFailsIsBadInput) {
+  MakePhoto(PhotoScene(45));
+  nlohmann::json cond = nlohmann::json::parse(Conditions(45));
+  cond["objects"] = {{{"model", "missing_fixture.json"}, {"position", {0.05, 0, 0}}}};
   Write("cond.json", cond.dump());
-  const RunResult r = Recognize({kParts + "cube.json", kParts + "bracket.json", kParts + "prism.json"});
-  ASSERT_EQ(r.code, 0) << r.err;
-  const nlohmann::json j = nlohmann::json::parse(std::ifstream(dir_ / "out.json"));
-  EXPECT_TRUE(j["detected"].get<bool>());
-  EXPECT_EQ(j["type"], "bracket");
-  EXPECT_LT(std::fabs(std::remainder(j["azimuth_deg"].get<double>() - 120.0, 360.0)), 2.0) << j["azimuth_deg"];
-  EXPECT_NEAR(j["position_world"][0].get<double>(), 0.0, 0.002);
-  EXPECT_NEAR(j["position_world"][1].get<double>(), 0.0, 0.002);
-  for (const auto& c : j["candidates"]) EXPECT_NE(c["type"], "fixture");
+  RunResult r = Recognize();
+  etalon::test::ExpectOneLineBadInput(r, "missing_fixture.json");
+  EXPECT_FALSE(fs::exists(dir_ / "out.json"));
+  cond["objects"] = {{{"model", {{"name", "fixture"}, {"csg", {{"box", {{"min", {0, 0, 0}}}}}}}}}};
+  Write("cond.json", cond.dump());
+  r = Recognize();
+  etalon::test::ExpectOneLineBadInput(r, "objects[0].model");
+  EXPECT_FALSE(fs::exists(dir_ / "out.json"));
 }
 
 }  // namespace

@@ -63,10 +63,10 @@ TEST(CorrelateNormedMasked, EqualsTheCorrelationOverTheSupportedOverlap) {
     SCOPED_TRACE(testing::Message() << "seed " << kSeed << ", trial " << trial);
     cv::Mat img(40 + trial * 7, 50 + trial * 5, CV_32F), t(9 + trial, 13 + trial, CV_32F);
     cv::Mat mi(img.size(), CV_8U), mt(t.size(), CV_8U);
-    for (auto it = img.begin<float>(); it != img.end<float>(); ++it) *it = 100 + 10 * u(g);  // far from 0
+    for (auto it = img.begin<float>(); it != img.end<float>(); ++it) *it = 100.f + 10.f * u(g);  // far from 0
     for (auto it = t.begin<float>(); it != t.end<float>(); ++it) *it = 0.2f + u(g);
-    for (auto it = mi.begin<uchar>(); it != mi.end<uchar>(); ++it) *it = u(g) < 0.75 ? 255 : 0;
-    for (auto it = mt.begin<uchar>(); it != mt.end<uchar>(); ++it) *it = u(g) < 0.7 ? 255 : 0;
+    for (auto it = mi.begin<uchar>(); it != mi.end<uchar>(); ++it) *it = u(g) < 0.75f ? 255 : 0;
+    for (auto it = mt.begin<uchar>(); it != mt.end<uchar>(); ++it) *it = u(g) < 0.7f ? 255 : 0;
     const cv::Mat r = CorrelateNormedMasked(img, t, mi, mt, 0.0);
     ASSERT_EQ(r.size(), cv::Size(img.cols - t.cols + 1, img.rows - t.rows + 1));
     double worst = 0;
@@ -85,7 +85,7 @@ TEST(CorrelateNormedMasked, EqualsTheCorrelationOverTheSupportedOverlap) {
             sit += a * b;
           }
         const double v = (sit - si * st / n) / std::sqrt((sii - si * si / n) * (stt - st * st / n));
-        worst = std::max(worst, std::fabs(v - r.at<float>(y, x)));
+        worst = std::max(worst, std::fabs(v - static_cast<double>(r.at<float>(y, x))));
       }
     EXPECT_LT(worst, 1e-4);  // single-precision sums over ≤ 400 pixels
   }
@@ -104,7 +104,7 @@ TEST(CorrelateNormedMasked, AgreesUnmaskedAndFindsAPartlyHiddenTemplate) {
   const cv::Mat plain = CorrelateNormed(img, t), masked = CorrelateNormedMasked(img, t, all, allT, 0.5);
   EXPECT_LT(cv::norm(plain, masked, cv::NORM_INF), 1e-4);
   cv::Mat mi = all.clone();
-  mi(cv::Rect(30, 20, 7, 15)).setTo(0);  // a third of the template's place hidden
+  mi(cv::Rect(30, 20, 7, 15)).setTo(0);      // a third of the template's place hidden
   img(cv::Rect(30, 20, 7, 15)).setTo(5.0f);  // and something else there
   const cv::Mat r = CorrelateNormedMasked(img, t, mi, allT, 0.5);
   double best;

@@ -115,7 +115,8 @@ std::vector<Match> MatchReference(const Reference& ref, const cv::Mat& photoLeve
   const cv::Rect keep = CutWindow(ref, p, photoLevel.cols, photoLevel.rows);
   std::optional<cv::Rect2d> reach;
   CorrelateWindow(ref, photoLevel, photoSupport, level, p, whole, false, maxPeaks, reach, corrOut, out);
-  if (keep != whole) CorrelateWindow(ref, photoLevel, photoSupport, level, p, keep, true, maxPeaks, reach, corrOut, out);
+  if (keep != whole)
+    CorrelateWindow(ref, photoLevel, photoSupport, level, p, keep, true, maxPeaks, reach, corrOut, out);
   std::stable_sort(out.begin(), out.end(), [](const Match& a, const Match& b) { return a.score > b.score; });
   if (static_cast<int>(out.size()) > maxPeaks) out.resize(static_cast<size_t>(maxPeaks));
   counters.correlateNs +=

@@ -165,7 +165,7 @@ void Search::RenderFixedContent() {
   if (stage_.fixedObjects.empty()) return;
   const RenderOutput r = etalon::Render(PlaceOnStage(stage_));
   const cv::Mat shadow = (r.shadow > 0) & (r.id == 1);  // the ground the fixed content shades
-  const cv::Mat fixed = shadow | (r.id > 1);             // ... and the fixed content itself
+  const cv::Mat fixed = shadow | (r.id > 1);            // ... and the fixed content itself
   if (cv::countNonZero(fixed) == 0) return;
   // Level k: a level pixel is the fixed content's when any of its 2^k × 2^k receptors is (errs on leaving
   // out).

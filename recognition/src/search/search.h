@@ -113,7 +113,7 @@ class Search {
   // minFeaturePx — the second pass runs there. The two are equal for compact parts.
   int localiseLevel_ = 0;
   int coarsestLevel_ = 0;
-  std::vector<cv::Mat> pyramid_;  // the photo's pyramid, levels 0 … localiseLevel_
+  std::vector<cv::Mat> pyramid_;       // the photo's pyramid, levels 0 … localiseLevel_
   std::vector<cv::Mat> fixedShadow_;   // per level, CV_8U: the ground in the fixed content's shadow (empty: none)
   std::vector<cv::Mat> photoSupport_;  // per level, CV_8U: the photo without the fixed content and its shadow
   // Results and counters.
