@@ -40,7 +40,13 @@ void Search::MatchAndFit(Candidate& c, const Reference& ref, int level, double r
   fitted.image = fit.image;
   Candidate again = c;
   MatchNear(again, fitted, level, std::min(radius_px, std::ldexp(2.0, level)));
-  if (again.score >= 0) c = again;
+  // The climb compares fitted scores only. The full-resolution confirmation keeps the fitted template's
+  // match only when it explains the photo better by more than kFitGain: where the reference as rendered
+  // already matches (photos of our own shading model) the fit only re-weighs noise, and its match moved the
+  // position by 0.02 px (set2026 position median 0.022 → 0.043 px; with this rule 0.024), while on
+  // path-traced photos it gains 0.01–0.05 and is kept.
+  constexpr double kFitGain = 0.002;
+  if (level > 0 || again.score > c.score + kFitGain) c = again;
 }
 
 void Search::MatchNear(Candidate& c, const Reference& ref, int level, double radius_px) {
