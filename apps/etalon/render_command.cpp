@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <iostream>
@@ -16,8 +17,10 @@
 #include "commands.h"
 #include "etalon/core/atomic_file.h"
 #include "etalon/core/image_io.h"
+#include "etalon/core/json_reader.h"
 #include "etalon/core/limits.h"
 #include "etalon/renderer/frame_pool.h"
+#include "etalon/renderer/model_io.h"
 #include "etalon/renderer/render.h"
 #include "etalon/renderer/scene_io.h"
 #include "etalon/renderer/stage.h"
@@ -28,10 +31,39 @@ namespace {
 
 struct RenderArgs {
   std::string scene, out, id, shadow, depth, normal;
+  std::vector<std::string> addObjects;  // MODEL.json@x,y[,azimuth_deg]
   int width = 0, height = 0, threads = 0, bits = 0, step = 1;
   std::vector<int> roi;
   bool quiet = false;
 };
+
+// One --add-object value, MODEL.json@x,y[,azimuth_deg]: the model file (relative to the working directory)
+// placed on the ground plane at (x, y) — z the ground's height, 0 without a ground — turned by the azimuth.
+PlacedModel ParseAddObject(const std::string& spec, const SceneDescription& d) {
+  const size_t at = spec.rfind('@');
+  auto bad = [&](const std::string& why) {
+    return InputError("", "--add-object", fmt::format("\"{}\": {} (expected MODEL.json@x,y[,azimuth_deg])", spec, why));
+  };
+  if (at == std::string::npos || at == 0) throw bad("no model file before '@'");
+  std::vector<double> v;
+  std::string rest = spec.substr(at + 1);
+  size_t pos = 0;
+  while (pos <= rest.size()) {
+    const size_t comma = rest.find(',', pos);
+    const std::string field = rest.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+    char* end = nullptr;
+    const double x = std::strtod(field.c_str(), &end);
+    if (field.empty() || end != field.c_str() + field.size() || !std::isfinite(x))
+      throw bad("\"" + field + "\" is not a number");
+    v.push_back(x);
+    if (comma == std::string::npos) break;
+    pos = comma + 1;
+  }
+  if (v.size() != 2 && v.size() != 3) throw bad(fmt::format("{} numbers after '@'", v.size()));
+  const double z = d.ground ? d.ground->height : 0.0;
+  return PlacedModel{std::make_shared<Model>(LoadModel(spec.substr(0, at))), Vec3(v[0], v[1], z),
+                     v.size() == 3 ? v[2] : 0.0};
+}
 
 // Fails unless `path` has one of `exts` and a file can be created in its directory (probed with a scratch
 // file, removed at once), so a bad output path is reported before the render, and nothing is written.
@@ -180,7 +212,11 @@ int RunRender(const RenderArgs& a) {
 
   const ThreadLimit threadLimit(a.threads);
   const auto t0 = std::chrono::steady_clock::now();
-  SceneDescription d = LoadSceneDescription(a.scene);
+  // One file language: a conditions file renders as the scene it describes (its search, psf and
+  // camera_response keys are the recogniser's and are ignored here), with --add-object's models placed in it.
+  const JsonDocument doc = JsonDocument::Load(a.scene);
+  SceneDescription d = ParseSceneDescription(doc.Root(), {"search", "psf", "camera_response"});
+  for (const std::string& spec : a.addObjects) d.objects.push_back(ParseAddObject(spec, d));
   if (a.width > 0 || a.height > 0) ResizeCamera(a, d.camera);
   const Scene scene = BuildScene(d);
   RenderWindow w = WindowOf(a, scene.camera);
@@ -231,7 +267,14 @@ void AddRenderCommand(CLI::App& root, Action& action) {
   auto args = std::make_shared<RenderArgs>();
   CLI::App* c =
       root.add_subcommand("render", "Render a scene file to an image (and optional id/shadow/depth/normal images)");
-  c->add_option("scene", args->scene, "Scene file (JSON, see docs/file-formats.md)")->required();
+  c->add_option(
+       "scene", args->scene,
+       "Scene file (JSON, see docs/file-formats.md); a conditions file of `recognize` renders too (its search, "
+       "psf and camera_response are ignored)")
+      ->required();
+  c->add_option("--add-object", args->addObjects,
+                "MODEL.json@x,y[,azimuth_deg]: also place this model on the ground at (x, y) m, turned by the "
+                "azimuth (repeatable; after the file's objects)");
   c->add_option("-o,--output", args->out,
                 "Output image: .exr (linear float radiance), .png or .tif (sRGB, 8 or 16 bit)")
       ->required();

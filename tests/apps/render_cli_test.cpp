@@ -13,10 +13,13 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
 #include <set>
 #include <string>
 #include <vector>
 
+#include "etalon/core/image_io.h"
 #include "support/cli_run.h"
 
 namespace fs = std::filesystem;
@@ -147,11 +150,53 @@ TEST_F(RenderCli, SceneIsADirectory) {
 
 // --- keys and types ---------------------------------------------------------------------------------------
 
+// One file language: a conditions file of `recognize` renders (search, psf and camera_response are the
+// recogniser's and ignored), and --add-object places models in it — the same image as the scene file that
+// lists the model among its objects.
+TEST_F(RenderCli, AConditionsFileRendersWithAddedObjects) {
+  const std::string cond =
+      R"({"camera": {"position": [0, -0.5, 0.4], "look_at": [0, 0, 0], "width": 64, "height": 48, "hfov_deg": 40},
+      "sun": {"azimuth_deg": 135, "elevation_deg": 40}, "ground": {"height": 0},
+      "search": {"azimuth_step_deg": 5}, "psf": {"sigma_px": 1}, "camera_response": "srgb"})";
+  RunResult r = Render(cond, {"-q"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  ASSERT_TRUE(fs::exists(dir_ / "out.png"));
+  const std::string part = std::string(ETALON_SOURCE_DIR) + "/models/parts/bracket.json";
+  r = Run({"render", "scene.json", "-o", "added.png", "--id", "added_id.png", "-q", "--add-object",
+           part + "@0.06,-0.02,30", "--add-object", part + "@-0.07,0.05"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  nlohmann::json scene = nlohmann::json::parse(cond);
+  scene.erase("search");
+  scene.erase("psf");
+  scene.erase("camera_response");
+  scene["objects"] = {{{"model", part}, {"position", {0.06, -0.02, 0}}, {"azimuth_deg", 30}},
+                      {{"model", part}, {"position", {-0.07, 0.05, 0}}, {"azimuth_deg", 0}}};
+  WriteFile(dir_ / "listed.json", scene.dump());
+  r = Run({"render", "listed.json", "-o", "listed.png", "--id", "listed_id.png", "-q"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const cv::Mat a = etalon::ReadImage((dir_ / "added.png").string()),
+                b = etalon::ReadImage((dir_ / "listed.png").string());
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0);
+  const cv::Mat ida = etalon::ReadImage((dir_ / "added_id.png").string());
+  double maxId = 0;
+  cv::minMaxLoc(ida, nullptr, &maxId);
+  EXPECT_EQ(maxId, 3.0);  // both added objects are seen (ids 2 and 3)
+}
+
+TEST_F(RenderCli, BadAddObjectIsOneLine) {
+  const std::string scene = std::string("{") + kCamera + "}";
+  EXPECT_CONTAINS(BadInput(Render(scene, {"--add-object", "part.json@1,x"})), "--add-object");
+  EXPECT_CONTAINS(BadInput(Render(scene, {"--add-object", "part.json@1"})), "1 numbers after '@'");
+  EXPECT_CONTAINS(BadInput(Render(scene, {"--add-object", "@1,2"})), "no model file");
+  EXPECT_CONTAINS(BadInput(Render(scene, {"--add-object", "gone.json@1,2"})), "gone.json");
+}
+
 TEST_F(RenderCli, UnknownTopLevelKey) {
   EXPECT_EQ(
       BadInput(Render(std::string("{") + kCamera + R"(, "light": []})")),
       "scene.json: light: unknown key (expected one of: camera, sun, sky, atmosphere, ground, lights, render, clouds, "
-      "objects)");
+      "objects, search, psf, camera_response)");
 }
 
 TEST_F(RenderCli, UnknownKeyInsidePrimitive) {
