@@ -116,7 +116,11 @@ int RunSynth(const SynthArgs& a) {
   if (a.out.empty()) throw InputError("", "--out", "is required");
   SynthOptions o;
   if (!a.count.empty()) o.count = ParseInteger<int>(a.count, "--count");
-  if (!a.objectFree.empty()) o.objectFree = ParseInteger<int>(a.objectFree, "--object-free");
+  // Without --object-free, a quarter of --count (rounded; the default 200 gives the old default 50).
+  if (!a.objectFree.empty())
+    o.objectFree = ParseInteger<int>(a.objectFree, "--object-free");
+  else if (!a.count.empty() && o.count >= 0)
+    o.objectFree = (o.count + 2) / 4;
   if (!a.seed.empty()) o.seed = ParseInteger<std::uint64_t>(a.seed, "--seed");
   if (!a.width.empty()) o.width = ParseInteger<int>(a.width, "--width");
   if (!a.height.empty()) o.height = ParseInteger<int>(a.height, "--height");
@@ -186,7 +190,9 @@ void AddSynthCommand(CLI::App& root, Action& action) {
   c->add_option("--out", args->out, "Output directory (required; created when missing; existing cases are overwritten)")
       ->type_name("DIR");
   c->add_option("--count", args->count, "Cases with one part (default 200)")->type_name("N");
-  c->add_option("--object-free", args->objectFree, "Cases with the belt only (default 50)")->type_name("M");
+  c->add_option("--object-free", args->objectFree,
+                "Cases with the belt only (default: a quarter of --count, rounded; 50 for the default 200)")
+      ->type_name("M");
   c->add_option("--seed", args->seed, "Seed, an unsigned 64-bit integer (default 1)")->type_name("S");
   c->add_option("--width", args->width, "Image width, px (default 640)")->type_name("W");
   c->add_option("--height", args->height, "Image height, px (default 480)")->type_name("H");

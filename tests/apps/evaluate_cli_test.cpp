@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -41,6 +42,21 @@ TEST_F(EvaluateCli, PyramidAndFlatSearchesAgreeOnATinySet) {
   EXPECT_TRUE(j.contains("timing_median_ms"));
   std::printf("tiny set: pyramid vs flat agreement %d/3, flat/pyramid median time ratio %.2f\n",
               j["flat"]["same_answer"].get<int>(), j["flat"]["speedup_median"].get<double>());
+}
+
+// Without --object-free, synth adds a quarter of --count as object-free cases (rounded): --count 6 writes
+// 6 + 2 (before, always 50 — 56 photos for a "6-photo" set).
+TEST_F(EvaluateCli, SynthObjectFreeDefaultsToAQuarterOfTheCount) {
+  const std::string parts = std::string(ETALON_SOURCE_DIR) + "/models/parts/";
+  const RunResult s = RunEtalon({"synth", "--out", "set", "--count", "6", "--seed", "5", "--width", "64", "--height",
+                                 "48", "--supersample", "1", "--models", parts + "cube.json", "-q"},
+                                dir_);
+  ASSERT_EQ(s.code, 0) << s.err;
+  const nlohmann::json index = nlohmann::json::parse(std::ifstream(dir_ / "set" / "index.json"));
+  int parts_ = 0, empty = 0;
+  for (const auto& c : index["cases"]) (c["object_free"].get<bool>() ? empty : parts_) += 1;
+  EXPECT_EQ(parts_, 6);
+  EXPECT_EQ(empty, 2);
 }
 
 // `evaluate` takes the knobs `recognize` has (one option group): --coarsest-level, --dump-correlation (one
