@@ -10,6 +10,7 @@ add_executable(etalon
   etalon/sun_command.cpp
   etalon/synth_command.cpp
   etalon/photo_input.cpp
+  etalon/flag_values.cpp
   etalon/progress.cpp
   etalon/search_options.cpp
   etalon/bench_command.cpp)

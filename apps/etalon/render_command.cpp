@@ -6,7 +6,6 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <iostream>
@@ -24,6 +23,7 @@
 #include "etalon/renderer/render.h"
 #include "etalon/renderer/scene_io.h"
 #include "etalon/renderer/stage.h"
+#include "flag_values.h"
 #include "search_options.h"
 
 namespace etalon::app {
@@ -50,12 +50,8 @@ PlacedModel ParseAddObject(const std::string& spec, const SceneDescription& d) {
   size_t pos = 0;
   while (pos <= rest.size()) {
     const size_t comma = rest.find(',', pos);
-    const std::string field = rest.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
-    char* end = nullptr;
-    const double x = std::strtod(field.c_str(), &end);
-    if (field.empty() || end != field.c_str() + field.size() || !std::isfinite(x))
-      throw bad("\"" + field + "\" is not a number");
-    v.push_back(x);
+    v.push_back(
+        ParseNumber(rest.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos), "--add-object"));
     if (comma == std::string::npos) break;
     pos = comma + 1;
   }

@@ -1,6 +1,5 @@
 // `etalon sun --latitude DEG --longitude DEG --time ISO8601 [...]`: the topocentric sun position (NREL SPA) as
 // JSON, the same numbers a scene's {"latitude_deg", "longitude_deg", "time"} sun resolves to (docs/sun.md).
-#include <charconv>
 #include <cmath>
 #include <iomanip>
 #include <iostream>
@@ -13,6 +12,7 @@
 #include "etalon/core/datetime.h"
 #include "etalon/core/error.h"
 #include "etalon/renderer/sun_position.h"
+#include "flag_values.h"
 
 namespace etalon::app {
 namespace {
@@ -25,18 +25,6 @@ struct SunArgs {
   CLI::Option* longitude_opt = nullptr;
   CLI::Option* time_opt = nullptr;
 };
-
-double ParseNumber(const std::string& text, const std::string& flag) {
-  double value = 0;
-  const char* begin = text.data();
-  const char* end = text.data() + text.size();
-  if (begin != end && *begin == '+') ++begin;  // from_chars rejects a leading '+', users write it
-  const auto result = std::from_chars(begin, end, value);
-  if (text.empty() || result.ec != std::errc() || result.ptr != end || !std::isfinite(value)) {
-    throw InputError("", flag, "expected a finite number, got \"" + text + "\"");
-  }
-  return value;
-}
 
 std::optional<double> ParseOptionalNumber(const std::string& text, const std::string& flag) {
   if (text.empty()) return std::nullopt;

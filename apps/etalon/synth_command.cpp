@@ -16,6 +16,7 @@
 #include "commands.h"
 #include "etalon/core/error.h"
 #include "etalon/datasets_synth/synth.h"
+#include "flag_values.h"
 #include "progress.h"
 #include "search_options.h"
 
@@ -44,17 +45,6 @@ T ParseInteger(const std::string& text, const std::string& flag) {
   const auto r = std::from_chars(begin, end, value);
   if (text.empty() || r.ec != std::errc() || r.ptr != end)
     throw InputError("", flag, fmt::format("expected an integer, got \"{}\"", text));
-  return value;
-}
-
-double ParseNumber(const std::string& text, const std::string& flag) {
-  double value = 0;
-  const char* begin = text.data();
-  const char* end = text.data() + text.size();
-  if (begin != end && *begin == '+') ++begin;
-  const auto r = std::from_chars(begin, end, value);
-  if (text.empty() || r.ec != std::errc() || r.ptr != end || !std::isfinite(value))
-    throw InputError("", flag, fmt::format("expected a finite number, got \"{}\"", text));
   return value;
 }
 
