@@ -14,7 +14,8 @@ Conditions ParseConditions(const JsonReader& j) {
   c.scene = ParseSceneDescription(j, {"search", "psf", "camera_response"}, /*allowObjects=*/true);
   if (j.Has("search")) {
     const JsonReader s = j["search"];
-    s.CheckKeys({"azimuth_step_deg", "azimuth_range_deg", "region"});
+    s.CheckKeys({"azimuth_step_deg", "azimuth_range_deg", "region", "max_instances"});
+    if (s.Has("max_instances")) c.search.maxInstances = s["max_instances"].IntIn(1, kMaxInstances);
     if (s.Has("azimuth_step_deg")) {
       const double st = s["azimuth_step_deg"].Number();
       if (!(st >= 0.1 && st <= 180)) s["azimuth_step_deg"].Fail(fmt::format("must be in [0.1, 180], got {}", st));

@@ -275,6 +275,7 @@ void Search::Decide(std::vector<Candidate> keep) {
   if (!keep.empty()) {
     result_.best = keep[0];
     result_.detected = keep[0].score >= options_.detectThreshold;
+    if (result_.detected) result_.instances = {keep[0]};
     // The margin of the type decision: the best against the best candidate of another type.
     const auto other =
         std::find_if(keep.begin(), keep.end(), [&](const Candidate& c) { return c.model != keep[0].model; });

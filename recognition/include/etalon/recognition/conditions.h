@@ -21,7 +21,10 @@ struct SearchSpec {
   double azimuthFrom_deg = 0, azimuthTo_deg = 360;  // from == to fixes the azimuth
   bool fullCircle = true;
   std::optional<cv::Rect> region;  // where the object's origin may project (full-res px); absent: the whole photo
+  int maxInstances = 1;            // search.max_instances: how many objects may be reported (1 … kMaxInstances)
 };
+
+inline constexpr int kMaxInstances = 64;
 
 struct Conditions {
   SceneDescription scene;

@@ -93,6 +93,9 @@ struct RecognitionTiming {
 struct RecognitionResult {
   bool detected = false;
   Candidate best;
+  // Every credible object found, best first, one per physical object, at most search.max_instances
+  // (conditions.h); empty when nothing is credible. instances[0] is `best` when detected.
+  std::vector<Candidate> instances;
   std::vector<Candidate> candidates;  // best first
   // The best candidate of another type than `best`, and the margin of the type decision: best.jointScore −
   // runnerUp.jointScore (≥ 0; absent with one candidate type). Both are confirmed at full resolution.

@@ -21,6 +21,14 @@ namespace etalon {
 
 enum class CameraModel : std::uint8_t { kPerspective, kOrthographic, kPushbroom, kPanoramic };
 
+// OpenCV's lens distortion model (the coefficients cv::calibrateCamera returns), in normalised image
+// coordinates (x, y) = ((u − cx)/f, (v − cy)/f) of the ideal pinhole: r² = x² + y²,
+//   x' = x (1 + k1 r² + k2 r⁴ + k3 r⁶) + 2 p1 x y + p2 (r² + 2 x²),
+//   y' = y (1 + k1 r² + k2 r⁴ + k3 r⁶) + p1 (r² + 2 y²) + 2 p2 x y.
+struct LensDistortion {
+  double k1 = 0, k2 = 0, p1 = 0, p2 = 0, k3 = 0;
+};
+
 struct CameraSpec {
   CameraModel model = CameraModel::kPerspective;
   double viewWidth_m = 0;    // orthographic: the width of the view (the pixel size is viewWidth_m / width)
@@ -33,6 +41,7 @@ struct CameraSpec {
   double focalLength_mm = 16;
   double pixelPitch_um = 5;
   std::optional<double> hfov_deg;  // when set, overrides focal length + pitch
+  std::optional<LensDistortion> distortion;  // camera.distortion (perspective only); absent: none
 };
 
 class Camera {
