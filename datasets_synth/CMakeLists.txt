@@ -21,7 +21,6 @@ etalon_add_module(NAME datasets_synth
     src/sun_sampling.cpp
     src/synth.cpp
     src/synth_io.cpp
-    src/top_view.cpp
   DEPS etalon::renderer opencv_core opencv_imgproc nlohmann_json::nlohmann_json TBB::tbb fmt::fmt)
 # The bank used when no models are given: the source tree's models/parts ($ETALON_MODELS_DIR overrides it).
 target_compile_definitions(etalon_datasets_synth PRIVATE

@@ -23,6 +23,7 @@ etalon_add_module(NAME recognition
     src/search/coarse_passes.cpp
     src/search/confirm.cpp
     src/search/hypotheses.cpp
+    src/search/instances.cpp
     src/search/reference_match.cpp
     src/search/refine.cpp
     src/search/photometric_fit.cpp

@@ -30,5 +30,6 @@ etalon_add_module(NAME renderer
     src/sun_position.cpp
     src/sun_spec.cpp
     src/texture.cpp
+    src/top_view.cpp
     src/tracer.cpp
   DEPS etalon::core glm::glm fmt::fmt TBB::tbb opencv_core)

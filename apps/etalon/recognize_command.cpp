@@ -40,6 +40,21 @@ nlohmann::ordered_json CandidateJson(const Candidate& c) {
           {"level_scores", c.levelScores}};
 }
 
+// The world-from-model rotation of an upright instance: azimuth_deg about +Z, row-major.
+nlohmann::ordered_json RotationJson(double azimuth_deg) {
+  const double a = Radians(azimuth_deg), c = std::cos(a), s = std::sin(a);
+  return nlohmann::ordered_json::array({{c, -s, 0.0}, {s, c, 0.0}, {0.0, 0.0, 1.0}});
+}
+
+nlohmann::ordered_json InstanceJson(const Candidate& c) {
+  return {{"type", c.type},
+          {"azimuth_deg", c.azimuth_deg},
+          {"rotation", RotationJson(c.azimuth_deg)},
+          {"position_px", {c.position_px.x, c.position_px.y}},
+          {"position_world", {c.ground.x, c.ground.y, c.ground.z}},
+          {"score", c.score}};
+}
+
 void WriteOverlay(const std::string& path, const cv::Mat& photo, int bits, const Conditions& cond,
                   const std::vector<LoadedModel>& models, const RecognitionResult& r) {
   // The photo as 8-bit display, the found reference's outline, and a caption.
@@ -55,9 +70,9 @@ void WriteOverlay(const std::string& path, const cv::Mat& photo, int bits, const
   }
   disp.convertTo(disp, CV_8UC3, scale);
   std::string caption = "no credible object";
-  if (r.detected || !r.candidates.empty()) {
-    const Candidate& b = r.best;
-    const Stage stage = BuildStage(cond.scene);
+  const Stage stage = BuildStage(cond.scene);
+  // One outline per instance (green), or the rejected best guess (orange) when nothing is credible.
+  auto outline = [&](const Candidate& b, const cv::Scalar& colour) {
     ReferenceRequest rq;
     rq.stage = &stage;
     rq.model = models[static_cast<size_t>(b.model)].model.get();
@@ -70,14 +85,21 @@ void WriteOverlay(const std::string& path, const cv::Mat& photo, int bits, const
       ref.objectMask.copyTo(full(ref.rect));
       std::vector<std::vector<cv::Point>> contours;
       cv::findContours(full, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
-      cv::drawContours(disp, contours, -1, r.detected ? cv::Scalar(0, 255, 0) : cv::Scalar(0, 165, 255), 1,
-                       cv::LINE_AA);
+      cv::drawContours(disp, contours, -1, colour, 1, cv::LINE_AA);
     }
     cv::drawMarker(
         disp, cv::Point(static_cast<int>(std::lround(b.position_px.x)), static_cast<int>(std::lround(b.position_px.y))),
         cv::Scalar(0, 0, 255), cv::MARKER_CROSS, 12, 1);
-    caption = fmt::format("{}{}  az {:.1f} deg  score {:.3f}", r.detected ? "" : "(rejected) ", b.type, b.azimuth_deg,
-                          b.score);
+  };
+  if (r.detected) {
+    for (const Candidate& b : r.instances) outline(b, cv::Scalar(0, 255, 0));
+    const Candidate& b = r.instances[0];
+    caption = fmt::format("{}  az {:.1f} deg  score {:.3f}", b.type, b.azimuth_deg, b.score);
+    if (r.instances.size() > 1) caption += fmt::format("  (+{} more)", r.instances.size() - 1);
+  } else if (!r.candidates.empty()) {
+    const Candidate& b = r.best;
+    outline(b, cv::Scalar(0, 165, 255));
+    caption = fmt::format("(rejected) {}  az {:.1f} deg  score {:.3f}", b.type, b.azimuth_deg, b.score);
   }
   cv::putText(disp, caption, cv::Point(8, 20), cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(0, 0, 0), 3, cv::LINE_AA);
   cv::putText(disp, caption, cv::Point(8, 20), cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(255, 255, 255), 1,
@@ -103,6 +125,8 @@ nlohmann::ordered_json ResultJson(const RecognitionResult& r, const std::vector<
     }
   }
   j["detected"] = r.detected;
+  j["instances"] = nlohmann::ordered_json::array();
+  for (const Candidate& c : r.instances) j["instances"].push_back(InstanceJson(c));
   if (!r.candidates.empty()) j["symmetry_deg"] = models[static_cast<size_t>(r.best.model)].model->symmetry_deg;
   j["psf"] = {{"model", "gaussian"}, {"sigma_px", r.psfSigma_px}, {"estimated", r.psfEstimated}};
   j["noise_sigma"] = r.noiseSigma;
@@ -116,9 +140,9 @@ nlohmann::ordered_json ResultJson(const RecognitionResult& r, const std::vector<
                                      {"reach_px", p.reach_px},
                                      {"localise_step_deg", p.localiseStep_deg},
                                      {"sweep_step_deg", p.sweepStep_deg}});
-  j["timing_ms"] = {{"total", r.timing.total_ms},         {"psf", r.timing.psf_ms},     {"render", r.timing.render_ms},
-                    {"correlate", r.timing.correlate_ms}, {"sweep", r.timing.sweep_ms}, {"refine", r.timing.refine_ms},
-                    {"azimuth", r.timing.azimuth_ms}};
+  j["timing_ms"] = {{"total", r.timing.total_ms},         {"psf", r.timing.psf_ms},      {"render", r.timing.render_ms},
+                    {"correlate", r.timing.correlate_ms}, {"sweep", r.timing.sweep_ms},  {"refine", r.timing.refine_ms},
+                    {"azimuth", r.timing.azimuth_ms},     {"verify", r.timing.verify_ms}};
   j["work"] = {
       {"references", r.timing.references}, {"rays", r.timing.rays}, {"rays_saved_by_reuse", r.timing.raysSavedByReuse}};
   j["candidates"] = nlohmann::ordered_json::array();
@@ -147,6 +171,11 @@ std::string HumanSummary(const RecognitionResult& r, const std::vector<LoadedMod
                      b.position_px.y, shown(b.ground.x), shown(b.ground.y), shown(b.ground.z));
     if (r.runnerUp)
       s += fmt::format("runner-up  {} (score {:.3f}), margin {:.3f}\n", r.runnerUp->type, r.runnerUp->score, r.margin);
+    for (size_t i = 1; i < r.instances.size(); ++i) {
+      const Candidate& c = r.instances[i];
+      s += fmt::format("also       {} (score {:.3f}) az {:.2f} deg at ({:.1f}, {:.1f}) px\n", c.type, c.score,
+                       c.azimuth_deg, c.position_px.x, c.position_px.y);
+    }
   }
   s += fmt::format("time       {:.0f} ms, {} references\n", r.timing.total_ms, r.timing.references);
   s += out.empty() ? "json       not written (-o FILE or --json)\n" : fmt::format("json       {}\n", out);

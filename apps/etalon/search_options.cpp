@@ -67,6 +67,11 @@ void AddSearchOptions(CLI::App* c, SearchKnobs& k) {
                 "Second-pass half step turns a type's farthest feature by at most this × its thickness (default 0.2)")
       ->check(CLI::Range(0.0, 100.0))
       ->group(g);
+  c->add_option("--support-margin", k.supportMargin,
+                "Finer levels correlate on object ∪ shadow grown by this many level px (+2σ of the PSF); -1 (the "
+                "default): the whole template window")
+      ->check(CLI::Range(-1, 64))
+      ->group(g);
   c->add_flag("--no-reuse", k.noReuse,
               "Full-resolution confirmation by a plain render instead of the sample-reusing synthesis")
       ->group(g);
@@ -91,6 +96,7 @@ RecognizeOptions RecognizeOptionsOf(const SearchKnobs& k) {
   opt.photometricFitClimb = !k.noFitClimb;
   if (k.minFeature >= 0) opt.minFeaturePx = k.minFeature;
   if (k.typePrune >= 0) opt.typePruneMargin = k.typePrune;
+  if (k.supportMargin >= -1) opt.supportMargin_px = k.supportMargin;
   if (k.minLocaliseFeature >= 0) opt.minLocaliseFeaturePx = k.minLocaliseFeature;
   if (k.localiseTurn >= 0) opt.localiseTurn = k.localiseTurn;
   if (k.sweepTurn >= 0) opt.sweepTurn = k.sweepTurn;

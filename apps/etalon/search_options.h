@@ -22,6 +22,7 @@ struct SearchKnobs {
   double localiseStep = -1, sweepStep = -1;
   bool noShapeAdaptive = false, noPhotometricFit = false, noFitClimb = false;
   double typePrune = -1, minFeature = -1, minLocaliseFeature = -1, localiseTurn = -1, sweepTurn = -1;
+  int supportMargin = -2;       // < −1: default
   std::string dumpCorrelation;  // "" : no dump
 };
 

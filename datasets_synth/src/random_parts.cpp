@@ -15,8 +15,8 @@
 #include "etalon/core/error.h"
 #include "etalon/core/json_interop.h"
 #include "etalon/core/rng.h"
-#include "etalon/datasets_synth/top_view.h"
 #include "etalon/renderer/model_io.h"
+#include "etalon/renderer/top_view.h"
 #include "part_features.h"
 #include "part_shape.h"
 

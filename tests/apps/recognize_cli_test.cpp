@@ -252,9 +252,10 @@ TEST_F(RecognizeCli, JsonOffATerminalHasTheAnswerFirst) {
   ASSERT_GE(keys.size(), first.size() + 1);
   EXPECT_EQ(std::vector<std::string>(keys.begin(), keys.begin() + static_cast<long>(first.size())), first);
   EXPECT_EQ(keys.back(), "candidates");
+  EXPECT_EQ(keys[first.size()], "instances");
   for (const char* k : {"symmetry_deg", "psf", "noise_sigma", "pyramid", "timing_ms", "work"})
     EXPECT_TRUE(j.contains(k)) << k;
-  EXPECT_EQ(keys.size(), first.size() + 7);  // nothing else
+  EXPECT_EQ(keys.size(), first.size() + 8);  // nothing else
   // A candidate's own keys in the same order.
   std::vector<std::string> candidateKeys;
   for (const auto& item : j["candidates"][0].items()) candidateKeys.push_back(item.key());
@@ -375,6 +376,74 @@ TEST_F(RecognizeCli, FixedContentWhoseModelFailsIsBadInput) {
   r = Recognize();
   etalon::test::ExpectOneLineBadInput(r, "objects[0].model");
   EXPECT_FALSE(fs::exists(dir_ / "out.json"));
+}
+
+// search.max_instances must be a whole number in 1 … 64: 0, negative, fractional or absurd values are bad
+// input of the conditions file (one line naming the file and the JSON path, exit 2, no output).
+TEST_F(RecognizeCli, MaxInstancesOutOfRangeIsBadInput) {
+  MakePhoto(PhotoScene(45));
+  for (const nlohmann::json& n :
+       {nlohmann::json(0), nlohmann::json(-2), nlohmann::json(1000000), nlohmann::json(1.5), nlohmann::json("four")}) {
+    SCOPED_TRACE(n.dump());
+    nlohmann::json cond = nlohmann::json::parse(Conditions(45));
+    cond["search"]["max_instances"] = n;
+    Write("cond.json", cond.dump());
+    const std::string line = BadInput(Recognize());
+    EXPECT_CONTAINS(line, "cond.json");
+    EXPECT_CONTAINS(line, "search.max_instances");
+  }
+}
+
+// Four parts in one photo — two brackets (one touching a cube that partly hides it from the camera), a cube
+// and a prism: with max_instances 6 each is reported once, best first, with its type and pose; the top-level
+// answer repeats instances[0]; every instance carries its upright rotation.
+TEST_F(RecognizeCli, SeveralPartsAreEachReportedOnceWithTheirPoses) {
+  struct Part {
+    std::string model;
+    double x, y, azimuth;
+  };
+  const std::vector<Part> parts = {
+      {"bracket", 0, 0, 120}, {"cube", 0.045, -0.085, 20}, {"prism", -0.08, 0.08, 200}, {"bracket", 0.1, 0.04, 300}};
+  nlohmann::json scene = nlohmann::json::parse(Conditions(50, 320, 240));
+  scene.erase("search");
+  scene["objects"] = nlohmann::json::array();
+  for (const Part& p : parts)
+    scene["objects"].push_back(
+        {{"model", kParts + p.model + ".json"}, {"position", {p.x, p.y, 0}}, {"azimuth_deg", p.azimuth}});
+  scene["render"] = {{"samples_per_pixel", 4}};
+  MakePhoto(scene.dump());
+  nlohmann::json cond = nlohmann::json::parse(Conditions(50, 320, 240));
+  cond["search"]["max_instances"] = 6;
+  Write("cond.json", cond.dump());
+  const RunResult r = Recognize({kParts + "cube.json", kParts + "bracket.json", kParts + "prism.json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(std::ifstream(dir_ / "out.json"));
+  ASSERT_TRUE(j["detected"].get<bool>());
+  const nlohmann::json& inst = j["instances"];
+  ASSERT_EQ(inst.size(), parts.size()) << inst.dump(1);
+  EXPECT_EQ(inst[0]["type"], j["type"]);
+  EXPECT_EQ(inst[0]["position_px"], j["position_px"]);
+  for (size_t i = 1; i < inst.size(); ++i) EXPECT_GE(inst[i - 1]["score"], inst[i]["score"]);
+  std::vector<bool> found(parts.size(), false);
+  for (const nlohmann::json& f : inst) {
+    SCOPED_TRACE(f.dump());
+    const double x = f["position_world"][0].get<double>(), y = f["position_world"][1].get<double>();
+    const double az = f["azimuth_deg"].get<double>();
+    const double a = az * M_PI / 180;
+    EXPECT_NEAR(f["rotation"][0][0].get<double>(), std::cos(a), 1e-9);
+    EXPECT_NEAR(f["rotation"][1][0].get<double>(), std::sin(a), 1e-9);
+    EXPECT_NEAR(f["rotation"][2][2].get<double>(), 1.0, 1e-12);
+    bool matched = false;
+    for (size_t k = 0; k < parts.size(); ++k) {
+      const Part& p = parts[k];
+      const double period = p.model == "cube" ? 90 : p.model == "prism" ? 120 : 360;
+      if (found[k] || f["type"] != p.model || std::hypot(x - p.x, y - p.y) > 0.002) continue;
+      EXPECT_LT(std::fabs(std::remainder(az - p.azimuth, period)), 2.0);
+      found[k] = matched = true;
+      break;
+    }
+    EXPECT_TRUE(matched) << "an instance that is none of the parts";
+  }
 }
 
 }  // namespace

@@ -33,7 +33,7 @@ std::vector<Candidate> Search::CoarsePass(const std::vector<HypothesisCell>& cel
     const Reference ref = RenderAt(t.model, Pose{cell.ground, t.azimuth}, level, 1);
     cv::Mat corr;
     taskMatches[i] = MatchReference(ref, pyramid_[static_cast<size_t>(level)], level, cell.rect, 2, counters_,
-                                    dump ? &corr : nullptr, PhotoSupport(level));
+                                    dump ? &corr : nullptr, MatchSupport{PhotoSupport(level), -1});
     if (dump && !corr.empty()) {
       std::lock_guard<std::mutex> lock(dumpMutex_);
       WriteImage(fmt::format("{}/corr_pass{}_L{}_{}_az{:05.1f}_cell{}.exr", options_.dumpDir, pass, level,

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 #include <optional>
 
 #include "etalon/recognition/correlation.h"
@@ -54,7 +55,7 @@ constexpr double kMinSupportedOverlap = 0.5;
 // Correlates the template window `k` over the region's placements and appends its peaks to `out`.
 // `reach` holds the origins the whole template reaches (set by the whole template's call); a cut window
 // (`addOnly`) keeps only the peaks outside it.
-void CorrelateWindow(const Reference& ref, const cv::Mat& photoLevel, const cv::Mat* photoSupport, int level,
+void CorrelateWindow(const Reference& ref, const cv::Mat& photoLevel, const MatchSupport& support, int level,
                      const PlacementRange& p, const cv::Rect& k, bool addOnly, int maxPeaks,
                      std::optional<cv::Rect2d>& reach, cv::Mat* corrOut, std::vector<Match>& out) {
   const double s = std::ldexp(1.0, level);
@@ -68,10 +69,15 @@ void CorrelateWindow(const Reference& ref, const cv::Mat& photoLevel, const cv::
   // in the template where the reference has it — at any other placement than the reference's own the two
   // would not coincide, and its pixels would pull every placement towards that one.
   cv::Mat corr;
+  const cv::Mat* photoSupport = support.photo;
   const bool photoHasFixed = photoSupport && cv::countNonZero((*photoSupport)(search)) < search.area();
-  if (photoHasFixed || !ref.fixedMask.empty()) {
+  if (photoHasFixed || !ref.fixedMask.empty() || support.margin >= 0) {
     cv::Mat templSupport(templ.size(), CV_8U, cv::Scalar(255));
-    if (!ref.fixedMask.empty()) cv::bitwise_not(ref.fixedMask(k), templSupport);
+    if (support.margin >= 0 && !ref.mask.empty()) {
+      const int side = 2 * support.margin + 1;
+      cv::dilate(ref.mask(k), templSupport, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(side, side)));
+    }
+    if (!ref.fixedMask.empty()) templSupport.setTo(0, ref.fixedMask(k));
     const cv::Mat imageSupport =
         photoSupport ? (*photoSupport)(search) : cv::Mat(search.size(), CV_8U, cv::Scalar(255));
     corr = CorrelateNormedMasked(photoLevel(search), templ, imageSupport, templSupport, kMinSupportedOverlap);
@@ -95,7 +101,7 @@ void CorrelateWindow(const Reference& ref, const cv::Mat& photoLevel, const cv::
 
 std::vector<Match> MatchReference(const Reference& ref, const cv::Mat& photoLevel, int level,
                                   const cv::Rect2d& originRegion, int maxPeaks, WorkCounters& counters,
-                                  cv::Mat* corrOut, const cv::Mat* photoSupport) {
+                                  cv::Mat* corrOut, const MatchSupport& support) {
   std::vector<Match> out;
   if (!ref.visible || ref.image.empty()) return out;
   const auto t0 = std::chrono::steady_clock::now();
@@ -114,9 +120,8 @@ std::vector<Match> MatchReference(const Reference& ref, const cv::Mat& photoLeve
   const cv::Rect whole(0, 0, ref.image.cols, ref.image.rows);
   const cv::Rect keep = CutWindow(ref, p, photoLevel.cols, photoLevel.rows);
   std::optional<cv::Rect2d> reach;
-  CorrelateWindow(ref, photoLevel, photoSupport, level, p, whole, false, maxPeaks, reach, corrOut, out);
-  if (keep != whole)
-    CorrelateWindow(ref, photoLevel, photoSupport, level, p, keep, true, maxPeaks, reach, corrOut, out);
+  CorrelateWindow(ref, photoLevel, support, level, p, whole, false, maxPeaks, reach, corrOut, out);
+  if (keep != whole) CorrelateWindow(ref, photoLevel, support, level, p, keep, true, maxPeaks, reach, corrOut, out);
   std::stable_sort(out.begin(), out.end(), [](const Match& a, const Match& b) { return a.score > b.score; });
   if (static_cast<int>(out.size()) > maxPeaks) out.resize(static_cast<size_t>(maxPeaks));
   counters.correlateNs +=

@@ -28,9 +28,16 @@ struct Match {
 // part inside the photo), as long as it keeps 60 % of the object. `corrOut` (optional) receives the whole
 // template's correlation map. `photoSupport` (optional, CV_8U, the level's size): the photo's pixels that
 // may take part — with known fixed content, all but it and its shadow; the reference's own fixed content
-// (Reference::fixedMask) is then left out too (CorrelateNormedMasked).
+// (Reference::fixedMask) is then left out too (CorrelateNormedMasked). `supportMargin` ≥ 0 (level px):
+// the template takes part only on its own support — object ∪ shadow (Reference::mask) grown by that many
+// pixels — so that what lies around the part in the photo (belt texture, clutter, a neighbour) is not
+// compared with the reference's plain belt; < 0: the whole template window.
+struct MatchSupport {
+  const cv::Mat* photo = nullptr;
+  int margin = -1;
+};
 std::vector<Match> MatchReference(const Reference& ref, const cv::Mat& photoLevel, int level,
                                   const cv::Rect2d& originRegion, int maxPeaks, WorkCounters& counters,
-                                  cv::Mat* corrOut = nullptr, const cv::Mat* photoSupport = nullptr);
+                                  cv::Mat* corrOut = nullptr, const MatchSupport& support = {});
 
 }  // namespace etalon::search

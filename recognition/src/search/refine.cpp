@@ -51,8 +51,8 @@ void Search::MatchAndFit(Candidate& c, const Reference& ref, int level, double r
 
 void Search::MatchNear(Candidate& c, const Reference& ref, int level, double radius_px) {
   const cv::Rect2d around(c.position_px.x - radius_px, c.position_px.y - radius_px, 2 * radius_px, 2 * radius_px);
-  const std::vector<Match> m = MatchReference(ref, pyramid_[static_cast<size_t>(level)], level, around, 1, counters_,
-                                              nullptr, PhotoSupport(level));
+  const std::vector<Match> m =
+      MatchReference(ref, pyramid_[static_cast<size_t>(level)], level, around, 1, counters_, nullptr, SupportAt(level));
   if (m.empty()) {
     c.score = -1;
     return;

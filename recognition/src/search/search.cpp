@@ -36,6 +36,7 @@ Search::Search(const cv::Mat& photo, int bitDepth, const Conditions& conditions,
   stage_ = BuildStage(sd);
   groundZ_ = sd.ground->height;
   fitLight_ = options.photometricFit && stage_.lighting.sun.has_value();
+  baseFixed_ = stage_.fixedObjects.size();
 }
 
 RecognitionResult Search::Run() {
@@ -43,18 +44,58 @@ RecognitionResult Search::Run() {
   PlanHypotheses();
   MeasureShapes();
   ChooseLevels();
+  const int localise = localiseLevel_, coarsest = coarsestLevel_;
+  const int maxInstances = std::max(1, conditions_.search.maxInstances);
+  if (maxInstances > 1) MeasureFootprints();
+  for (int k = 0; k < maxInstances; ++k) {
+    // Every object's search starts from the levels the photo's plan chose (CoarsePasses may move them).
+    localiseLevel_ = localise;
+    coarsestLevel_ = coarsest;
+    std::vector<Candidate> keep = FindOne();
+    if (k == 0) Decide(keep);
+    if (keep.empty() || keep[0].score < options_.detectThreshold || !IsNewInstance(keep[0])) break;
+    // A candidate that would stand inside an object found is a wrong explanation of pixels that object
+    // already explains (or of what it hides): it is not reported, its pixels leave the support, and the
+    // search goes on.
+    const bool collides = CollidesWithInstances(keep[0]);
+    if (!collides) {
+      Found f{keep[0], std::nullopt, 0.0};
+      const auto other =
+          std::find_if(keep.begin(), keep.end(), [&](const Candidate& c) { return c.model != keep[0].model; });
+      if (other != keep.end()) {
+        f.runnerUp = *other;
+        f.margin = keep[0].jointScore - other->jointScore;
+      }
+      instances_.push_back(f);
+    }
+    if (k + 1 < maxInstances) SuppressInstance(keep[0], !collides);
+  }
+  if (maxInstances > 1) VerifyInstances();
+  for (const Found& f : instances_) result_.instances.push_back(f.instance);
+  if (!instances_.empty()) {
+    // The top-level answer is instances[0], with its own search's type decision.
+    result_.best = instances_[0].instance;
+    result_.runnerUp = instances_[0].runnerUp;
+    result_.margin = instances_[0].margin;
+  }
+  result_.detected = !instances_.empty();
+  FillTiming();
+  return std::move(result_);
+}
+
+std::vector<Candidate> Search::FindOne() {
   const auto tSweep = Clock::now();
   std::vector<Candidate> pool = CoarsePasses();
-  result_.timing.sweep_ms = Ms(tSweep, Clock::now());
+  result_.timing.sweep_ms += Ms(tSweep, Clock::now());
   const auto tRefine = Clock::now();
   std::vector<Candidate> keep = SelectCandidates(std::move(pool));
   RefineLevels(keep);
-  result_.timing.refine_ms = Ms(tRefine, Clock::now());
+  result_.timing.refine_ms += Ms(tRefine, Clock::now());
   const auto tAzimuth = Clock::now();
   ClimbAndConfirm(keep);
-  result_.timing.azimuth_ms = Ms(tAzimuth, Clock::now());
-  Decide(std::move(keep));
-  return std::move(result_);
+  result_.timing.azimuth_ms += Ms(tAzimuth, Clock::now());
+  Conclude(keep);
+  return keep;
 }
 
 void Search::MeasurePhoto() {
@@ -164,9 +205,17 @@ void Search::ChooseLevels() {
 void Search::RenderFixedContent() {
   if (stage_.fixedObjects.empty()) return;
   const RenderOutput r = etalon::Render(PlaceOnStage(stage_));
-  const cv::Mat shadow = (r.shadow > 0) & (r.id == 1);  // the ground the fixed content shades
-  const cv::Mat fixed = shadow | (r.id > 1);            // ... and the fixed content itself
-  if (cv::countNonZero(fixed) == 0) return;
+  fixedShadowFull_ = (r.shadow > 0) & (r.id == 1);  // the ground the fixed content shades
+  fixedFull_ = fixedShadowFull_ | (r.id > 1);       // ... and the fixed content itself
+  if (cv::countNonZero(fixedFull_) == 0) {
+    fixedFull_.release();
+    fixedShadowFull_.release();
+    return;
+  }
+  UpdateFixedLevels();
+}
+
+void Search::UpdateFixedLevels() {
   // Level k: a level pixel is the fixed content's when any of its 2^k × 2^k receptors is (errs on leaving
   // out).
   auto atLevel = [&](const cv::Mat& full, size_t k) -> cv::Mat {
@@ -177,16 +226,26 @@ void Search::RenderFixedContent() {
     cv::resize(f, down, pyramid_[k].size(), 0, 0, cv::INTER_AREA);
     return down > 0;
   };
+  fixedShadow_.clear();
+  photoSupport_.clear();
   for (size_t k = 0; k < pyramid_.size(); ++k) {
-    fixedShadow_.push_back(atLevel(shadow, k));
+    fixedShadow_.push_back(atLevel(fixedShadowFull_, k));
     cv::Mat support;
-    cv::bitwise_not(atLevel(fixed, k), support);
+    cv::bitwise_not(atLevel(fixedFull_, k), support);
     photoSupport_.push_back(support);
   }
 }
 
 const cv::Mat* Search::PhotoSupport(int level) const {
   return static_cast<size_t>(level) < photoSupport_.size() ? &photoSupport_[static_cast<size_t>(level)] : nullptr;
+}
+
+MatchSupport Search::SupportAt(int level) const {
+  MatchSupport s;
+  s.photo = PhotoSupport(level);
+  if (options_.supportMargin_px >= 0)
+    s.margin = options_.supportMargin_px + static_cast<int>(std::ceil(2.0 * std::ldexp(psfSigma_px_, -level)));
+  return s;
 }
 
 void Search::MaskFixedShadow(Reference& ref, int level) const {
@@ -253,7 +312,7 @@ bool Search::AzimuthFixed() const {
   return !s.fullCircle && s.azimuthTo_deg - s.azimuthFrom_deg < 1e-9;
 }
 
-void Search::Decide(std::vector<Candidate> keep) {
+void Search::Conclude(std::vector<Candidate>& keep) const {
   // The joint decision over levels: finer levels weigh more (w = 2^−level).
   for (Candidate& c : keep) {
     double sumWeights = 0, sum = 0;
@@ -271,19 +330,22 @@ void Search::Decide(std::vector<Candidate> keep) {
   }
   std::stable_sort(keep.begin(), keep.end(),
                    [](const Candidate& a, const Candidate& b) { return a.jointScore > b.jointScore; });
+}
+
+void Search::Decide(const std::vector<Candidate>& keep) {
   result_.candidates = keep;
-  if (!keep.empty()) {
-    result_.best = keep[0];
-    result_.detected = keep[0].score >= options_.detectThreshold;
-    if (result_.detected) result_.instances = {keep[0]};
-    // The margin of the type decision: the best against the best candidate of another type.
-    const auto other =
-        std::find_if(keep.begin(), keep.end(), [&](const Candidate& c) { return c.model != keep[0].model; });
-    if (other != keep.end()) {
-      result_.runnerUp = *other;
-      result_.margin = keep[0].jointScore - other->jointScore;
-    }
+  if (keep.empty()) return;
+  result_.best = keep[0];
+  // The margin of the type decision: the best against the best candidate of another type.
+  const auto other =
+      std::find_if(keep.begin(), keep.end(), [&](const Candidate& c) { return c.model != keep[0].model; });
+  if (other != keep.end()) {
+    result_.runnerUp = *other;
+    result_.margin = keep[0].jointScore - other->jointScore;
   }
+}
+
+void Search::FillTiming() {
   RecognitionTiming& t = result_.timing;
   t.render_ms = counters_.renderNs * 1e-6;
   t.correlate_ms = counters_.correlateNs * 1e-6;

@@ -10,6 +10,12 @@
 //   ClimbAndConfirm   the azimuth climb and the full-resolution confirmation (refine.cpp, confirm.cpp)
 //   Decide            the joint decision over levels and the detection threshold
 //
+// With search.max_instances > 1 the steps from CoarsePasses to Decide repeat, once per object: each
+// object found joins the stage as known content (SuppressInstance — later references show it hiding and
+// shading their candidate, and its own pixels and shadow leave the photo's support), until the best
+// remaining candidate is not credible; then every instance is re-matched with all the others rendered
+// with it (VerifyInstances, instances.cpp) and kept only if it still explains its part of the photo.
+//
 // A Search is built for one photo and run once; its stage (camera, lighting, ground) is built once and
 // shared by every reference. Private to the recognition module: the public entry is Recognize().
 #pragma once
@@ -17,11 +23,13 @@
 #include <chrono>
 #include <mutex>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <vector>
 
 #include "etalon/pyramid/reference.h"
 #include "etalon/recognition/recognizer.h"
 #include "etalon/renderer/stage.h"
+#include "etalon/renderer/top_view.h"
 #include "hypotheses.h"
 #include "photometric_fit.h"
 #include "reference_match.h"
@@ -58,7 +66,26 @@ class Search {
   void RefineLevels(std::vector<Candidate>& keep);
   void ClimbAndConfirm(std::vector<Candidate>& keep);
   void ClimbAzimuth(Candidate& best, int level, int samplesPerSide);
-  void Decide(std::vector<Candidate> keep);
+  // Joint scores, folded azimuths and ground points; sorted best first.
+  void Conclude(std::vector<Candidate>& keep) const;
+  // The first search's candidates, best, runner-up and margin into the result.
+  void Decide(const std::vector<Candidate>& keep);
+  // One object: the coarse passes to the confirmation; its candidates best first (empty when none).
+  std::vector<Candidate> FindOne();
+  // instances.cpp: the found object's pixels and shadow leave the photo's support for the next search, and
+  // — `known` — it joins the stage as known content (later references show it).
+  void SuppressInstance(const Candidate& c, bool known);
+  // instances.cpp: true when `c` is another object than those found (not the same place and type).
+  bool IsNewInstance(const Candidate& c) const;
+  // instances.cpp: each model's footprint on the ground (its top view), once per search.
+  void MeasureFootprints();
+  // instances.cpp: true when `c` would share more than kMaxFootprintOverlap of the smaller footprint with
+  // an instance found: upright objects standing on the ground cannot interpenetrate.
+  bool CollidesWithInstances(const Candidate& c) const;
+  // instances.cpp: re-matches every instance with the others rendered into its reference; drops those
+  // that no longer explain their part of the photo.
+  void VerifyInstances();
+  void FillTiming();
 
   // The reference of model `model` at `pose`, at pyramid `level`, n×n samples per pixel (with its sky-only
   // twin from the same trace when asked).
@@ -68,8 +95,13 @@ class Search {
   // With fixed content on the stage: what the photo shows of it regardless of the candidate — its
   // objects and the ground in its shadow — rendered once (the stage alone), per pyramid level.
   void RenderFixedContent();
+  // The fixed content's masks at every pyramid level from the full-resolution ones.
+  void UpdateFixedLevels();
   // The level's photo support for MatchReference: null without fixed content in view.
   const cv::Mat* PhotoSupport(int level) const;
+  // What a finer level's match compares (reference_match.h MatchSupport): the photo's support and the
+  // template's own support grown by options_.supportMargin_px plus twice the level's blur.
+  MatchSupport SupportAt(int level) const;
   // Adds the fixed content's shadow on the ground (outside the candidate) to a level's reference's
   // fixedMask: both are left out of the correlation (reference_match.cpp).
   void MaskFixedShadow(Reference& ref, int level) const;
@@ -113,9 +145,20 @@ class Search {
   // minFeaturePx — the second pass runs there. The two are equal for compact parts.
   int localiseLevel_ = 0;
   int coarsestLevel_ = 0;
-  std::vector<cv::Mat> pyramid_;       // the photo's pyramid, levels 0 … localiseLevel_
-  std::vector<cv::Mat> fixedShadow_;   // per level, CV_8U: the ground in the fixed content's shadow (empty: none)
-  std::vector<cv::Mat> photoSupport_;  // per level, CV_8U: the photo without the fixed content and its shadow
+  std::vector<cv::Mat> pyramid_;         // the photo's pyramid, levels 0 … localiseLevel_
+  cv::Mat fixedFull_, fixedShadowFull_;  // full resolution, CV_8U: fixed content ∪ its ground shadow; the shadow
+  std::vector<cv::Mat> fixedShadow_;     // per level, CV_8U: the ground in the fixed content's shadow (empty: none)
+  std::vector<cv::Mat> photoSupport_;    // per level, CV_8U: the photo without the fixed content and its shadow
+  // Several instances: the stage's own fixed content (the first baseFixed_ of stage_.fixedObjects; the
+  // instances found follow it) and the instances found, best first.
+  size_t baseFixed_ = 0;
+  struct Found {
+    Candidate instance;
+    std::optional<Candidate> runnerUp;  // the type decision of the search that found it
+    double margin = 0;
+  };
+  std::vector<Found> instances_;
+  std::vector<TopView> footprints_;  // per model (MeasureFootprints)
   // Results and counters.
   RecognitionResult result_;
   WorkCounters counters_;

@@ -59,6 +59,11 @@ struct RecognizeOptions {
   double sweepTurn = 0.2;
   double secondPlaceMargin =
       0.1;  // a second place gets the full sweep when its first-pass score is this close to the best
+  // Finer levels (refinement, climb, confirmation) correlate on the reference's own support — object ∪
+  // shadow grown by this many level pixels plus twice the level's PSF sigma — so that belt texture, clutter
+  // and neighbours around the part do not weigh in; −1: the whole template window (the coarse passes
+  // always use the whole window, where the part is only tens of pixels and its surround is belt).
+  int supportMargin_px = -1;
   double maxScaleChange = 0.25;  // hypothesis cells are split until the object's scale varies less than this
   std::string dumpDir;           // when set, correlation maps of the coarse sweep are written there (EXR)
 };
@@ -84,7 +89,9 @@ struct TypePlan {
 
 struct RecognitionTiming {
   double total_ms = 0, psf_ms = 0, render_ms = 0, correlate_ms = 0;  // render/correlate: summed over threads
-  double sweep_ms = 0, refine_ms = 0, azimuth_ms = 0;                // wall time of the phases
+  double sweep_ms = 0, refine_ms = 0, azimuth_ms = 0;                // wall time of the phases (summed over
+                                                                     // the instances' searches)
+  double verify_ms = 0;  // wall time of the joint verification of several instances
   std::int64_t references = 0;
   std::int64_t rays = 0;              // primary + shadow rays traced for references
   std::int64_t raysSavedByReuse = 0;  // rays a finer level did not trace thanks to the coarser level's samples

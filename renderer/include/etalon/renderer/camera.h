@@ -40,7 +40,7 @@ struct CameraSpec {
   int height = 480;
   double focalLength_mm = 16;
   double pixelPitch_um = 5;
-  std::optional<double> hfov_deg;  // when set, overrides focal length + pitch
+  std::optional<double> hfov_deg;            // when set, overrides focal length + pitch
   std::optional<LensDistortion> distortion;  // camera.distortion (perspective only); absent: none
 };
 

@@ -1,5 +1,6 @@
-// A model seen straight down: the height of its top surface over a square grid of vertical rays, for checking
-// shapes numerically (a generated part's footprint and height, the symmetry its file claims).
+// A model seen straight down: the height of its top surface over a square grid of vertical rays — for checking
+// shapes numerically (a generated part's footprint and height, the symmetry its file claims) and for the
+// recogniser's footprints (two upright objects on the ground cannot share ground).
 #pragma once
 
 #include <opencv2/core.hpp>

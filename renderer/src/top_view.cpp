@@ -1,4 +1,4 @@
-#include "etalon/datasets_synth/top_view.h"
+#include "etalon/renderer/top_view.h"
 
 #include <cmath>
 
