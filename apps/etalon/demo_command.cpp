@@ -16,7 +16,7 @@ namespace {
 struct DemoArgs {
   demo::ConveyorOptions conveyor;
   demo::LandingOptions landing;
-  bool noPictures = false, quiet = false;
+  bool noPictures = false, quiet = false, noSurroundings = false;
   int threads = 0;
 };
 
@@ -70,6 +70,10 @@ void AddDemoCommand(CLI::App& root, Action& action) {
   l->add_option("--frames", lo.frames, "Frames along the approach (default 10)");
   l->add_option("--seed", lo.seed, "Seed of the true and prior positions (default 1)");
   l->add_option("--landmark", lo.landmarkFile, "Landmark model (default models/landmarks/power_plant.json)");
+  l->add_option("--surroundings", lo.surroundingsFile,
+                "The site's other buildings, in the landmark's frame: in the photo and, as fixed content, in the "
+                "conditions (default models/landmarks/power_plant_surroundings.json with the default landmark)");
+  l->add_flag("--no-surroundings", args->noSurroundings, "The landmark alone on the ground (no other buildings)");
   l->add_option("--from-m", lo.fromDistance_m, "Distance to the threshold at the first frame, m (default 6000)");
   l->add_option("--to-m", lo.toDistance_m, "Distance to the threshold at the last frame, m (default 1500)");
   l->add_option("--width", lo.width_px, "Image width, px; the height is 3/4 of it (default 800)");
@@ -79,6 +83,7 @@ void AddDemoCommand(CLI::App& root, Action& action) {
   l->callback([args, &action] {
     action = [args] {
       args->landing.pictures = !args->noPictures;
+      args->landing.surroundings = !args->noSurroundings;
       return RunWith(*args, [&](std::ostream& log) { demo::RunLanding(args->landing, log); });
     };
   });

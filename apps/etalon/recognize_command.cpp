@@ -9,6 +9,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
+#include <utility>
 
 #include "commands.h"
 #include "etalon/core/atomic_file.h"
@@ -70,7 +71,10 @@ void WriteOverlay(const std::string& path, const cv::Mat& photo, int bits, const
   }
   disp.convertTo(disp, CV_8UC3, scale);
   std::string caption = "no credible object";
-  const Stage stage = BuildStage(cond.scene);
+  Stage stage = BuildStage(cond.scene);
+  // Carried fixed content is in the candidate's frame (conditions.h): placed with each outline's candidate.
+  std::vector<PlacedModel> carried;
+  if (cond.search.carryFixedContent) carried = std::exchange(stage.fixedObjects, {});
   // One outline per instance (green), or the rejected best guess (orange) when nothing is credible.
   auto outline = [&](const Candidate& b, const cv::Scalar& colour) {
     ReferenceRequest rq;
@@ -78,6 +82,7 @@ void WriteOverlay(const std::string& path, const cv::Mat& photo, int bits, const
     rq.model = models[static_cast<size_t>(b.model)].model.get();
     rq.pose = Pose{b.ground, b.azimuth_deg};
     rq.includeShadow = false;
+    rq.carried = carried;
     const Reference ref = RenderReference(rq);
     if (!ref.objectMask.empty()) {
       // The object's own outline (id image), not the shadow that Reference::mask also holds.

@@ -75,10 +75,20 @@ cv::Rect LevelWindow(const cv::Rect& footprint, int level, int width, int height
   return {x0, y0, x1 - x0, y1 - y0};
 }
 
+std::vector<Placement> PlacementsOf(const ReferenceRequest& req) {
+  std::vector<Placement> p{{req.model, req.pose.ground, req.pose.azimuth_deg}};
+  const double a = Radians(req.pose.azimuth_deg), c = std::cos(a), s = std::sin(a);
+  for (const PlacedModel& m : req.carried) {
+    const Vec3 d(c * m.position.x - s * m.position.y, s * m.position.x + c * m.position.y, m.position.z);
+    p.push_back({m.model.get(), req.pose.ground + d, req.pose.azimuth_deg + m.azimuth_deg});
+  }
+  return p;
+}
+
 Reference RenderReference(const ReferenceRequest& req) {
   Reference ref;
-  const Placement candidate{req.model, req.pose.ground, req.pose.azimuth_deg};
-  Scene scene = PlaceOnStage(*req.stage, {&candidate, 1});
+  const std::vector<Placement> placements = PlacementsOf(req);
+  Scene scene = PlaceOnStage(*req.stage, placements);
   scene.settings.samplesPerPixel = req.samplesPerSide * req.samplesPerSide;
   auto o = scene.camera.Project(req.pose.ground);
   if (o) ref.origin_px = *o;

@@ -217,8 +217,7 @@ ReferenceSynthesizer::ReferenceSynthesizer(const ReferenceRequest& req, Synthesi
   Impl& m = *impl_;
   m.req = req;
   m.opt = options;
-  const Placement candidate{req.model, req.pose.ground, req.pose.azimuth_deg};
-  m.scene = PlaceOnStage(*req.stage, {&candidate, 1});
+  m.scene = PlaceOnStage(*req.stage, PlacementsOf(req));
   m.scene.settings.samplesPerPixel = 1;
   if (auto o = m.scene.camera.Project(req.pose.ground)) {
     m.origin = *o;

@@ -14,8 +14,16 @@ Conditions ParseConditions(const JsonReader& j) {
   c.scene = ParseSceneDescription(j, {"search", "psf", "camera_response"}, /*allowObjects=*/true);
   if (j.Has("search")) {
     const JsonReader s = j["search"];
-    s.CheckKeys({"azimuth_step_deg", "azimuth_range_deg", "region", "max_instances"});
+    s.CheckKeys({"azimuth_step_deg", "azimuth_range_deg", "region", "max_instances", "fixed_content"});
     if (s.Has("max_instances")) c.search.maxInstances = s["max_instances"].IntIn(1, kMaxInstances);
+    if (s.Has("fixed_content")) {
+      const std::string f = s["fixed_content"].String();
+      if (f != "masked" && f != "carried") s["fixed_content"].Fail("must be \"masked\" or \"carried\"");
+      c.search.carryFixedContent = f == "carried";
+      // Carried content moves with the one candidate; several instances each need it still.
+      if (c.search.carryFixedContent && c.search.maxInstances > 1)
+        s["fixed_content"].Fail("\"carried\" needs max_instances 1 (several instances keep the content still)");
+    }
     if (s.Has("azimuth_step_deg")) {
       const double st = s["azimuth_step_deg"].Number();
       if (!(st >= 0.1 && st <= 180)) s["azimuth_step_deg"].Fail(fmt::format("must be in [0.1, 180], got {}", st));

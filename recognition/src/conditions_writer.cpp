@@ -25,6 +25,8 @@ std::string ConditionsToJson(const Conditions& c, const SceneWriteOptions& optio
   if (!same(s.azimuthFrom_deg, dflt.azimuthFrom_deg) || !same(s.azimuthTo_deg, dflt.azimuthTo_deg))
     search["azimuth_range_deg"] = {s.azimuthFrom_deg, s.azimuthTo_deg};
   if (s.region) search["region"] = {s.region->x, s.region->y, s.region->width, s.region->height};
+  if (s.maxInstances != dflt.maxInstances) search["max_instances"] = s.maxInstances;
+  if (s.carryFixedContent) search["fixed_content"] = "carried";
 
   SceneWriteOptions o = options;
   if (!search.empty()) o.extraMembers.emplace_back("search", search.dump());

@@ -446,4 +446,49 @@ TEST_F(RecognizeCli, SeveralPartsAreEachReportedOnceWithTheirPoses) {
   }
 }
 
+// search.fixed_content is "masked" or "carried"; "carried" moves the content with the one candidate, so it
+// cannot go with several instances: both mistakes are bad input naming the key.
+TEST_F(RecognizeCli, FixedContentModeIsCheckedAgainstMaxInstances) {
+  MakePhoto(PhotoScene(45));
+  for (const auto& [mode, instances] : std::vector<std::pair<std::string, int>>{{"moving", 1}, {"carried", 3}}) {
+    SCOPED_TRACE(mode);
+    nlohmann::json cond = nlohmann::json::parse(Conditions(45));
+    cond["search"]["fixed_content"] = mode;
+    cond["search"]["max_instances"] = instances;
+    Write("cond.json", cond.dump());
+    const std::string line = BadInput(Recognize());
+    EXPECT_CONTAINS(line, "search.fixed_content");
+  }
+}
+
+// Carried fixed content is in the candidate's frame and slides with every reference: a bracket with a
+// fixture rigidly 65 mm beside it (as a landmark among its site's buildings), the conditions stating the
+// fixture relative to the bracket — the bracket is found with its pose, the fixture never reported.
+TEST_F(RecognizeCli, CarriedFixedContentMovesWithTheCandidate) {
+  const nlohmann::json fixture = {{"name", "fixture"},
+                                  {"csg", {{"box", {{"min", {-0.012, -0.03, 0}}, {"max", {0.012, 0.03, 0.06}}}}}}};
+  const double az = 30, a = az * M_PI / 180;
+  const double px = 0.02, py = -0.01;  // the bracket's place in the photo
+  nlohmann::json scene = nlohmann::json::parse(Conditions(45, 320, 240));
+  scene.erase("search");
+  scene["objects"] = {
+      {{"model", kParts + "bracket.json"}, {"position", {px, py, 0}}, {"azimuth_deg", az}},
+      {{"model", fixture}, {"position", {px + 0.065 * std::cos(a), py + 0.065 * std::sin(a), 0}}, {"azimuth_deg", az}}};
+  scene["render"] = {{"samples_per_pixel", 4}};
+  MakePhoto(scene.dump());
+  nlohmann::json cond = nlohmann::json::parse(Conditions(45, 320, 240));
+  cond["search"]["fixed_content"] = "carried";
+  cond["objects"] = {{{"model", fixture}, {"position", {0.065, 0, 0}}, {"azimuth_deg", 0}}};
+  Write("cond.json", cond.dump());
+  const RunResult r = Recognize({kParts + "cube.json", kParts + "bracket.json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(std::ifstream(dir_ / "out.json"));
+  EXPECT_TRUE(j["detected"].get<bool>());
+  EXPECT_EQ(j["type"], "bracket");
+  EXPECT_LT(std::fabs(std::remainder(j["azimuth_deg"].get<double>() - az, 360.0)), 1.0) << j["azimuth_deg"];
+  EXPECT_NEAR(j["position_world"][0].get<double>(), px, 0.001);
+  EXPECT_NEAR(j["position_world"][1].get<double>(), py, 0.001);
+  for (const auto& c : j["candidates"]) EXPECT_NE(c["type"], "fixture");
+}
+
 }  // namespace

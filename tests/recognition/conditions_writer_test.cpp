@@ -34,6 +34,8 @@ std::vector<std::string> ConditionsDifferences(const Conditions& a, const Condit
     d.Int("search.region.width", a.search.region->width, b.search.region->width);
     d.Int("search.region.height", a.search.region->height, b.search.region->height);
   }
+  d.Int("search.maxInstances", a.search.maxInstances, b.search.maxInstances);
+  d.Int("search.carryFixedContent", a.search.carryFixedContent, b.search.carryFixedContent);
   if (d.Both("psfSigma_px", a.psfSigma_px, b.psfSigma_px)) d.Num("psfSigma_px", *a.psfSigma_px, *b.psfSigma_px);
   d.Int("response.kind", int(a.response.kind), int(b.response.kind));
   d.Num("response.gamma", a.response.gamma, b.response.gamma);
@@ -74,6 +76,8 @@ TEST(ConditionsWriter, RandomConditionsRoundTripExactly) {
       c.search.region =
           cv::Rect(x, y, rng.UniformInt(1, c.scene.camera.width - x), rng.UniformInt(1, c.scene.camera.height - y));
     }
+    if (rng.Uniform() < 0.5) c.search.maxInstances = rng.UniformInt(1, kMaxInstances);
+    c.search.carryFixedContent = c.search.maxInstances == 1 && rng.Uniform() < 0.5;
     if (rng.Uniform() < 0.5) c.psfSigma_px = rng.Uniform(0, 50);
     c.response.kind = static_cast<CameraResponse::Kind>(rng.UniformInt(0, 3));
     if (c.response.kind == CameraResponse::Kind::kGamma) c.response.gamma = rng.Uniform(0.2, 5);

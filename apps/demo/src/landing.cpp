@@ -136,9 +136,19 @@ std::vector<LoadedModel> LoadLandmark(const LandingOptions& o) {
   return models;
 }
 
+// The site's other buildings (LandingOptions::surroundingsFile), or null.
+std::shared_ptr<const Model> LoadSurroundings(const LandingOptions& o) {
+  if (!o.surroundings) return nullptr;
+  std::string file = o.surroundingsFile;
+  if (file.empty() && o.landmarkFile.empty()) file = DefaultSurroundingsFile();
+  if (file.empty()) return nullptr;
+  return std::make_shared<Model>(LoadModel(file));
+}
+
 // What stays fixed over the approach: the landmark, the image size, the aim point, the glide path, the sun.
 struct Approach {
-  std::vector<LoadedModel> models;  // the landmark
+  std::vector<LoadedModel> models;            // the landmark
+  std::shared_ptr<const Model> surroundings;  // the site's other buildings (fixed content), or null
   int W = 0, H = 0;
   Vec3 landmark, aim;
   double tanGlide = 0;
@@ -201,6 +211,14 @@ Conditions FrameConditions(const LandingOptions& o, const Approach& a, const Vec
   ground.material.albedo = Rgb(kGroundAlbedo);
   cond.scene.ground = ground;
   cond.psfSigma_px = kNominalPsf_px;
+  // The site map's other buildings: known, always there — fixed content of every reference.
+  // They stand where the site map says, rigid with the landmark: the landmark's image offset is the
+  // camera's error and they share it, so they are carried with every reference, in the landmark's frame
+  // (conditions.h carryFixedContent).
+  if (a.surroundings) {
+    cond.scene.objects.push_back(PlacedModel{a.surroundings, Vec3(0.0), 0.0});
+    cond.search.carryFixedContent = true;
+  }
   const Camera priorCam(cond.scene.camera);
   cond.search.azimuthFrom_deg = cond.search.azimuthTo_deg = 0.0;
   cond.search.fullCircle = false;
@@ -216,7 +234,9 @@ cv::Mat SimulateFramePhoto(const Conditions& cond, const Approach& a, const Vec3
   scene.file = "landing.photo.json";
   scene.camera = CameraAt(truth, prior, a.aim, a.W, a.H, hfov_deg);
   scene.tau0 = kActualTau0;
+  scene.objects.clear();  // the conditions' carried surroundings are in the landmark's frame
   scene.objects.push_back(PlacedModel{a.models[0].model, a.landmark, 0.0});
+  if (a.surroundings) scene.objects.push_back(PlacedModel{a.surroundings, a.landmark, 0.0});
   PhotoChain chain;
   chain.psfSigma_px = kActualPsf_px;
   chain.sensor.noiseSigma = kReadNoise;
@@ -390,6 +410,10 @@ std::optional<Vec3> FixFromBearing(const Camera& attitude, const Vec2& px, const
 
 std::string DefaultLandmarkFile() { return std::string(ETALON_DEMO_MODELS_DIR) + "/landmarks/power_plant.json"; }
 
+std::string DefaultSurroundingsFile() {
+  return std::string(ETALON_DEMO_MODELS_DIR) + "/landmarks/power_plant_surroundings.json";
+}
+
 void ValidateLandingOptions(const LandingOptions& o) {
   if (o.frames < 1 || o.frames > 1000)
     throw InputError("", "--frames", fmt::format("must be in [1, 1000], got {}", o.frames));
@@ -410,13 +434,16 @@ void ValidateLandingOptions(const LandingOptions& o) {
 LandingSummary RunLanding(const LandingOptions& o, std::ostream& log) {
   ValidateLandingOptions(o);
   std::vector<LoadedModel> models = LoadLandmark(o);
+  std::shared_ptr<const Model> surroundings = LoadSurroundings(o);
   const std::filesystem::path out = PrepareDemoOutputs(o.outDir, o.pictures);
-  const Approach a = MakeApproach(o, std::move(models));
+  Approach a = MakeApproach(o, std::move(models));
+  a.surroundings = std::move(surroundings);
   log << fmt::format(
-      "landing approach: {} frames from {:.1f} to {:.1f} km, {:g} deg glide path; landmark {} at ({:g}, {:g}) m; "
+      "landing approach: {} frames from {:.1f} to {:.1f} km, {:g} deg glide path; landmark {} at ({:g}, {:g}) m{}; "
       "sun at {:g} N {:g} E, {}\n",
       o.frames, o.fromDistance_m * 1e-3, o.toDistance_m * 1e-3, o.glideSlope_deg, a.models[0].model->name,
-      o.landmarkX_m, o.landmarkY_m, kLatitude_deg, kLongitude_deg, kTime);
+      o.landmarkX_m, o.landmarkY_m, a.surroundings ? " among the site's other buildings (fixed content)" : "",
+      kLatitude_deg, kLongitude_deg, kTime);
 
   LandingSummary s;
   std::string fixes;

@@ -22,6 +22,7 @@ void Search::ConfirmAt(Candidate& c, double radius_px) {
   rq.psfSigma_px = psfSigma_px_;
   rq.margin_px = 3;
   rq.skyTwin = fitLight_;  // the sky-only twin from the same node samples (photometric_fit.h)
+  rq.carried = carried_;
   ReferenceSynthesizer synthesizer(rq);
   for (int level = std::min(coarsestLevel_, 2); level >= 1; --level) synthesizer.Level(level);
   Reference ref = synthesizer.Level(0);

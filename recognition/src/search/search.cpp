@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
+#include <utility>
 
 #include "etalon/core/error.h"
 #include "etalon/pyramid/image_pyramid.h"
@@ -36,6 +37,9 @@ Search::Search(const cv::Mat& photo, int bitDepth, const Conditions& conditions,
   stage_ = BuildStage(sd);
   groundZ_ = sd.ground->height;
   fitLight_ = options.photometricFit && stage_.lighting.sun.has_value();
+  // Carried fixed content goes with each reference's candidate (ReferenceRequest::carried) instead: the
+  // stage keeps none, so nothing of the photo is left out for it.
+  if (conditions.search.carryFixedContent) carried_ = std::exchange(stage_.fixedObjects, {});
   baseFixed_ = stage_.fixedObjects.size();
 }
 
@@ -154,6 +158,7 @@ void Search::MeasureShapes() {
       rq.level = level;
       rq.margin_px = 2 << level;
       rq.includeShadow = false;
+      rq.carried = carried_;
       const Reference ref = Render(rq);
       const double pixel = std::ldexp(1.0, level);
       s = MeasureShape(ref.objectMask, pixel,
@@ -249,6 +254,10 @@ MatchSupport Search::SupportAt(int level) const {
 }
 
 void Search::MaskFixedShadow(Reference& ref, int level) const {
+  if (conditions_.search.carryFixedContent) {
+    ref.fixedMask.release();  // carried: the fixed content is the template's own (conditions.h)
+    return;
+  }
   if (fixedShadow_.empty() || ref.image.empty() || static_cast<size_t>(level) >= fixedShadow_.size()) return;
   const int s = 1 << level;
   const cv::Mat& fs = fixedShadow_[static_cast<size_t>(level)];
@@ -297,6 +306,7 @@ Reference Search::RenderAt(int model, const Pose& pose, int level, int samplesPe
   rq.samplesPerSide = samplesPerSide;
   rq.psfSigma_px = psfSigma_px_;
   rq.margin_px = 3 << level;
+  rq.carried = carried_;
   return Render(rq);
 }
 

@@ -103,7 +103,8 @@ class Search {
   // template's own support grown by options_.supportMargin_px plus twice the level's blur.
   MatchSupport SupportAt(int level) const;
   // Adds the fixed content's shadow on the ground (outside the candidate) to a level's reference's
-  // fixedMask: both are left out of the correlation (reference_match.cpp).
+  // fixedMask: both are left out of the correlation (reference_match.cpp). Carried fixed content
+  // (SearchSpec::carryFixedContent) is part of the template instead: the fixedMask is dropped.
   void MaskFixedShadow(Reference& ref, int level) const;
   // Re-renders the candidate at the ground point its match implies and re-matches it within radius_px —
   // with `fitLight` and the photometric fit on, through MatchAndFit with the reference's sky-only twin.
@@ -152,6 +153,7 @@ class Search {
   // Several instances: the stage's own fixed content (the first baseFixed_ of stage_.fixedObjects; the
   // instances found follow it) and the instances found, best first.
   size_t baseFixed_ = 0;
+  std::vector<PlacedModel> carried_;  // SearchSpec::carryFixedContent: the fixed content, in the candidate's frame
   struct Found {
     Candidate instance;
     std::optional<Candidate> runnerUp;  // the type decision of the search that found it

@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <memory>
 #include <opencv2/core.hpp>
+#include <span>
+#include <vector>
 
 #include "etalon/renderer/render_stats.h"
 #include "etalon/renderer/stage.h"
@@ -29,7 +31,14 @@ struct ReferenceRequest {
   // the same primary rays (the recogniser's photometric fit). ReferenceSynthesizer honours it too (its
   // reused and interpolated nodes follow the sunlit image's decisions).
   bool skyTwin = false;
+  // Known content rigid with the candidate (a landmark's site buildings): each placed in the pose's frame —
+  // at pose.ground + R(azimuth)·position, turned by azimuth + its own — after the candidate (ids 3, 4, …,
+  // before the stage's fixed content). The models outlive the reference.
+  std::span<const PlacedModel> carried;
 };
+
+// The candidate (placement 0) and the request's carried content, placed at the request's pose.
+std::vector<Placement> PlacementsOf(const ReferenceRequest& req);
 
 // The candidate's id in a reference's scene: placement 0 (the stage's fixed content follows it, ids 3, 4, …;
 // 0 is nothing, 1 the ground).

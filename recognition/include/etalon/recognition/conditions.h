@@ -22,6 +22,13 @@ struct SearchSpec {
   bool fullCircle = true;
   std::optional<cv::Rect> region;  // where the object's origin may project (full-res px); absent: the whole photo
   int maxInstances = 1;            // search.max_instances: how many objects may be reported (1 … kMaxInstances)
+  // search.fixed_content: how the known fixed content (the conditions' objects) relates to the candidate.
+  // "masked" (false, the default): it stands still while the candidate may be anywhere (a fixture on a
+  // belt) — it is left out of the correlation on both sides. "carried" (true): it is rigid with the
+  // candidate — the candidate's world place is known and its image offset is the camera's error (a landmark
+  // among its site's buildings) — so the objects' positions and azimuths are in the candidate's frame
+  // (origin and azimuth), every reference places them with its candidate and correlates them with it.
+  bool carryFixedContent = false;
 };
 
 inline constexpr int kMaxInstances = 64;

@@ -22,6 +22,12 @@ namespace etalon::demo {
 struct LandingOptions {
   std::string outDir = "out/landing";
   std::string landmarkFile;  // empty: models/landmarks/power_plant.json of the source tree
+  // The site's other buildings around the landmark, in the landmark's frame (placed at its origin): in the
+  // photo and, known from the site map, in the conditions as fixed content (they hide and shade the
+  // landmark in every reference; never reported). Empty: models/landmarks/power_plant_surroundings.json
+  // for the default landmark, none for another; surroundings = false: none.
+  std::string surroundingsFile;
+  bool surroundings = true;
   int frames = 10;
   std::uint64_t seed = 1;
   double fromDistance_m = 6000, toDistance_m = 1500;  // along-track distance to the threshold, first/last frame
@@ -67,6 +73,8 @@ std::optional<Vec3> FixFromBearing(const Camera& attitude, const Vec2& px, const
 
 // Default landmark model file (the source tree's models/landmarks/power_plant.json).
 std::string DefaultLandmarkFile();
+// The default landmark's surroundings (models/landmarks/power_plant_surroundings.json).
+std::string DefaultSurroundingsFile();
 
 // Runs the approach: writes outDir/fixes.jsonl, outDir/summary.json and (pictures) outDir/frame_NN.png
 // overlays, outDir/fix_error.png and outDir/photos/frame_NN.{png,conditions.json}; prints one line per frame
