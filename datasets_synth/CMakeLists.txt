@@ -1,11 +1,13 @@
 # Seeded synthetic photos with ground truth (docs/datasets.md).
 etalon_add_module(NAME datasets_synth
   SOURCES
+    src/capture_perturbation.cpp
     src/case_render.cpp
     src/cycles_export.cpp
     src/cycles_export_mesh.cpp
     src/cycles_export_run.cpp
     src/cycles_export_script.cpp
+    src/distractors.cpp
     src/external_process.cpp
     src/framing.cpp
     src/part_csg.cpp
@@ -18,6 +20,7 @@ etalon_add_module(NAME datasets_synth
     src/povray_export.cpp
     src/primitive_shapes.cpp
     src/random_parts.cpp
+    src/scene_layout.cpp
     src/sun_sampling.cpp
     src/synth.cpp
     src/synth_io.cpp

@@ -47,9 +47,30 @@ bool SameAnswer(const RecognitionResult& a, const RecognitionResult& b, const st
          glm::length(a.best.position_px - b.best.position_px) <= 1.5;
 }
 
+// A photo's reported instances and what each matched (its outcomes line, docs/cli.md).
+nlohmann::json InstancesJson(const std::vector<Candidate>& reports, const InstanceOutcome& io) {
+  nlohmann::json list = nlohmann::json::array();
+  for (size_t i = 0; i < reports.size(); ++i) {
+    const Candidate& c = reports[i];
+    const InstanceMatch& m = io.reports[i];
+    nlohmann::json r = {{"type", c.type},
+                        {"score", c.score},
+                        {"azimuth_deg", c.azimuth_deg},
+                        {"position_px", {c.position_px.x, c.position_px.y}},
+                        {"truth", m.truth >= 0 ? nlohmann::json(m.truth) : nlohmann::json(nullptr)}};
+    if (m.truth >= 0) {
+      r["azimuth_error_deg"] = m.azimuthError_deg;
+      r["position_error_px"] = m.positionError_px;
+    }
+    list.push_back(std::move(r));
+  }
+  return {{"truths", io.truths}, {"matched", io.Matched()}, {"reports", std::move(list)}};
+}
+
 // What the set's cases produced, in case order.
 struct Evaluation {
   std::vector<Outcome> outcomes, flatOutcomes;
+  std::vector<InstanceOutcome> instances;
   std::vector<RecognitionTiming> timings;
   std::vector<double> flatMs, cpuMs;
   int agree = 0, compared = 0;
@@ -94,6 +115,9 @@ void EvaluateCase(const EvaluateArgs& a, const SetIndexCase& c, const std::vecto
                          {"timing_ms", TimingJson(r.timing)},
                          {"coarsest_level", r.coarsestLevel},
                          {"references", r.timing.references}};
+  const InstanceOutcome io = ScoreInstances(r.instances, truth.instances);
+  e.instances.push_back(io);
+  line["instances"] = InstancesJson(r.instances, io);
   if (r.runnerUp) {
     line["margin"] = r.margin;
     line["runner_up"] = {{"type", r.runnerUp->type}, {"score", r.runnerUp->score}};
@@ -125,6 +149,7 @@ void EvaluateCase(const EvaluateArgs& a, const SetIndexCase& c, const std::vecto
 // the flat comparison.
 nlohmann::json SummaryJson(const Evaluation& e, bool compareFlat) {
   nlohmann::json j = MetricsJson(Summarize(e.outcomes));
+  j["instances"] = InstanceMetricsJson(SummarizeInstances(e.instances));
   auto median = [&](auto field) {
     std::vector<double> v;
     for (const RecognitionTiming& t : e.timings) v.push_back(static_cast<double>(field(t)));

@@ -208,10 +208,10 @@ int RunRender(const RenderArgs& a) {
 
   const ThreadLimit threadLimit(a.threads);
   const auto t0 = std::chrono::steady_clock::now();
-  // One file language: a conditions file renders as the scene it describes (its search, psf and
-  // camera_response keys are the recogniser's and are ignored here), with --add-object's models placed in it.
+  // One file language: a conditions file renders as the scene it describes (its search, psf, camera_response
+  // and uncertainty keys are the recogniser's and are ignored here), with --add-object's models placed in it.
   const JsonDocument doc = JsonDocument::Load(a.scene);
-  SceneDescription d = ParseSceneDescription(doc.Root(), {"search", "psf", "camera_response"});
+  SceneDescription d = ParseSceneDescription(doc.Root(), {"search", "psf", "camera_response", "uncertainty"});
   for (const std::string& spec : a.addObjects) d.objects.push_back(ParseAddObject(spec, d));
   if (a.width > 0 || a.height > 0) ResizeCamera(a, d.camera);
   const Scene scene = BuildScene(d);

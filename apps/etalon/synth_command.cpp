@@ -1,5 +1,6 @@
 // `etalon synth --out DIR [--count N] [--object-free M] [--seed S] [--width W --height H] [--models M.json ...]`:
-// writes a seeded set of synthetic conveyor photos with their conditions and ground truth (docs/datasets.md).
+// writes a seeded set of synthetic conveyor photos with their conditions and ground truth (docs/datasets.md);
+// `--scenes` several parts and distractors per photo.
 #include <fmt/format.h>
 
 #include <charconv>
@@ -33,6 +34,8 @@ struct SynthArgs {
   bool povray = false;
   bool cycles = false;
   std::string cyclesSamples;
+  bool scenes = false;
+  std::string parts, distractors, uncertainty, jpegFraction, distortionFraction;
   bool quiet = false;
 };
 
@@ -48,15 +51,33 @@ T ParseInteger(const std::string& text, const std::string& flag) {
   return value;
 }
 
-// "a,b" (or one number a: the range [a, a]).
-void ParseRange(const std::string& text, const std::string& flag, double& lo, double& hi) {
+// "a,b" (or one value a: the range [a, a]), each value read by parse(text, flag).
+template <class T, class Parse>
+void ParseRange(const std::string& text, const std::string& flag, T& lo, T& hi, Parse parse) {
   const size_t comma = text.find(',');
   if (comma == std::string::npos) {
-    lo = hi = ParseNumber(text, flag);
+    lo = hi = parse(text, flag);
     return;
   }
-  lo = ParseNumber(text.substr(0, comma), flag);
-  hi = ParseNumber(text.substr(comma + 1), flag);
+  lo = parse(text.substr(0, comma), flag);
+  hi = parse(text.substr(comma + 1), flag);
+}
+
+// "CAM_POS_M,CAM_ANGLE_DEG,FOCAL_REL,SUN_DEG": exactly four numbers.
+CaptureUncertainty ParseUncertainty(const std::string& text) {
+  std::vector<double> v;
+  size_t start = 0;
+  while (true) {
+    const size_t comma = text.find(',', start);
+    v.push_back(ParseNumber(text.substr(start, comma == std::string::npos ? std::string::npos : comma - start),
+                            "--uncertainty"));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  if (v.size() != 4)
+    throw InputError("", "--uncertainty",
+                     fmt::format("expected 4 numbers CAM_POS_M,CAM_ANGLE_DEG,FOCAL_REL,SUN_DEG, got {}", v.size()));
+  return {v[0], v[1], v[2], v[3]};
 }
 
 // The library names its options like the JSON index ("count", "psf_sigma_min", ...): name the flags instead.
@@ -77,7 +98,14 @@ const std::map<std::string, std::string>& FlagNames() {
                                                            {"tilt_max_deg", "--tilt-max"},
                                                            {"povray", "--povray"},
                                                            {"cycles", "--cycles"},
-                                                           {"cycles_samples", "--cycles-samples"}};
+                                                           {"cycles_samples", "--cycles-samples"},
+                                                           {"parts_min", "--parts"},
+                                                           {"parts_max", "--parts"},
+                                                           {"distractors_min", "--distractors"},
+                                                           {"distractors_max", "--distractors"},
+                                                           {"uncertainty", "--uncertainty"},
+                                                           {"jpeg_fraction", "--jpeg-fraction"},
+                                                           {"distortion_fraction", "--distortion-fraction"}};
   return names;
 }
 
@@ -116,10 +144,10 @@ int RunSynth(const SynthArgs& a) {
   if (!a.height.empty()) o.height = ParseInteger<int>(a.height, "--height");
   if (!a.supersample.empty()) o.supersample = ParseInteger<int>(a.supersample, "--supersample");
   if (!a.threads.empty()) o.threads = ParseInteger<int>(a.threads, "--threads");
-  if (!a.psfSigma.empty()) ParseRange(a.psfSigma, "--psf-sigma", o.psfSigmaMin, o.psfSigmaMax);
-  if (!a.noise.empty()) ParseRange(a.noise, "--noise", o.noiseMin, o.noiseMax);
+  if (!a.psfSigma.empty()) ParseRange(a.psfSigma, "--psf-sigma", o.psfSigmaMin, o.psfSigmaMax, ParseNumber);
+  if (!a.noise.empty()) ParseRange(a.noise, "--noise", o.noiseMin, o.noiseMax, ParseNumber);
   if (!a.sunElevation.empty())
-    ParseRange(a.sunElevation, "--sun-elevation", o.sunElevationMin_deg, o.sunElevationMax_deg);
+    ParseRange(a.sunElevation, "--sun-elevation", o.sunElevationMin_deg, o.sunElevationMax_deg, ParseNumber);
   if (!a.tiltMax.empty()) o.tiltMax_deg = ParseNumber(a.tiltMax, "--tilt-max");
   if (!a.placeTime.empty()) o.placeTimeSunFraction = ParseNumber(a.placeTime, "--place-time-fraction");
   o.modelFiles = a.models;
@@ -127,6 +155,15 @@ int RunSynth(const SynthArgs& a) {
   o.povray = a.povray;
   o.cycles = a.cycles;
   if (!a.cyclesSamples.empty()) o.cyclesSamples = ParseInteger<int>(a.cyclesSamples, "--cycles-samples");
+  o.scenes = a.scenes;
+  for (const auto& [text, flag] : {std::pair{&a.parts, "--parts"}, std::pair{&a.distractors, "--distractors"}})
+    if (!text->empty() && !a.scenes) throw InputError("", flag, "needs --scenes");
+  if (!a.parts.empty()) ParseRange(a.parts, "--parts", o.partsMin, o.partsMax, ParseInteger<int>);
+  if (!a.distractors.empty())
+    ParseRange(a.distractors, "--distractors", o.distractorsMin, o.distractorsMax, ParseInteger<int>);
+  if (!a.uncertainty.empty()) o.uncertainty = ParseUncertainty(a.uncertainty);
+  if (!a.jpegFraction.empty()) o.jpegFraction = ParseNumber(a.jpegFraction, "--jpeg-fraction");
+  if (!a.distortionFraction.empty()) o.distortionFraction = ParseNumber(a.distortionFraction, "--distortion-fraction");
   try {
     ValidateSynthOptions(o);
   } catch (const InputError& e) {
@@ -160,9 +197,10 @@ int RunSynth(const SynthArgs& a) {
     std::cout << bankLine;
     const int n = CaseCount(o);
     std::cout << fmt::format(
-        "wrote {} cases ({} with a part, {} object-free, {}x{}, seed {}) to {} in {:.1f} s "
+        "wrote {} cases ({} {}, {} {}, {}x{}, seed {}) to {} in {:.1f} s "
         "({:.2f} cases/s); index {}\n",
-        n, o.count, o.objectFree, o.width, o.height, o.seed, a.out, s, n / std::max(s, 1e-9),
+        n, o.count, o.scenes ? "scenes" : "with a part", o.objectFree,
+        o.scenes ? "with distractors only" : "object-free", o.width, o.height, o.seed, a.out, s, n / std::max(s, 1e-9),
         (std::filesystem::path(a.out) / "index.json").string());
   }
   return 0;
@@ -219,6 +257,26 @@ void AddSynthCommand(CLI::App& root, Action& action) {
               "lamp of 0.53 deg; exposure metered from the frame) instead of etalon; the same scenes, conditions,\n"
               "truth and photo chain (needs blender; slow)");
   c->add_option("--cycles-samples", args->cyclesSamples, "Cycles paths per pixel (default 64)")->type_name("N");
+  c->add_flag("--scenes", args->scenes,
+              "Scenes: each part case holds several parts of the bank (some touching or hiding each other) and\n"
+              "objects that are not in the bank on a textured belt; the object-free cases hold such objects only");
+  c->add_option("--parts", args->parts, "Scenes: range of the number of bank parts per case (default 2,4)")
+      ->type_name("MIN,MAX");
+  c->add_option("--distractors", args->distractors,
+                "Scenes: range of the number of objects not in the bank per case (default 0,3; at least 1 in a\n"
+                "case without parts)")
+      ->type_name("MIN,MAX");
+  c->add_option("--uncertainty", args->uncertainty,
+                "The conditions files state the camera and sun with Gaussian errors of these one-sigma sizes\n"
+                "(camera position m, camera angle deg, relative focal length, sun angle deg; the photos are\n"
+                "rendered with the true ones), and say them in \"uncertainty\" (default: exact)")
+      ->type_name("CAM_POS_M,CAM_ANGLE_DEG,FOCAL_REL,SUN_DEG");
+  c->add_option("--jpeg-fraction", args->jpegFraction,
+                "Share of photos written as JPEG (<id>.jpg, quality 80-95) instead of PNG (default 0)")
+      ->type_name("F");
+  c->add_option("--distortion-fraction", args->distortionFraction,
+                "Share of cases whose camera has lens distortion (camera.distortion k1, k2, p1, p2; default 0)")
+      ->type_name("F");
   c->add_flag("-q,--quiet", args->quiet, "Print nothing on success (no progress either)");
   c->callback([args, &action] { action = [args] { return RunSynth(*args); }; });
 }

@@ -40,6 +40,26 @@ bool InsideConvex(const std::vector<Vec2>& hull, const Vec2& p, double pad) {
   return true;
 }
 
+double ConvexSeparation(const std::vector<Vec2>& a, const std::vector<Vec2>& b) {
+  double best = -kInf;
+  // The gap along the outward normals of p's edges: q's nearest projection beyond p's farthest one.
+  auto alongEdgesOf = [&best](const std::vector<Vec2>& p, const std::vector<Vec2>& q) {
+    for (size_t i = 0; i < p.size(); ++i) {
+      const Vec2 e = p[(i + 1) % p.size()] - p[i];
+      const double len = glm::length(e);
+      if (!(len > 0)) continue;
+      const Vec2 n(e.y / len, -e.x / len);  // outward for a counter-clockwise polygon
+      double pHi = -kInf, qLo = kInf;
+      for (const Vec2& v : p) pHi = std::max(pHi, glm::dot(n, v));
+      for (const Vec2& v : q) qLo = std::min(qLo, glm::dot(n, v));
+      best = std::max(best, qLo - pHi);
+    }
+  };
+  alongEdgesOf(a, b);
+  alongEdgesOf(b, a);
+  return best;
+}
+
 double PolygonArea(const std::vector<Vec2>& poly) {
   double a = 0;
   for (size_t i = 0; i < poly.size(); ++i) {

@@ -125,7 +125,9 @@ const EtalonOiioApi& Oiio(const std::string& path) {
 
 }  // namespace
 
-void WriteImage(const std::string& path, const cv::Mat& image) {
+void WriteImage(const std::string& path, const cv::Mat& image, const ImageWriteOptions& options) {
+  ETALON_CHECK(options.jpegQuality >= 1 && options.jpegQuality <= 100,
+               fmt::format("WriteImage: JPEG quality {} outside [1, 100]", options.jpegQuality));
   int depth = 0;
   switch (image.depth()) {
     case CV_8U:
@@ -150,7 +152,7 @@ void WriteImage(const std::string& path, const cv::Mat& image) {
   WriteAtomically(path, [&](const std::string& tmp) {
     std::string err;
     if (light) {
-      err = ext == ".png" ? codec::WritePng(tmp, c) : codec::WriteJpeg(tmp, c);
+      err = ext == ".png" ? codec::WritePng(tmp, c) : codec::WriteJpeg(tmp, c, options.jpegQuality);
     } else {
       char buf[512] = "";
       if (oiio->write(tmp.c_str(), c.cols, c.rows, c.channels(), depth, c.data, buf, sizeof buf) != kEtalonOiioOk)

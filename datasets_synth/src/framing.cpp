@@ -17,14 +17,6 @@ namespace {
 
 constexpr int kMaxFramingAttempts = 5000;
 
-// The part's model-frame box, rotated and placed: its 8 corners bound the placed solid.
-std::array<Vec3, 8> PlacedCorners(const Bounds3& b, const Vec3& position, double azimuth_deg) {
-  const Affine w = PlacementTransform(position, azimuth_deg);
-  std::array<Vec3, 8> c;
-  for (int i = 0; i < 8; ++i) c[static_cast<size_t>(i)] = w.Apply(b.Corner(i));
-  return c;
-}
-
 // The larger side of the part's silhouette box in the image: rays on a grid over the projected model box
 // (cheap: a few thousand rays against one object, no ground).
 double SilhouetteSpan(const Model& model, const Vec3& position, double azimuth_deg, const Camera& cam, double x0,
@@ -45,28 +37,6 @@ double SilhouetteSpan(const Model& model, const Vec3& position, double azimuth_d
     }
   if (!(hx >= lx)) return 0.0;
   return std::max(hx - lx + dx, hy - ly + dy);  // + one cell: the sampled extent under-estimates by ~a cell
-}
-
-// Where the ray through pixel (x, y) meets the belt (z = 0); nullopt when it does not go down.
-std::optional<Vec3> OnBelt(const Camera& cam, double x, double y) {
-  const Vec3 d = cam.Direction(x, y);
-  if (!(d.z < -1e-9)) return std::nullopt;
-  return cam.position() + d * (-cam.position().z / d.z);
-}
-
-// Bounding box in pixels of projected points; false when a point is behind the camera.
-bool ProjectBox(const Camera& cam, const std::array<Vec3, 8>& pts, double& x0, double& y0, double& x1, double& y1) {
-  x0 = y0 = kInf;
-  x1 = y1 = -kInf;
-  for (const Vec3& p : pts) {
-    const auto q = cam.Project(p);
-    if (!q) return false;
-    x0 = std::min(x0, q->x);
-    y0 = std::min(y0, q->y);
-    x1 = std::max(x1, q->x);
-    y1 = std::max(y1, q->y);
-  }
-  return true;
 }
 
 // Fraction of the part's shadow shell (its box and the box swept along the sun onto the belt, §5.3) that
@@ -93,6 +63,33 @@ double ShadowInsideFraction(const Camera& cam, const std::array<Vec3, 8>& box, c
 }
 
 }  // namespace
+
+std::array<Vec3, 8> PlacedCorners(const Bounds3& b, const Vec3& position, double azimuth_deg) {
+  const Affine w = PlacementTransform(position, azimuth_deg);
+  std::array<Vec3, 8> c;
+  for (int i = 0; i < 8; ++i) c[static_cast<size_t>(i)] = w.Apply(b.Corner(i));
+  return c;
+}
+
+std::optional<Vec3> OnBelt(const Camera& cam, double x, double y) {
+  const Vec3 d = cam.Direction(x, y);
+  if (!(d.z < -1e-9)) return std::nullopt;
+  return cam.position() + d * (-cam.position().z / d.z);
+}
+
+bool ProjectBox(const Camera& cam, const std::array<Vec3, 8>& pts, double& x0, double& y0, double& x1, double& y1) {
+  x0 = y0 = kInf;
+  x1 = y1 = -kInf;
+  for (const Vec3& p : pts) {
+    const auto q = cam.Project(p);
+    if (!q) return false;
+    x0 = std::min(x0, q->x);
+    y0 = std::min(y0, q->y);
+    x1 = std::max(x1, q->x);
+    y1 = std::max(y1, q->y);
+  }
+  return true;
+}
 
 // Draws the camera pose, focal length and the part's position until the framing constraints hold.
 Framing DrawFraming(const SynthOptions& o, const Model& model, double azimuth_deg, const Vec3& toSun, Rng& rng,

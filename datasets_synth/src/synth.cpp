@@ -17,6 +17,7 @@
 
 #include "case_render.h"
 #include "case_values.h"
+#include "distractors.h"
 #include "etalon/core/atomic_file.h"
 #include "etalon/core/colour.h"
 #include "etalon/core/error.h"
@@ -28,11 +29,13 @@
 #include "etalon/datasets_synth/photo_chain.h"
 #include "etalon/datasets_synth/povray_export.h"
 #include "etalon/renderer/frame_pool.h"
+#include "etalon/renderer/model_io.h"
 #include "etalon/renderer/render.h"
 #include "etalon/renderer/scene_io.h"
 #include "etalon/renderer/scene_writer.h"
 #include "etalon/renderer/stage.h"
 #include "framing.h"
+#include "scene_layout.h"
 #include "sun_sampling.h"
 
 #ifndef ETALON_DEFAULT_MODELS_DIR
@@ -42,31 +45,54 @@
 namespace etalon {
 
 using synth::CyclesCaseOptions;
+using synth::DistractorBankSeed;
 using synth::DrawFraming;
+using synth::DrawSceneLayout;
 using synth::Framing;
+using synth::LayoutItem;
 using synth::MakeCameraSpec;
 using synth::Quantize;
 using synth::RenderStrips;
 using synth::RenderWithCycles;
 using synth::RenderWithPovray;
+using synth::SceneLayout;
 using synth::WrapDeg;
 
 struct SynthGenerator::Bank {
   std::vector<std::shared_ptr<const Model>> models;
+  std::uint64_t distractorBankSeed = 0;  // scenes: the random-part distractors' bank (distractors.h)
 };
 
 namespace {
 
 // Random streams of a case: one per concern, so that e.g. the number of sun-search attempts never shifts
 // the geometry, and the image size never shifts anything but the noise.
-enum Stream : std::uint64_t { kParams = 0, kNoise = 1, kSun = 2, kGeometry = 3 };
-enum Kind : std::uint64_t { kPartCase = 0, kEmptyCase = 1 };
+enum Stream : std::uint64_t {
+  kParams = 0,
+  kNoise = 1,
+  kSun = 2,
+  kGeometry = 3,
+  kLayout = 4,        // a scene's other parts, its distractors and their places
+  kBelt = 5,          // a scene's belt texture
+  kPerturbation = 6,  // the errors of the stated conditions
+  kPhotoFormat = 7,   // PNG or JPEG, and the JPEG quality
+  kLens = 8,          // lens distortion
+};
+enum Kind : std::uint64_t { kPartCase = 0, kEmptyCase = 1, kSceneCase = 2, kClutterCase = 3 };
 
 void CheckRange(double lo, double hi, const char* loName, const char* hiName, double min, double max) {
   if (!std::isfinite(lo) || !std::isfinite(hi)) throw InputError("", loName, "must be finite");
   if (lo < min) throw InputError("", loName, fmt::format("must be >= {}, got {}", min, lo));
   if (hi > max) throw InputError("", hiName, fmt::format("must be <= {}, got {}", max, hi));
   if (lo > hi) throw InputError("", loName, fmt::format("the range is reversed: minimum {} > maximum {}", lo, hi));
+}
+
+// An integer range [lo, hi] within [min, max], named `name` (the option "<name>_min"/"<name>_max").
+void CheckCountRange(int lo, int hi, const std::string& name, int min, int max) {
+  if (lo < min) throw InputError("", name + "_min", fmt::format("must be >= {}, got {}", min, lo));
+  if (hi > max) throw InputError("", name + "_max", fmt::format("must be <= {}, got {}", max, hi));
+  if (lo > hi)
+    throw InputError("", name + "_min", fmt::format("the range is reversed: minimum {} > maximum {}", lo, hi));
 }
 
 nlohmann::json Vec3Json(const Vec3& v) { return nlohmann::json::array({v.x, v.y, v.z}); }
@@ -112,6 +138,15 @@ void ValidateSynthOptions(const SynthOptions& o) {
   CheckRange(o.searchAzimuthStep_deg, o.searchAzimuthStep_deg, "search_azimuth_step_deg", "search_azimuth_step_deg",
              0.0, 360.0);
   if (o.threads < 0) throw InputError("", "threads", fmt::format("must be >= 0, got {}", o.threads));
+  if (o.sceneMaxInstances < 1 || o.sceneMaxInstances > 64)
+    throw InputError("", "scene_max_instances", fmt::format("must be in [1, 64], got {}", o.sceneMaxInstances));
+  CheckCountRange(o.partsMin, o.partsMax, "parts", 1, o.sceneMaxInstances);
+  CheckCountRange(o.distractorsMin, o.distractorsMax, "distractors", 0, 10);
+  CheckRange(o.closeFraction, o.closeFraction, "close_fraction", "close_fraction", 0.0, 1.0);
+  CheckRange(o.visibleMin, o.visibleMin, "visible_min", "visible_min", 0.0, 1.0);
+  if (o.uncertainty) ValidateCaptureUncertainty(*o.uncertainty);
+  CheckRange(o.jpegFraction, o.jpegFraction, "jpeg_fraction", "jpeg_fraction", 0.0, 1.0);
+  CheckRange(o.distortionFraction, o.distortionFraction, "distortion_fraction", "distortion_fraction", 0.0, 1.0);
 }
 
 std::string DefaultModelDir() {
@@ -137,6 +172,8 @@ std::vector<std::string> ResolveModelFiles(const SynthOptions& o) {
 int CaseCount(const SynthOptions& o) { return o.count + o.objectFree; }
 
 std::string CaseId(const SynthOptions& o, int index) {
+  if (o.scenes)
+    return index < o.count ? fmt::format("scene_{:05d}", index) : fmt::format("clutter_{:05d}", index - o.count);
   return index < o.count ? fmt::format("part_{:05d}", index) : fmt::format("empty_{:05d}", index - o.count);
 }
 
@@ -151,10 +188,13 @@ SynthGenerator::SynthGenerator(SynthOptions options) : options_(std::move(option
     if (m->bounds.hi.z <= 0) throw InputError(f, "csg", "the part lies below the belt (z <= 0); models stand on z = 0");
     bank->models.push_back(std::move(m));
   }
+  bank->distractorBankSeed = DistractorBankSeed(options_.seed, bank->models, options_.randomBank);
   bank_ = std::move(bank);
 }
 
 SynthGenerator::~SynthGenerator() = default;
+
+std::uint64_t SynthGenerator::distractorBankSeed() const { return bank_->distractorBankSeed; }
 
 namespace {
 
@@ -192,9 +232,9 @@ SunSpec CaseSun(const CaseDraw& c, Rng& sunRng) {
   return SunFromPlaceAndTime(observer, s.time, "sun.");
 }
 
-// The conditions of the case (a scene without objects) and its file's text.
-SceneDescription CaseConditions(const SynthOptions& o, const CaseDraw& c, const SunSpec& sun, const Framing& fr,
-                                int index, const std::string& id, std::string& fileText) {
+// The true capture conditions of the case (a scene without objects, a plain belt).
+SceneDescription CaseCapture(const SynthOptions& o, const CaseDraw& c, const SunSpec& sun, const Framing& fr,
+                             const std::string& id) {
   CameraSpec camSpec = MakeCameraSpec(fr.eye, fr.aim, o.width, o.height, 1.0);
   camSpec.hfov_deg = fr.hfov_deg;
   SceneDescription cond;
@@ -207,13 +247,49 @@ SceneDescription CaseConditions(const SynthOptions& o, const CaseDraw& c, const 
   belt.height = 0.0;
   belt.material.albedo = Rgb(c.groundAlbedo);
   cond.ground = belt;
+  return cond;
+}
+
+// The conditions file's text: the stated conditions, the search, the stated uncertainty.
+std::string ConditionsText(const SynthOptions& o, const SceneDescription& cond, int index, const std::string& id) {
   SceneWriteOptions file;
   file.extraMembers.emplace_back(
       "_generator", nlohmann::json(fmt::format("etalon synth, seed {}, case {} ({})", o.seed, index, id)).dump());
-  if (o.searchAzimuthStep_deg > 0)
-    file.extraMembers.emplace_back("search", nlohmann::json{{"azimuth_step_deg", o.searchAzimuthStep_deg}}.dump());
-  fileText = SceneDescriptionToJson(cond, file);
-  return cond;
+  nlohmann::json search = nlohmann::json::object();
+  if (o.searchAzimuthStep_deg > 0) search["azimuth_step_deg"] = o.searchAzimuthStep_deg;
+  if (o.scenes) search["max_instances"] = o.sceneMaxInstances;
+  if (!search.empty()) file.extraMembers.emplace_back("search", search.dump());
+  if (o.uncertainty) {
+    const CaptureUncertainty& u = *o.uncertainty;
+    file.extraMembers.emplace_back("uncertainty", nlohmann::json{{"camera_position_m", u.cameraPosition_m},
+                                                                 {"camera_angle_deg", u.cameraAngle_deg},
+                                                                 {"focal_rel", u.focalRel},
+                                                                 {"sun_angle_deg", u.sunAngle_deg}}
+                                                      .dump());
+  }
+  return SceneDescriptionToJson(cond, file);
+}
+
+// OpenCV's model, coefficients uniform in ranges a real industrial lens may show (docs/datasets.md).
+LensDistortion DrawLensDistortion(Rng& lens) {
+  LensDistortion d;
+  d.k1 = Quantize(lens.Uniform(-0.25, 0.15), 6);
+  d.k2 = Quantize(lens.Uniform(-0.05, 0.05), 6);
+  d.p1 = Quantize(lens.Uniform(-0.002, 0.002), 6);
+  d.p2 = Quantize(lens.Uniform(-0.002, 0.002), 6);
+  return d;
+}
+
+// A scene's belt: fBm noise between albedos g (1 ∓ c), whose mean is the plain belt's albedo g; the feature
+// size log-uniform in [5, 50] mm, the contrast c uniform in [0.1, 0.4] (less where g (1 + c) would exceed 1).
+nlohmann::json DrawBeltTexture(double groundAlbedo, Rng& belt) {
+  const double contrast = std::min(belt.Uniform(0.1, 0.4), (1.0 - groundAlbedo) / std::max(groundAlbedo, 1e-9));
+  const double size = Quantize(std::exp(belt.Uniform(std::log(0.005), std::log(0.05))), 5);
+  const int octaves = belt.UniformInt(3, 5);
+  const int seed = belt.UniformInt(0, 1 << 30);
+  const double dark = Quantize(groundAlbedo * (1.0 - contrast), 5);
+  return {{"type", "noise"},    {"size", size}, {"albedo", dark}, {"albedo2", Quantize(2 * groundAlbedo - dark, 5)},
+          {"octaves", octaves}, {"seed", seed}};
 }
 
 struct CasePhoto {
@@ -222,26 +298,38 @@ struct CasePhoto {
   SunSpec sun;
 };
 
-// Renders the conditions with the part placed (unless object-free) and simulates the camera: the photo chain
-// of photo_chain.h after a render with a border of the blur kernel's radius (the blur sees real scene there).
-CasePhoto RenderCasePhoto(const SynthOptions& o, const SceneDescription& cond, const CaseDraw& c,
-                          const std::shared_ptr<const Model>& model, bool placed, const Vec3& position,
-                          const std::string& id, Rng& noise) {
-  SceneDescription d = cond;
+// Renders the scene (the true capture with the objects placed) and simulates the camera: the photo chain of
+// photo_chain.h after a render with a border of the blur kernel's radius (the blur sees real scene there).
+// The exposure is set for a surface of `exposed`'s albedo.
+CasePhoto RenderCasePhoto(const SynthOptions& o, const SceneDescription& rendered, const CaseDraw& c,
+                          const Model& exposed, const std::string& id, Rng& noise) {
+  SceneDescription d = rendered;
   const Camera camera(d.camera);
-  const double albedo = std::max(Luminance(model->materials[0].albedo), 0.05);
-  if (placed) d.objects.push_back(PlacedModel{model, position, c.azimuth});
+  const double albedo = std::max(Luminance(exposed.materials[0].albedo), 0.05);
   d.settings.shadows = true;
   d.settings.samplesPerPixel = o.supersample * o.supersample;
   const int pad = GaussianKernelRadius(c.psfSigma);
-  d.camera =
-      MakeCameraSpec(d.camera.position, d.camera.lookAt, o.width + 2 * pad, o.height + 2 * pad, camera.focal_px());
+  // The same camera over the larger frame: the focal length and the principal point (the centre) stay.
+  d.camera.width = o.width + 2 * pad;
+  d.camera.height = o.height + 2 * pad;
+  d.camera.hfov_deg = Degrees(2.0 * std::atan(0.5 * d.camera.width / camera.focal_px()));
   const Scene scene = BuildScene(d);
   const RenderOutput r = RenderStrips(scene, o.threads);
   const cv::Rect inner(pad, pad, o.width, o.height);
-  cv::Mat radiance = o.povray ? RenderWithPovray(scene, o.supersample, id) : r.radiance;
-  if (o.cycles)
-    radiance = RenderWithCycles(scene, CyclesCaseOptions(o.cyclesSamples, cond.tau0, o.seed, id), id).radiance;
+  cv::Mat radiance = r.radiance;
+  if (o.povray || o.cycles) {
+    // Neither exporter can say etalon's fBm texture: their belt is plain, of the texture's mean albedo.
+    std::optional<Scene> plain;
+    if (d.ground && d.ground->texture) {
+      SceneDescription p = d;
+      p.ground->texture.reset();
+      plain = BuildScene(p);
+    }
+    const Scene& exported = plain ? *plain : scene;
+    radiance = o.povray
+                   ? RenderWithPovray(exported, o.supersample, id)
+                   : RenderWithCycles(exported, CyclesCaseOptions(o.cyclesSamples, d.tau0, o.seed, id), id).radiance;
+  }
   const cv::Mat blurred = GaussianBlur(radiance, c.psfSigma)(inner);
   // Exposure: a surface of the part's albedo facing the sun (plus the full sky) maps to whiteLevel; Cycles'
   // photos are metered from the frame itself, as a camera would.
@@ -258,31 +346,108 @@ CasePhoto RenderCasePhoto(const SynthOptions& o, const SceneDescription& cond, c
   return out;
 }
 
-// The part's truth: where it is, how it is turned, and how much of it the photo shows.
-void PartTruth(const Model& model, const std::string& modelFile, const CaseDraw& c, const Framing& fr,
-               const Camera& camera, const cv::Mat& id, nlohmann::json& t) {
-  const auto px = camera.Project(fr.position);
-  ETALON_CHECK(px.has_value(), "the placed part is behind the camera");
+// The pixels of the id image that see object `value`: their count and box [x, y, w, h] ([] when none).
+void IdPixels(const cv::Mat& id, int value, nlohmann::json& count, nlohmann::json& box) {
   int visible = 0, x0 = id.cols, y0 = id.rows, x1 = -1, y1 = -1;
   for (int y = 0; y < id.rows; ++y)
     for (int x = 0; x < id.cols; ++x)
-      if (id.at<std::uint16_t>(y, x) == 2) {
+      if (id.at<std::uint16_t>(y, x) == value) {
         ++visible;
         x0 = std::min(x0, x);
         y0 = std::min(y0, y);
         x1 = std::max(x1, x);
         y1 = std::max(y1, y);
       }
+  count = visible;
+  box = visible > 0 ? nlohmann::json::array({x0, y0, x1 - x0 + 1, y1 - y0 + 1}) : nlohmann::json::array();
+}
+
+nlohmann::json ProjectionJson(const Camera& camera, const Vec3& p) {
+  const auto px = camera.Project(p);
+  ETALON_CHECK(px.has_value(), "a placed object is behind the camera");
+  return {px->x, px->y};
+}
+
+// The part's truth: where it is, how it is turned, and how much of it the photo shows.
+void PartTruth(const Model& model, const std::string& modelFile, const CaseDraw& c, const Framing& fr,
+               const Camera& camera, const cv::Mat& id, nlohmann::json& t) {
   t["type"] = model.name;
   t["model_file"] = modelFile;
   t["azimuth_deg"] = c.azimuth;
   t["symmetry_deg"] = model.symmetry_deg;
   t["position_world"] = Vec3Json(fr.position);
-  t["position_px"] = {px->x, px->y};
+  t["position_px"] = ProjectionJson(camera, fr.position);
   t["camera_distance_m"] = glm::length(fr.position - camera.position());
   t["span_px"] = fr.span_px;
-  t["visible_px"] = visible;
-  t["bbox_px"] = visible > 0 ? nlohmann::json::array({x0, y0, x1 - x0 + 1, y1 - y0 + 1}) : nlohmann::json::array();
+  IdPixels(id, 2, t["visible_px"], t["bbox_px"]);
+}
+
+nlohmann::json FootprintJson(const std::vector<Vec2>& footprint) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const Vec2& v : footprint) j.push_back({v.x, v.y});
+  return j;
+}
+
+// A scene's truth: every part (its instance: the keys of a part case, and how much of it the scene hides) and
+// every distractor; the top-level part keys are the first instance's.
+void SceneTruth(const SceneLayout& layout, const std::vector<std::string>& modelFiles, const Camera& camera,
+                const cv::Mat& id, nlohmann::json& t) {
+  nlohmann::json instances = nlohmann::json::array(), distractors = nlohmann::json::array();
+  int objectId = 2;
+  bool close = false;
+  for (const LayoutItem& p : layout.parts) {
+    nlohmann::json j = {{"type", p.model->name},
+                        {"model_file", modelFiles[static_cast<size_t>(p.bankIndex)]},
+                        {"azimuth_deg", p.azimuth_deg},
+                        {"symmetry_deg", p.model->symmetry_deg},
+                        {"position_world", Vec3Json(p.position)},
+                        {"position_px", ProjectionJson(camera, p.position)},
+                        {"camera_distance_m", glm::length(p.position - camera.position())},
+                        {"span_px", std::max(p.aloneBox.width, p.aloneBox.height)},
+                        {"visible_fraction", static_cast<double>(p.visiblePx) / p.alonePx},
+                        {"footprint_world", FootprintJson(p.footprint)}};
+    IdPixels(id, objectId++, j["visible_px"], j["bbox_px"]);
+    if (p.closeTo >= 0) {
+      j["close_to"] = p.closeTo;
+      j["placement"] = p.placement;
+    }
+    close = close || p.closeTo >= 0;
+    instances.push_back(std::move(j));
+  }
+  for (const LayoutItem& d : layout.distractors) {
+    nlohmann::json j = {{"kind", d.kind},
+                        {"name", d.model->name},
+                        {"azimuth_deg", d.azimuth_deg},
+                        {"position_world", Vec3Json(d.position)},
+                        {"position_px", ProjectionJson(camera, d.position)},
+                        {"footprint_world", FootprintJson(d.footprint)}};
+    IdPixels(id, objectId++, j["visible_px"], j["bbox_px"]);
+    distractors.push_back(std::move(j));
+  }
+  if (instances.empty()) {
+    t["type"] = nullptr;
+  } else {
+    for (const char* key : {"type", "model_file", "azimuth_deg", "symmetry_deg", "position_world", "position_px",
+                            "camera_distance_m", "span_px", "visible_px", "bbox_px"})
+      t[key] = instances[0][key];
+  }
+  t["instances"] = std::move(instances);
+  t["distractors"] = std::move(distractors);
+  t["close"] = close;
+}
+
+nlohmann::json PerturbationJson(const CapturePerturbation& p, const CameraSpec& trueCamera) {
+  return {{"camera_shift_m", Vec3Json(p.cameraShift_m)},
+          {"camera_rotation_deg", Vec3Json(p.cameraRotation_deg)},
+          {"camera_angle_deg", glm::length(p.cameraRotation_deg)},
+          {"focal_factor", p.focalFactor},
+          {"sun_rotation_deg", Vec3Json(p.sunRotation_deg)},
+          {"sun_angle_deg", glm::length(p.sunRotation_deg)},
+          {"true_camera",
+           {{"position", Vec3Json(trueCamera.position)},
+            {"look_at", Vec3Json(trueCamera.lookAt)},
+            {"up", Vec3Json(trueCamera.up)},
+            {"hfov_deg", *trueCamera.hfov_deg}}}};
 }
 
 }  // namespace
@@ -291,12 +456,11 @@ SynthCase SynthGenerator::Generate(int index) const {
   const SynthOptions& o = options_;
   ETALON_CHECK(index >= 0 && index < CaseCount(o), fmt::format("case index {} out of [0, {})", index, CaseCount(o)));
   const bool objectFree = index >= o.count;
-  const std::uint64_t kind = objectFree ? kEmptyCase : kPartCase;
+  const std::uint64_t kind =
+      o.scenes ? (objectFree ? kClutterCase : kSceneCase) : (objectFree ? kEmptyCase : kPartCase);
   const std::uint64_t k = static_cast<std::uint64_t>(objectFree ? index - o.count : index);
-  Rng params(StreamSeed(o.seed, kind, k, kParams));
-  Rng noise(StreamSeed(o.seed, kind, k, kNoise));
-  Rng sunRng(StreamSeed(o.seed, kind, k, kSun));
-  Rng geometry(StreamSeed(o.seed, kind, k, kGeometry));
+  auto stream = [&](Stream s) { return Rng(StreamSeed(o.seed, kind, k, s)); };
+  Rng params = stream(kParams), noise = stream(kNoise), sunRng = stream(kSun), geometry = stream(kGeometry);
   // An object-free case draws a part too: it frames the camera exactly like a part case, and is simply not
   // placed.
   const CaseDraw draw = DrawCase(o, static_cast<int>(bank_->models.size()), params);
@@ -307,23 +471,71 @@ SynthCase SynthGenerator::Generate(int index) const {
   SynthCase c;
   c.index = index;
   c.id = CaseId(o, index);
-  c.conditions = CaseConditions(o, draw, sun, fr, index, c.id, c.conditionsJson);
   c.searchAzimuthStep_deg = o.searchAzimuthStep_deg;
-  // Rendered from the values the file says (the writer reads them back bit for bit), with the part placed.
-  CasePhoto shot = RenderCasePhoto(o, c.conditions, draw, model, !objectFree, fr.position, c.id, noise);
+  const SceneDescription capture = [&] {
+    SceneDescription d = CaseCapture(o, draw, sun, fr, c.id);
+    Rng lens = stream(kLens);
+    if (lens.Uniform() < o.distortionFraction) d.camera.distortion = DrawLensDistortion(lens);
+    return d;
+  }();
+  const Camera camera(capture.camera);
+
+  // What the photo shows: the part, or a scene's parts and distractors on its textured belt.
+  c.rendered = capture;
+  std::optional<SceneLayout> layout;
+  nlohmann::json beltTexture;
+  if (o.scenes) {
+    LayoutItem first;
+    first.model = model;
+    first.bankIndex = draw.modelIndex;
+    first.position = fr.position;
+    first.azimuth_deg = draw.azimuth;
+    Rng layoutRng = stream(kLayout);
+    layout = DrawSceneLayout(o, bank_->models, bank_->distractorBankSeed, camera, objectFree ? nullptr : &first,
+                             layoutRng, index);
+    for (const auto* group : {&layout->parts, &layout->distractors})
+      for (const LayoutItem& it : *group)
+        c.rendered.objects.push_back(PlacedModel{it.model, it.position, it.azimuth_deg});
+    Rng belt = stream(kBelt);
+    beltTexture = DrawBeltTexture(draw.groundAlbedo, belt);
+    c.rendered.ground->texture =
+        ParseTexture(ReadJson(beltTexture, c.id + " belt", "ground.texture"), true, c.rendered.ground->material.albedo);
+  } else if (!objectFree) {
+    c.rendered.objects.push_back(PlacedModel{model, fr.position, draw.azimuth});
+  }
+
+  // What the conditions file says: the capture, its camera and sun perturbed when an uncertainty is stated.
+  c.conditions = capture;
+  std::optional<CapturePerturbation> perturbation;
+  if (o.uncertainty) {
+    Rng perturb = stream(kPerturbation);
+    perturbation = DrawCapturePerturbation(*o.uncertainty, sun.dirToSun, perturb);
+    c.conditions.camera = PerturbedCamera(capture.camera, *perturbation);
+    c.conditions.sun = PerturbedSun(sun, *perturbation);
+  }
+  c.conditionsJson = ConditionsText(o, c.conditions, index, c.id);
+
+  CasePhoto shot = RenderCasePhoto(o, c.rendered, draw, *model, c.id, noise);
   c.photo = std::move(shot.photo);
   c.clean = std::move(shot.clean);
+  Rng format = stream(kPhotoFormat);
+  const bool jpeg = format.Uniform() < o.jpegFraction;
+  if (jpeg) c.jpegQuality = format.UniformInt(80, 95);
+  c.photoFile = c.id + (jpeg ? ".jpg" : ".png");
 
   nlohmann::json& t = c.truth;
   t["id"] = c.id;
   t["index"] = index;
   t["seed"] = o.seed;
   t["object_free"] = objectFree;
-  if (objectFree)
+  if (layout)
+    SceneTruth(*layout, modelFiles_, camera, shot.id, t);
+  else if (objectFree)
     t["type"] = nullptr;
   else
-    PartTruth(*model, modelFiles_[static_cast<size_t>(draw.modelIndex)], draw, fr, Camera(c.conditions.camera), shot.id,
-              t);
+    PartTruth(*model, modelFiles_[static_cast<size_t>(draw.modelIndex)], draw, fr, camera, shot.id, t);
+  t["photo"] = c.photoFile;
+  if (jpeg) t["jpeg_quality"] = c.jpegQuality;
   t["psf_sigma_px"] = draw.psfSigma;
   t["noise_sigma"] = draw.noiseSigma;
   // The noise is independent per channel, so a grey conversion averages part of it away: this is its sigma in
@@ -336,7 +548,11 @@ SynthCase SynthGenerator::Generate(int index) const {
   t["sun_elevation_deg"] = shot.sun.elevation_deg;
   t["camera_tilt_deg"] = fr.tilt_deg;
   t["camera_azimuth_deg"] = fr.cameraAzimuth_deg;
+  if (const auto& d = capture.camera.distortion)
+    t["distortion"] = {{"k1", d->k1}, {"k2", d->k2}, {"p1", d->p1}, {"p2", d->p2}, {"k3", d->k3}};
+  if (perturbation) t["perturbation"] = PerturbationJson(*perturbation, capture.camera);
   t["ground_albedo"] = draw.groundAlbedo;
+  if (o.scenes) t["belt_texture"] = beltTexture;
   t["diffuse_ratio"] = draw.diffuseRatio;
   t["tau0"] = draw.tau0;
   t["renderer"] = o.povray ? "povray-radiosity" : o.cycles ? "cycles" : "etalon";

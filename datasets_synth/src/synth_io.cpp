@@ -16,15 +16,17 @@ void WriteJsonAtomic(const std::string& path, const nlohmann::json& j) { WriteFi
 
 void WriteCase(const SynthCase& c, const std::string& dir) {
   const std::filesystem::path d(dir);
-  // The photo last: a complete PNG implies its JSON files are complete too.
+  // The photo last: a complete photo implies its JSON files are complete too.
   WriteFileAtomically((d / (c.id + ".conditions.json")).string(), c.conditionsJson);
   WriteJsonAtomic((d / (c.id + ".truth.json")).string(), c.truth);
-  WriteImage((d / (c.id + ".png")).string(), c.photo);
+  ImageWriteOptions image;
+  if (c.jpegQuality > 0) image.jpegQuality = c.jpegQuality;
+  WriteImage((d / c.photoFile).string(), c.photo, image);
 }
 
 namespace {
 
-nlohmann::json OptionsJson(const SynthOptions& o) {
+nlohmann::json OptionsJson(const SynthOptions& o, std::uint64_t distractorBankSeed) {
   nlohmann::json j = {{"seed", o.seed},
                       {"count", o.count},
                       {"object_free", o.objectFree},
@@ -52,6 +54,20 @@ nlohmann::json OptionsJson(const SynthOptions& o) {
   if (o.randomBank)
     j["random_bank"] = {
         {"count", o.randomBank->count}, {"seed", o.randomBank->seed}, {"thin_parts", o.randomBank->thinParts}};
+  if (o.scenes)
+    j["scenes"] = {{"parts", {o.partsMin, o.partsMax}},
+                   {"distractors", {o.distractorsMin, o.distractorsMax}},
+                   {"distractor_bank_seed", distractorBankSeed},
+                   {"close_fraction", o.closeFraction},
+                   {"visible_min", o.visibleMin},
+                   {"max_instances", o.sceneMaxInstances}};
+  if (o.uncertainty)
+    j["uncertainty"] = {{"camera_position_m", o.uncertainty->cameraPosition_m},
+                        {"camera_angle_deg", o.uncertainty->cameraAngle_deg},
+                        {"focal_rel", o.uncertainty->focalRel},
+                        {"sun_angle_deg", o.uncertainty->sunAngle_deg}};
+  j["jpeg_fraction"] = o.jpegFraction;
+  j["distortion_fraction"] = o.distortionFraction;
   return j;
 }
 
@@ -69,12 +85,9 @@ nlohmann::json WriteSet(const SynthOptions& options, const std::string& dir, con
     tbb::parallel_for(0, n, [&](int i) {
       const SynthCase c = gen.Generate(i);
       WriteCase(c, dir);
-      entries[static_cast<size_t>(i)] = {{"id", c.id},
-                                         {"object_free", c.truth["object_free"]},
-                                         {"type", c.truth["type"]},
-                                         {"photo", c.id + ".png"},
-                                         {"conditions", c.id + ".conditions.json"},
-                                         {"truth", c.id + ".truth.json"}};
+      entries[static_cast<size_t>(i)] = {
+          {"id", c.id},           {"object_free", c.truth["object_free"]},   {"type", c.truth["type"]},
+          {"photo", c.photoFile}, {"conditions", c.id + ".conditions.json"}, {"truth", c.id + ".truth.json"}};
       if (caseWritten) caseWritten();
     });
   };
@@ -83,7 +96,7 @@ nlohmann::json WriteSet(const SynthOptions& options, const std::string& dir, con
   else
     run();
   nlohmann::json index = {{"generator", "etalon synth"},
-                          {"options", OptionsJson(options)},
+                          {"options", OptionsJson(options, gen.distractorBankSeed())},
                           {"models", gen.modelFiles()},
                           {"cases", entries}};
   WriteJsonAtomic((std::filesystem::path(dir) / "index.json").string(), index);

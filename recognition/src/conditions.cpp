@@ -11,7 +11,7 @@ Conditions ParseConditions(const JsonReader& j) {
   j.ExpectObject();
   // `objects` are known fixed content (a fixture on the belt, the buildings around a landmark): rendered
   // into every reference, never reported.
-  c.scene = ParseSceneDescription(j, {"search", "psf", "camera_response"}, /*allowObjects=*/true);
+  c.scene = ParseSceneDescription(j, {"search", "psf", "camera_response", "uncertainty"}, /*allowObjects=*/true);
   if (j.Has("search")) {
     const JsonReader s = j["search"];
     s.CheckKeys({"azimuth_step_deg", "azimuth_range_deg", "region", "max_instances"});
@@ -39,6 +39,17 @@ Conditions ParseConditions(const JsonReader& j) {
       if ((rr & img) != rr) r.Fail(fmt::format("must lie inside the {}x{} image", img.width, img.height));
       c.search.region = rr;
     }
+  }
+  if (j.Has("uncertainty")) {
+    const JsonReader u = j["uncertainty"];
+    u.CheckKeys({"camera_position_m", "camera_angle_deg", "focal_rel", "sun_angle_deg"});
+    Uncertainty v;
+    auto size = [&u](const char* key) { return u.Has(key) ? u[key].NonNegative() : 0.0; };
+    v.cameraPosition_m = size("camera_position_m");
+    v.cameraAngle_deg = size("camera_angle_deg");
+    v.focalRel = size("focal_rel");
+    v.sunAngle_deg = size("sun_angle_deg");
+    c.uncertainty = v;
   }
   if (j.Has("psf")) {
     const JsonReader p = j["psf"];

@@ -29,6 +29,12 @@ std::string ConditionsToJson(const Conditions& c, const SceneWriteOptions& optio
   SceneWriteOptions o = options;
   if (!search.empty()) o.extraMembers.emplace_back("search", search.dump());
   if (c.psfSigma_px) o.extraMembers.emplace_back("psf", nlohmann::json{{"sigma_px", *c.psfSigma_px}}.dump());
+  if (c.uncertainty)
+    o.extraMembers.emplace_back("uncertainty", nlohmann::json{{"camera_position_m", c.uncertainty->cameraPosition_m},
+                                                              {"camera_angle_deg", c.uncertainty->cameraAngle_deg},
+                                                              {"focal_rel", c.uncertainty->focalRel},
+                                                              {"sun_angle_deg", c.uncertainty->sunAngle_deg}}
+                                                   .dump());
   switch (c.response.kind) {
     case CameraResponse::Kind::kAuto:
       break;

@@ -92,4 +92,70 @@ TEST_F(EvaluateCli, AcceptsTheRecognizeKnobsAndLogsPlainProgress) {
   EXPECT_GT(maps, 0);
 }
 
+// A scene set end to end: synth --scenes with JPEG photos and stated uncertainty, then evaluate reads every
+// photo (PNG or JPEG) and every conditions file, and scores the instances: one outcomes line per case with
+// its reports and what they matched, and the set's instance metrics.
+TEST_F(EvaluateCli, ScoresTheInstancesOfAScenesSet) {
+  const std::string parts = std::string(ETALON_SOURCE_DIR) + "/models/parts/";
+  const RunResult s = RunEtalon({"synth",
+                                 "--scenes",
+                                 "--out",
+                                 "set",
+                                 "--count",
+                                 "2",
+                                 "--object-free",
+                                 "1",
+                                 "--seed",
+                                 "5",
+                                 "--width",
+                                 "160",
+                                 "--height",
+                                 "120",
+                                 "--supersample",
+                                 "1",
+                                 "--parts",
+                                 "2,2",
+                                 "--jpeg-fraction",
+                                 "0.5",
+                                 "--uncertainty",
+                                 "0.003,0.2,0.003,2",
+                                 "--models",
+                                 parts + "cube.json",
+                                 parts + "bracket.json",
+                                 "-q"},
+                                dir_);
+  ASSERT_EQ(s.code, 0) << s.err;
+  const nlohmann::json index = nlohmann::json::parse(std::ifstream(dir_ / "set" / "index.json"));
+  int jpegs = 0;
+  for (const auto& c : index["cases"]) {
+    const std::string photo = c["photo"].get<std::string>();
+    EXPECT_TRUE(std::filesystem::is_regular_file(dir_ / "set" / photo)) << photo;
+    jpegs += photo.size() > 4 && photo.substr(photo.size() - 4) == ".jpg";
+  }
+  const RunResult r = RunEtalon({"evaluate", "--set", "set", "-q", "--outcomes", "o.jsonl"}, dir_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(j.contains("instances")) << r.out;
+  const nlohmann::json& m = j["instances"];
+  EXPECT_EQ(m["photos"].get<int>(), 3);
+  EXPECT_EQ(m["truths"].get<int>(), 4);  // two parts in each of the two scenes
+  EXPECT_EQ(m["empty_photos"].get<int>(), 1);
+  EXPECT_LE(m["matched"].get<int>(), m["reported"].get<int>());
+  EXPECT_GE(m["f1"].get<double>(), 0.0);
+  EXPECT_LE(m["f1"].get<double>(), 1.0);
+  std::ifstream lines(dir_ / "o.jsonl");
+  std::string line;
+  int n = 0;
+  while (std::getline(lines, line)) {
+    const nlohmann::json o = nlohmann::json::parse(line);
+    ASSERT_TRUE(o.contains("instances")) << line;
+    EXPECT_EQ(o["instances"]["truths"].get<int>(), o["object_free"].get<bool>() ? 0 : 2) << line;
+    EXPECT_EQ(o["instances"]["reports"].size() >= static_cast<size_t>(o["instances"]["matched"].get<int>()), true);
+    ++n;
+  }
+  EXPECT_EQ(n, 3);
+  std::printf("scene set: %d of 3 photos JPEG; %d of 4 instances found, %d reported\n", jpegs, m["matched"].get<int>(),
+              m["reported"].get<int>());
+}
+
 }  // namespace

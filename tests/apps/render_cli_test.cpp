@@ -196,7 +196,7 @@ TEST_F(RenderCli, UnknownTopLevelKey) {
   EXPECT_EQ(
       BadInput(Render(std::string("{") + kCamera + R"(, "light": []})")),
       "scene.json: light: unknown key (expected one of: camera, sun, sky, atmosphere, ground, lights, render, clouds, "
-      "objects, search, psf, camera_response)");
+      "objects, search, psf, camera_response, uncertainty)");
 }
 
 TEST_F(RenderCli, UnknownKeyInsidePrimitive) {

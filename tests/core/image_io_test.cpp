@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <stdlib.h>
 
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -104,6 +105,32 @@ TEST_F(ImageIo, JpegReadsBackCloseWithoutOpenImageIO) {
   EXPECT_NEAR(p[0], 40 + 150, 6.0);
   EXPECT_NEAR(p[1], 200 - 20, 6.0);
   EXPECT_NEAR(p[2], 90, 6.0);
+  EXPECT_FALSE(OiioLoaded());
+}
+
+// ImageWriteOptions::jpegQuality reaches libjpeg: a noisy image at quality 80 is a smaller file and further from
+// the original than at the default 98, and still reads back as the same 8-bit RGB image within JPEG's error.
+TEST_F(ImageIo, JpegQualityIsTheOneAskedFor) {
+  cv::Mat img(64, 64, CV_8UC3);
+  cv::RNG rng(7);
+  rng.fill(img, cv::RNG::UNIFORM, 60, 190);
+  cv::Mat w;
+  img.convertTo(w, CV_32F);
+  double size[2], error[2];
+  const int quality[2] = {98, 80};
+  for (int k = 0; k < 2; ++k) {
+    const std::string file = Path("q" + std::to_string(quality[k]) + ".jpg");
+    WriteImage(file, img, ImageWriteOptions{quality[k]});
+    size[k] = static_cast<double>(fs::file_size(file));
+    int bits = 0;
+    const cv::Mat back = ReadImage(file, &bits);
+    EXPECT_EQ(bits, 8);
+    ASSERT_EQ(back.type(), CV_32FC3);
+    error[k] = cv::norm(w, back, cv::NORM_L2) / std::sqrt(static_cast<double>(w.total() * 3));
+  }
+  EXPECT_LT(size[1], 0.8 * size[0]) << "quality 80: " << size[1] << " bytes, 98: " << size[0];
+  EXPECT_GT(error[1], error[0]) << "rms error at 80: " << error[1] << ", at 98: " << error[0];
+  EXPECT_LT(error[1], 40.0);
   EXPECT_FALSE(OiioLoaded());
 }
 

@@ -1,8 +1,10 @@
 etalon_add_test(NAME datasets_synth_tests LABELS unit
   SOURCES
+    capture_perturbation_test.cpp
     cycles_export_test.cpp
     photo_chain_test.cpp
     random_parts_test.cpp
+    synth_scenes_test.cpp
     synth_test.cpp
   DEPS etalon::datasets_synth etalon::renderer nlohmann_json::nlohmann_json)
 # `synth --povray`: runs the external POV-Ray.

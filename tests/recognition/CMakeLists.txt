@@ -1,8 +1,10 @@
 etalon_add_test(NAME recognition_tests LABELS unit
   SOURCES
     abel_test.cpp
+    conditions_test.cpp
     correlation_test.cpp
     edge_photo.cpp
+    evaluation_test.cpp
     noise_test.cpp
     psf_model_test.cpp
     psf_test.cpp

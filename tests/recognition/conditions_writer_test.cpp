@@ -37,6 +37,12 @@ std::vector<std::string> ConditionsDifferences(const Conditions& a, const Condit
   if (d.Both("psfSigma_px", a.psfSigma_px, b.psfSigma_px)) d.Num("psfSigma_px", *a.psfSigma_px, *b.psfSigma_px);
   d.Int("response.kind", int(a.response.kind), int(b.response.kind));
   d.Num("response.gamma", a.response.gamma, b.response.gamma);
+  if (d.Both("uncertainty", a.uncertainty, b.uncertainty)) {
+    d.Num("uncertainty.cameraPosition_m", a.uncertainty->cameraPosition_m, b.uncertainty->cameraPosition_m);
+    d.Num("uncertainty.cameraAngle_deg", a.uncertainty->cameraAngle_deg, b.uncertainty->cameraAngle_deg);
+    d.Num("uncertainty.focalRel", a.uncertainty->focalRel, b.uncertainty->focalRel);
+    d.Num("uncertainty.sunAngle_deg", a.uncertainty->sunAngle_deg, b.uncertainty->sunAngle_deg);
+  }
   return d.list;
 }
 
@@ -77,6 +83,14 @@ TEST(ConditionsWriter, RandomConditionsRoundTripExactly) {
     if (rng.Uniform() < 0.5) c.psfSigma_px = rng.Uniform(0, 50);
     c.response.kind = static_cast<CameraResponse::Kind>(rng.UniformInt(0, 3));
     if (c.response.kind == CameraResponse::Kind::kGamma) c.response.gamma = rng.Uniform(0.2, 5);
+    if (rng.Uniform() < 0.5) {
+      Uncertainty u;
+      u.cameraPosition_m = rng.Uniform(0, 0.01);
+      u.cameraAngle_deg = rng.Uniform(0, 1);
+      u.focalRel = rng.Uniform(0, 0.01);
+      u.sunAngle_deg = rng.Uniform(0, 5);
+      c.uncertainty = u;
+    }
     const std::string text = ConditionsToJson(c);
     const std::vector<std::string> diff = ConditionsDifferences(c, ConditionsFromText(text, "c.json"));
     ASSERT_TRUE(diff.empty()) << "differences:" << Join(diff) << "\nwritten:\n" << text;

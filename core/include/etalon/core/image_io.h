@@ -8,10 +8,16 @@
 
 namespace etalon {
 
+struct ImageWriteOptions {
+  // The JPEG quality (1…100) of an 8-bit grey or RGB image written as .jpg/.jpeg (libjpeg, 4:2:0). Other
+  // images written as JPEG go through OpenImageIO at its default, which is 98 too.
+  int jpegQuality = 98;
+};
+
 // Writes a CV_32FC3 (R, G, B) or CV_32F / CV_8U / CV_16U image. Float data to an 8/16-bit format is
 // written as given (caller encodes). Throws InputError(path, "", problem) when the path is unwritable or
 // the format is unknown.
-void WriteImage(const std::string& path, const cv::Mat& image);
+void WriteImage(const std::string& path, const cv::Mat& image, const ImageWriteOptions& options = {});
 
 // Linear radiance → display: scaled by `exposure`, clamped to [0, 1], sRGB-encoded, quantised to
 // `bits` (8 or 16). Returns CV_8UC3 or CV_16UC3 in R, G, B order.

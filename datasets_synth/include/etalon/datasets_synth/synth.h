@@ -5,7 +5,9 @@
 // objects, no "psf", so the recogniser has to estimate the blur) and the truth (type, azimuth, position,
 // the PSF sigma and noise actually applied, ...). The photo is simulated by the chain of §1.7-1.8:
 // sensor-area integration (n×n supersampling), a Gaussian PSF, exposure, sRGB encoding, additive read
-// noise, 8-bit quantisation (photo_chain.h).
+// noise, 8-bit quantisation (photo_chain.h). A scene set (SynthOptions::scenes) puts several parts and
+// objects that are not in the bank on a textured belt instead; any set may state its capture conditions
+// with errors (capture_perturbation.h), save some photos as JPEG and give some cameras lens distortion.
 //
 // Determinism: a case is a function of the options and its index alone (its random streams are seeded from
 // (seed, kind, k), never from a shared generator), and the renderer and the photo chain give bit-identical
@@ -21,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "etalon/datasets_synth/capture_perturbation.h"
 #include "etalon/datasets_synth/random_parts.h"
 #include "etalon/renderer/scene_description.h"
 
@@ -28,8 +31,8 @@ namespace etalon {
 
 struct SynthOptions {
   std::uint64_t seed = 1;
-  int count = 200;      // cases with one part: indices [0, count)
-  int objectFree = 50;  // cases with the belt only: indices [count, count + objectFree)
+  int count = 200;      // cases with one part (scenes: with parts): indices [0, count)
+  int objectFree = 50;  // cases with no part (scenes: distractors only): indices [count, count + objectFree)
   int width = 640, height = 480;
   std::vector<std::string> modelFiles;  // empty: every *.json in DefaultModelDir(), sorted by file name
   // Set when modelFiles are a generated bank (`etalon synth --random-bank`, random_parts.h): recorded in
@@ -62,6 +65,23 @@ struct SynthOptions {
   // What the conditions file suggests to the recogniser ("search": {"azimuth_step_deg": ...}); 0 omits it.
   double searchAzimuthStep_deg = 5;
 
+  // Scenes (`etalon synth --scenes`, docs/datasets.md "Scenes"): each part case holds partsMin…partsMax parts
+  // of the bank (uniform) and distractorsMin…distractorsMax objects that are not in the bank, on a belt with an
+  // fBm noise texture; each object-free case holds max(1, distractorsMin)…max(1, distractorsMax) distractors.
+  // The conditions file keeps a plain belt of the texture's mean albedo and asks for up to
+  // sceneMaxInstances instances.
+  bool scenes = false;
+  int partsMin = 2, partsMax = 4;
+  int distractorsMin = 0, distractorsMax = 3;
+  double closeFraction = 1.0 / 3;  // scenes where a part is put right against another or overlaps it in the image
+  double visibleMin = 0.6;         // every part shows at least this fraction of the pixels it covers alone
+  int sceneMaxInstances = 6;
+  // The conditions file states the camera and sun with Gaussian errors of these sizes (the photo is rendered
+  // with the true ones) and says so in "uncertainty"; absent: exact.
+  std::optional<CaptureUncertainty> uncertainty;
+  double jpegFraction = 0;        // share of photos written as JPEG (quality uniform in 80…95) instead of PNG
+  double distortionFraction = 0;  // share of cases whose camera has lens distortion (camera.distortion)
+
   // Render the photos with POV-Ray 3.7 instead of etalon (`etalon synth --povray`, docs/datasets.md): the same
   // drawn scene exported with radiosity on (povray_export.h, PovMode::kRadiosity), rendered linear (Radiance
   // HDR) with the same n×n supersampling, then the same photo chain (PSF, exposure, sRGB, noise, 8 bits).
@@ -82,16 +102,25 @@ struct SynthOptions {
 
 struct SynthCase {
   int index = 0;
-  std::string id;  // "part_00042" (k-th part case) or "empty_00007" (k-th object-free case)
-  // The capture conditions as values (no objects): what the photo was rendered from (with the part placed).
+  // "part_00042" (k-th part case) or "empty_00007" (k-th object-free case); in a scene set "scene_00042" and
+  // "clutter_00007".
+  std::string id;
+  // The capture conditions as values (no objects), as the conditions file states them. Without uncertainty
+  // and belt texture this is what the photo was rendered from (with the objects placed): `rendered`.
   SceneDescription conditions;
+  // What the photo was rendered from: the true camera and sun, the placed parts (first) and distractors, the
+  // belt with its texture.
+  SceneDescription rendered;
   double searchAzimuthStep_deg = 0;  // what the file suggests to the recogniser (SynthOptions); 0: nothing
-  // The conditions file for `etalon recognize` (no "psf", no "objects"): `conditions` and the search step,
-  // written by the scene writer (etalon/renderer/scene_writer.h), so it reads back as those very values.
+  // The conditions file for `etalon recognize` (no "psf", no "objects"): `conditions`, the search step (and a
+  // scene set's max_instances, the uncertainty when stated), written by the scene writer
+  // (etalon/renderer/scene_writer.h), so it reads back as those very values.
   std::string conditionsJson;
-  nlohmann::json truth;  // see docs/datasets.md
-  cv::Mat photo;         // CV_8UC3, sRGB, channels in R, G, B order
-  cv::Mat clean;         // keepClean only: CV_32FC3, the sRGB-encoded photo (0-255) before noise and quantisation
+  nlohmann::json truth;   // see docs/datasets.md
+  std::string photoFile;  // <id>.png, or <id>.jpg
+  int jpegQuality = 0;    // the JPEG quality of a .jpg photo; 0 for PNG
+  cv::Mat photo;          // CV_8UC3, sRGB, channels in R, G, B order
+  cv::Mat clean;          // keepClean only: CV_32FC3, the sRGB-encoded photo (0-255) before noise and quantisation
 };
 
 // Throws InputError("", <option>, problem) for the first inconsistent option (a negative count, an empty
@@ -119,6 +148,8 @@ class SynthGenerator {
 
   const SynthOptions& options() const { return options_; }
   const std::vector<std::string>& modelFiles() const { return modelFiles_; }
+  // Scenes: the bank seed of the random-part distractors, which no bank part of the set comes from.
+  std::uint64_t distractorBankSeed() const;
   // index in [0, CaseCount(options)); thread-safe.
   SynthCase Generate(int index) const;
 
@@ -135,7 +166,7 @@ SynthCase GenerateCase(const SynthOptions& options, int index);
 // All cases, in index order; parallel (TBB) but deterministic.
 std::vector<SynthCase> GenerateSet(const SynthOptions& options);
 
-// Writes dir/<id>.png, dir/<id>.conditions.json and dir/<id>.truth.json, each atomically. dir must exist.
+// Writes dir/<photoFile>, dir/<id>.conditions.json and dir/<id>.truth.json, each atomically. dir must exist.
 void WriteCase(const SynthCase& c, const std::string& dir);
 // Generates every case in parallel and writes it as soon as it is done (photos are not kept in memory),
 // then dir/index.json; creates dir when needed. Returns the index. `caseWritten`, when given, is called

@@ -26,10 +26,21 @@ struct SearchSpec {
 
 inline constexpr int kMaxInstances = 64;
 
+// "uncertainty": the one-sigma errors of what the file says about the capture (each ≥ 0, absent keys 0). Each
+// angle is the sigma of every component of a small rotation: of the camera about its position, of the sun's
+// direction about an axis across it.
+struct Uncertainty {
+  double cameraPosition_m = 0;  // each coordinate of camera.position
+  double cameraAngle_deg = 0;   // the camera's orientation (look_at and up)
+  double focalRel = 0;          // the focal length (hfov_deg or focal_length_mm), relative
+  double sunAngle_deg = 0;      // the sun's direction
+};
+
 struct Conditions {
   SceneDescription scene;
   SearchSpec search;
-  std::optional<double> psfSigma_px;  // given PSF; absent: estimated from the photo
+  std::optional<Uncertainty> uncertainty;  // absent: the file claims exact values
+  std::optional<double> psfSigma_px;       // given PSF; absent: estimated from the photo
   CameraResponse response;
 };
 

@@ -12,7 +12,8 @@
 namespace etalon {
 
 // The truth of a case as `etalon synth` writes it (docs/datasets.md): object_free, type, azimuth_deg,
-// symmetry_deg, position_px.
+// symmetry_deg, position_px, and a scene's instances (each with those keys and span_px). Throws InputError
+// naming the file and key of a missing or malformed value.
 Truth ParseTruth(const JsonReader& r);
 
 struct ScoredRun {
@@ -25,7 +26,8 @@ ScoredRun RecognizeAndScore(const cv::Mat& photo, int bitDepth, const Conditions
                             const std::vector<LoadedModel>& models, const RecognizeOptions& options,
                             const Truth& truth);
 
-// The fields of `etalon evaluate`'s metrics file.
+// The fields of `etalon evaluate`'s metrics file, and of its "instances".
 nlohmann::json MetricsJson(const Metrics& m);
+nlohmann::json InstanceMetricsJson(const InstanceMetrics& m);
 
 }  // namespace etalon
