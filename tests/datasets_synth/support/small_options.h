@@ -1,5 +1,5 @@
 // The synth tests' small generation options: six shipped parts, 8 part cases and 3 object-free ones of
-// 160×120, seed 7.
+// 160×120, seed 7; and a tiny scene set of them.
 #pragma once
 
 #include <string>
@@ -24,6 +24,18 @@ inline SynthOptions Small() {
   o.width = 160;
   o.height = 120;
   o.modelFiles = Bank();
+  return o;
+}
+
+// A scene set of the small options at 96×72, one sample per pixel, the clean photos kept: the external
+// renderers' scene smoke tests, one photo each.
+inline SynthOptions TinyScenes() {
+  SynthOptions o = Small();
+  o.scenes = true;
+  o.width = 96;
+  o.height = 72;
+  o.supersample = 1;
+  o.keepClean = true;
   return o;
 }
 
