@@ -20,6 +20,7 @@
 #include "etalon/renderer/stage.h"
 #include "etalon/renderer/texture.h"
 #include "support/image_compare.h"
+#include "support/scene_compare.h"
 #include "support/temp_dir.h"
 
 namespace etalon {
@@ -245,9 +246,9 @@ TEST(SynthScenes, ConditionsStateAPlainBeltAndThePerturbedCapture) {
     const double sunTurn =
         Degrees(std::acos(std::clamp(glm::dot(d.sun->dirToSun, c.rendered.sun->dirToSun), -1.0, 1.0)));
     EXPECT_NEAR(sunTurn, p["sun_angle_deg"].get<double>(), 2e-3);
-    // The conditions carried by the case are what the file says.
-    EXPECT_EQ(d.camera.position, c.conditions.camera.position);
-    EXPECT_EQ(*d.camera.hfov_deg, *c.conditions.camera.hfov_deg);
+    // The conditions carried by the case are what the file says, value for value.
+    const std::vector<std::string> diff = test::SceneDifferences(d, c.conditions);
+    EXPECT_TRUE(diff.empty()) << diff.front();
   }
 }
 
