@@ -9,6 +9,7 @@ etalon_add_module(NAME renderer
     src/frame_pool.cpp
     src/huge_pages.cpp
     src/json_values.cpp
+    src/lens_distortion.cpp
     src/material_io.cpp
     src/model_io.cpp
     src/patch.cpp

@@ -29,6 +29,9 @@
 namespace etalon::app {
 namespace {
 
+// The quality of a .jpg/.jpeg render (8-bit sRGB, as a camera would save it).
+constexpr int kRenderJpegQuality = 95;
+
 struct RenderArgs {
   std::string scene, out, id, shadow, depth, normal;
   std::vector<std::string> addObjects;  // MODEL.json@x,y[,azimuth_deg]
@@ -97,13 +100,13 @@ class StagedOutputs {
       if (!it.committed) std::filesystem::remove(it.stage, ec);
   }
 
-  void Write(const std::string& path, const cv::Mat& image) {
+  void Write(const std::string& path, const cv::Mat& image, int jpegQuality = kDefaultJpegQuality) {
     CheckWritable(path);
     // The staging file is the atomic writer's temporary beside the target (written atomically itself).
     const std::string stage = CreateTemporaryBeside(path);
     items_.push_back({stage, path, false});  // removed by the destructor unless committed
     try {
-      WriteImage(stage, image);
+      WriteImage(stage, image, jpegQuality);
     } catch (const InputError& e) {
       std::string problem = e.problem();
       for (size_t pos = 0; (pos = problem.find(stage, pos)) != std::string::npos; pos += path.size())
@@ -171,6 +174,12 @@ void ResizeCamera(const RenderArgs& a, CameraSpec& camera) {
   camera.height = static_cast<int>(h);
   camera.hfov_deg =
       a.width > 0 || a.height == 0 ? hfov : Degrees(2.0 * std::atan(vfovTan * camera.width / camera.height));
+  // The lens keeps its coefficients (normalised coordinates scale with the image), but a new aspect ratio
+  // reaches other parts of the lens, where it may fold.
+  const std::string problem = CameraDistortionProblem(camera);
+  if (!problem.empty())
+    throw InputError("", flag,
+                     fmt::format("at {}x{} the camera's distortion {}", camera.width, camera.height, problem));
 }
 
 // The rendered window: the whole image, or --roi x,y,w,h inside it.
@@ -192,7 +201,10 @@ RenderWindow WindowOf(const RenderArgs& a, const Camera& camera) {
 int RunRender(const RenderArgs& a) {
   if (a.scene.empty()) throw InputError("", "scene", "needs a file name");
   // Check every output before the (possibly long) render, so bad paths fail fast and write nothing.
-  CheckOutputPath(a.out, "-o", {".exr", ".png", ".tif", ".tiff"});
+  CheckOutputPath(a.out, "-o", {".exr", ".png", ".tif", ".tiff", ".jpg", ".jpeg"});
+  const std::string ext = ExtensionOf(a.out);
+  if ((ext == ".jpg" || ext == ".jpeg") && a.bits == 16)
+    throw InputError("", "--bit-depth", "a JPEG output has 8 bits per channel, not 16");
   std::vector<std::pair<std::string, std::string>> outputs{{"-o", a.out}};
   const std::pair<const char*, const std::string*> extra[] = {
       {"--id", &a.id}, {"--shadow", &a.shadow}, {"--depth", &a.depth}, {"--normal", &a.normal}};
@@ -226,7 +238,6 @@ int RunRender(const RenderArgs& a) {
   const RenderOutput r = Render(scene, w, opt);
   const auto t2 = std::chrono::steady_clock::now();
 
-  const std::string ext = ExtensionOf(a.out);
   StagedOutputs staged;
   if (ext == ".exr") {
     staged.Write(a.out, r.radiance);
@@ -236,9 +247,10 @@ int RunRender(const RenderArgs& a) {
                             : scene.optics              ? AutoExposure(scene.lighting) / OpticsGain(*scene.optics)
                                                         : AutoExposure(scene.lighting);
     const int bits = a.bits > 0 ? a.bits : 8;
-    staged.Write(a.out, scene.settings.response
-                            ? EncodeWithResponse(r.radiance, exposure, bits, *scene.settings.response)
-                            : EncodeDisplay(r.radiance, exposure, bits));
+    staged.Write(a.out,
+                 scene.settings.response ? EncodeWithResponse(r.radiance, exposure, bits, *scene.settings.response)
+                                         : EncodeDisplay(r.radiance, exposure, bits),
+                 kRenderJpegQuality);
   }
   if (!a.id.empty()) staged.Write(a.id, r.id);
   if (!a.shadow.empty()) staged.Write(a.shadow, r.shadow);
@@ -272,7 +284,8 @@ void AddRenderCommand(CLI::App& root, Action& action) {
                 "MODEL.json@x,y[,azimuth_deg]: also place this model on the ground at (x, y) m, turned by the "
                 "azimuth (repeatable; after the file's objects)");
   c->add_option("-o,--output", args->out,
-                "Output image: .exr (linear float radiance), .png or .tif (sRGB, 8 or 16 bit)")
+                "Output image: .exr (linear float radiance), .png or .tif (sRGB, 8 or 16 bit), .jpg (sRGB, 8 bit, "
+                "quality 95)")
       ->required();
   c->add_option("--width", args->width, "Override the image width (the field of view is kept)")
       ->check(CLI::Range(1, kMaxCameraSide));
@@ -282,7 +295,7 @@ void AddRenderCommand(CLI::App& root, Action& action) {
                 "Shadow mask, 8-bit PNG: 255 where the visible point gets no direct sunlight");
   c->add_option("--depth", args->depth, "Distance along the ray, float EXR (inf where nothing is hit)");
   c->add_option("--normal", args->normal, "Unit normal facing the viewer, float EXR (x, y, z)");
-  c->add_option("--bit-depth", args->bits, "Bits per channel of a .png/.tif output: 8 (default) or 16")
+  c->add_option("--bit-depth", args->bits, "Bits per channel of a .png/.tif output: 8 (default) or 16 (a .jpg is 8)")
       ->check(CLI::IsMember({8, 16}));
   c->add_option("--roi", args->roi, "Render only the window x,y,w,h of the camera image")->delimiter(',')->expected(4);
   c->add_option("--step", args->step, "Sample every k-th receptor (a pyramid level: k = 2^level)")

@@ -234,7 +234,7 @@ Outcome DecodeJpeg(FILE* f, JpegJob& job, bool headerOnly) {
   return Outcome::kDone;
 }
 
-Outcome EncodeJpeg(FILE* f, const cv::Mat& image, JpegJob& job) {
+Outcome EncodeJpeg(FILE* f, const cv::Mat& image, int quality, JpegJob& job) {
   jpeg_compress_struct cinfo{};
   JpegInitErrors(job);
   cinfo.err = &job.err;
@@ -249,8 +249,8 @@ Outcome EncodeJpeg(FILE* f, const cv::Mat& image, JpegJob& job) {
   cinfo.image_height = static_cast<JDIMENSION>(image.rows);
   cinfo.input_components = image.channels();
   cinfo.in_color_space = image.channels() == 1 ? JCS_GRAYSCALE : JCS_RGB;
-  jpeg_set_defaults(&cinfo);           // 4:2:0 chroma subsampling, as OpenImageIO writes by default
-  jpeg_set_quality(&cinfo, 98, TRUE);  // OpenImageIO's default quality
+  jpeg_set_defaults(&cinfo);  // 4:2:0 chroma subsampling, as OpenImageIO writes by default
+  jpeg_set_quality(&cinfo, quality, TRUE);
   jpeg_start_compress(&cinfo, TRUE);
   while (cinfo.next_scanline < cinfo.image_height) {
     // libjpeg takes non-const rows but only reads them.
@@ -356,11 +356,11 @@ std::string WritePng(const std::string& file, const cv::Mat& image) {
   return "";
 }
 
-std::string WriteJpeg(const std::string& file, const cv::Mat& image) {
+std::string WriteJpeg(const std::string& file, const cv::Mat& image, int quality) {
   File f(file, "wb");
   if (!f.get()) return std::strerror(errno);
   JpegJob job;
-  if (EncodeJpeg(f.get(), image, job) != Outcome::kDone) return job.message;
+  if (EncodeJpeg(f.get(), image, quality, job) != Outcome::kDone) return job.message;
   if (!f.Close()) return std::strerror(errno);
   return "";
 }

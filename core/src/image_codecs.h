@@ -7,7 +7,8 @@
 //              declined: any alpha (grey+alpha, RGBA, tRNS) — OpenImageIO premultiplies it on read.
 //   PNG write: CV_8U / CV_16U with 1 or 3 channels; declined: alpha, 2 channels, float data.
 //   JPEG read: grey / YCbCr (→ RGB); declined: CMYK / YCCK.
-//   JPEG write: CV_8U with 1 or 3 channels, quality 98, 4:2:0 (OpenImageIO's defaults); declined: the rest.
+//   JPEG write: CV_8U with 1 or 3 channels, 4:2:0 (OpenImageIO's default), at the caller's quality (OpenImageIO's
+//              default, 98, unless given); declined: the rest.
 // Errors (corrupt file, I/O failure) throw InputError(path, "", "cannot read image (corrupt?): <reason>") or
 // return the reason of a failed write; nothing is printed on stderr. An image beyond the limits of
 // etalon/core/limits.h is refused from its header, before a row is decoded: InputError(path, "", SizeProblem).
@@ -42,6 +43,6 @@ bool CanWrite(const std::string& ext, const cv::Mat& image);
 
 // Writes `image` to `file` (the temporary); returns "" on success, else the reason.
 std::string WritePng(const std::string& file, const cv::Mat& image);
-std::string WriteJpeg(const std::string& file, const cv::Mat& image);
+std::string WriteJpeg(const std::string& file, const cv::Mat& image, int quality);
 
 }  // namespace etalon::codec

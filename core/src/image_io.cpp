@@ -125,7 +125,8 @@ const EtalonOiioApi& Oiio(const std::string& path) {
 
 }  // namespace
 
-void WriteImage(const std::string& path, const cv::Mat& image) {
+void WriteImage(const std::string& path, const cv::Mat& image, int jpegQuality) {
+  ETALON_CHECK(jpegQuality >= 1 && jpegQuality <= 100, "WriteImage: a JPEG quality is 1 to 100");
   int depth = 0;
   switch (image.depth()) {
     case CV_8U:
@@ -150,7 +151,7 @@ void WriteImage(const std::string& path, const cv::Mat& image) {
   WriteAtomically(path, [&](const std::string& tmp) {
     std::string err;
     if (light) {
-      err = ext == ".png" ? codec::WritePng(tmp, c) : codec::WriteJpeg(tmp, c);
+      err = ext == ".png" ? codec::WritePng(tmp, c) : codec::WriteJpeg(tmp, c, jpegQuality);
     } else {
       char buf[512] = "";
       if (oiio->write(tmp.c_str(), c.cols, c.rows, c.channels(), depth, c.data, buf, sizeof buf) != kEtalonOiioOk)

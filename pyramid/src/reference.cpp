@@ -21,27 +21,25 @@ cv::Rect ProjectedFootprint(const Scene& scene, int objectIndex, bool includeSha
   const SceneObject& o = scene.objects()[static_cast<size_t>(objectIndex)];
   const Bounds3& b = o.bounds;
   const int W = scene.camera.width(), H = scene.camera.height();
-  // Image box of a set of world points; false when one is behind the camera.
+  // The image box of the convex hull of world points (Camera::HullImageBounds, which bounds the bent edges
+  // of a distorted camera too); nullopt when there is no cheap bound (a point behind the camera), an empty
+  // bounds when no pixel sees the hull (beyond the rays of a distorted camera).
   auto project = [&](const std::vector<Vec3>& pts, cv::Rect2d& box) {
-    double lx = kInf, ly = kInf, hx = -kInf, hy = -kInf;
-    for (const Vec3& p : pts) {
-      auto px = scene.camera.Project(p);
-      if (!px) return false;
-      lx = std::min(lx, px->x);
-      ly = std::min(ly, px->y);
-      hx = std::max(hx, px->x);
-      hy = std::max(hy, px->y);
-    }
-    box = cv::Rect2d(lx, ly, hx - lx, hy - ly);
-    return true;
+    const std::optional<PixelBounds> image = scene.camera.HullImageBounds(pts);
+    if (image && !image->IsEmpty())
+      box = cv::Rect2d(image->lo.x, image->lo.y, image->hi.x - image->lo.x, image->hi.y - image->lo.y);
+    return image;
   };
   std::vector<Vec3> pts;
   for (int i = 0; i < 8; ++i) pts.push_back(b.Corner(i));
   cv::Rect2d objBox;
-  if (!project(pts, objBox)) return {0, 0, W, H};  // reaches behind the camera
+  const std::optional<PixelBounds> obj = project(pts, objBox);
+  if (!obj) return {0, 0, W, H};  // reaches behind the camera
+  if (obj->IsEmpty()) return {};
   cv::Rect2d box = objBox;
   if (includeShadow && scene.lighting.sun && scene.ground && scene.lighting.sun->dirToSun.z > 0.05) {
-    // The box's corners cast along the sun onto the ground: the shadow shell of §5.3. A long shadow is
+    // The box's corners cast along the sun onto the ground: the shadow shell of §5.3 (the object and its
+    // shadow are the two hulls, of the box and of the cast corners). A long shadow is
     // kept only up to one object size beyond the object: the part next to the object carries the shape,
     // and a template reaching the image border would forbid placements near it.
     const Vec3 s = scene.lighting.sun->dirToSun;
@@ -52,7 +50,8 @@ cv::Rect ProjectedFootprint(const Scene& scene, int objectIndex, bool includeSha
       shadow.push_back(c - s * (h / s.z));
     }
     cv::Rect2d shBox;
-    if (project(shadow, shBox)) {
+    const std::optional<PixelBounds> sh = project(shadow, shBox);
+    if (sh && !sh->IsEmpty()) {
       const double grow = std::max(objBox.width, objBox.height);
       const cv::Rect2d cap(objBox.x - grow, objBox.y - grow, objBox.width + 2 * grow, objBox.height + 2 * grow);
       box = (box | shBox) & cap;

@@ -1,5 +1,6 @@
 #include "etalon/renderer/camera.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "etalon/core/error.h"
@@ -33,6 +34,19 @@ Camera::Camera(const CameraSpec& spec) : spec_(spec), width_(spec.width), height
   }
   if (spec.model == CameraModel::kPushbroom)
     ETALON_CHECK(spec.lineSpacing_m > 0, "a push-broom camera needs a line spacing");
+  if (spec.distortion && !spec.distortion->IsNone()) {
+    ETALON_CHECK(spec.model == CameraModel::kPerspective, "lens distortion needs a perspective camera");
+    const std::string problem = DistortionProblem(*spec.distortion, width_, height_, focal_px_);
+    ETALON_CHECK(problem.empty(), "camera distortion: " + problem);
+    lens_ = spec.distortion;
+    extent_ = *IdealImageExtent(*lens_, width_, height_, focal_px_);
+  }
+  pinhole_ = spec.model == CameraModel::kPerspective && !lens_;
+}
+
+Vec3 Camera::DistortedDirection(double x, double y) const {
+  const Vec2 p = lens_->Undistort(Vec2((x - cx_) / focal_px_, (y - cy_) / focal_px_)).ideal;
+  return glm::normalize(forward_ + p.x * right_ - p.y * up_);
 }
 
 std::optional<Vec2> Camera::Project(const Vec3& pWorld) const {
@@ -59,7 +73,59 @@ std::optional<Vec2> Camera::Project(const Vec3& pWorld) const {
     }
   }
   if (!(z > 0)) return std::nullopt;
-  return Vec2(cx_ + focal_px_ * glm::dot(v, right_) / z, cy_ - focal_px_ * glm::dot(v, up_) / z);
+  if (!lens_) return Vec2(cx_ + focal_px_ * glm::dot(v, right_) / z, cy_ - focal_px_ * glm::dot(v, up_) / z);
+  const Vec2 ideal(glm::dot(v, right_) / z, -glm::dot(v, up_) / z);
+  if (glm::any(glm::lessThan(ideal, extent_.lo)) || glm::any(glm::greaterThan(ideal, extent_.hi))) return std::nullopt;
+  const Vec2 q = lens_->Distort(ideal);
+  return Vec2(cx_ + focal_px_ * q.x, cy_ + focal_px_ * q.y);
+}
+
+std::optional<PixelBounds> Camera::HullImageBounds(std::span<const Vec3> points) const {
+  PixelBounds b;
+  if (!lens_) {
+    if (!CornerBoundedProjection()) return std::nullopt;
+    for (const Vec3& p : points) {
+      const auto px = Project(p);
+      if (!px) return std::nullopt;
+      b.lo = glm::min(b.lo, *px);
+      b.hi = glm::max(b.hi, *px);
+    }
+    return b;
+  }
+  // With distortion, straight edges bend and the extremes need not lie at the corners. A pixel sees the
+  // hull only through an ideal point inside both the box of the points' ideal images (the undistorted
+  // projection, corner-bounded) and the image's ideal extent: the rectangle R of the two's intersection.
+  // The lens map is one-to-one on the extent (the fold rule), so the image of R is bounded by the image of
+  // R's border: 32 points a side, the box of their images padded by the longest step between neighbours
+  // (a border arc between two points strays from them by less than that).
+  Vec2 lo(kInf), hi(-kInf);
+  for (const Vec3& p : points) {
+    const Vec3 v = p - position_;
+    const double z = glm::dot(v, forward_);
+    if (!(z > 0)) return std::nullopt;
+    const Vec2 ideal(glm::dot(v, right_) / z, -glm::dot(v, up_) / z);
+    lo = glm::min(lo, ideal);
+    hi = glm::max(hi, ideal);
+  }
+  lo = glm::max(lo, extent_.lo);
+  hi = glm::min(hi, extent_.hi);
+  if (lo.x > hi.x || lo.y > hi.y) return b;  // outside every ray of the image
+  constexpr int kPerSide = 32;
+  const Vec2 corners[4] = {lo, {hi.x, lo.y}, hi, {lo.x, hi.y}};
+  Vec2 prev(0.0);
+  double step = 0;
+  for (int k = 0; k <= 4 * kPerSide; ++k) {
+    const int side = (k / kPerSide) % 4;
+    const Vec2 q = lens_->Distort(glm::mix(corners[side], corners[(side + 1) % 4], double(k % kPerSide) / kPerSide));
+    const Vec2 px(cx_ + focal_px_ * q.x, cy_ + focal_px_ * q.y);
+    b.lo = glm::min(b.lo, px);
+    b.hi = glm::max(b.hi, px);
+    if (k > 0) step = std::max(step, glm::length(px - prev));
+    prev = px;
+  }
+  b.lo -= Vec2(step);
+  b.hi += Vec2(step);
+  return b;
 }
 
 Vec3 Camera::ViewVector(const Vec3& p) const {
@@ -87,6 +153,13 @@ Camera Camera::Resized(int width, int height) const {
     s.hfov_deg = Degrees(2.0 * std::atan(0.5 * width / focal_px_));
   if (s.model == CameraModel::kOrthographic) s.viewWidth_m = pixel_m_ * width;  // the same pixel size
   return Camera(s);
+}
+
+std::string CameraDistortionProblem(const CameraSpec& spec) {
+  if (!spec.distortion) return "";
+  CameraSpec pinhole = spec;
+  pinhole.distortion.reset();
+  return DistortionProblem(*spec.distortion, spec.width, spec.height, Camera(pinhole).focal_px());
 }
 
 double AutoFrameHfovDeg(double diameter, double range, int pixels, double fill) {

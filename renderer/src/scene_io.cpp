@@ -40,9 +40,26 @@ std::optional<SunSpec> ParseSun(const JsonReader& j) {
 
 namespace {
 
+// camera.distortion of the perspective camera `c` (its size and focal length final): OpenCV's five
+// coefficients, each optional (default 0), refused when they are no lens over this image (DistortionProblem).
+LensDistortion ParseDistortion(const JsonReader& j, const CameraSpec& c) {
+  j.CheckKeys({"k1", "k2", "p1", "p2", "k3"});
+  LensDistortion d;
+  d.k1 = j.Number("k1", 0);
+  d.k2 = j.Number("k2", 0);
+  d.p1 = j.Number("p1", 0);
+  d.p2 = j.Number("p2", 0);
+  d.k3 = j.Number("k3", 0);
+  CameraSpec distorted = c;
+  distorted.distortion = d;
+  const std::string problem = CameraDistortionProblem(distorted);
+  if (!problem.empty()) j.Fail(problem);
+  return d;
+}
+
 CameraSpec ParseCamera(const JsonReader& j) {
   j.CheckKeys({"position", "look_at", "up", "width", "height", "focal_length_mm", "pixel_pitch_um", "hfov_deg",
-               "projection", "view_width_m", "line_spacing_m", "optics"});
+               "projection", "view_width_m", "line_spacing_m", "optics", "distortion"});
   CameraSpec c;
   c.position = j["position"].Vec3Value();
   c.lookAt = j["look_at"].Vec3Value();
@@ -80,6 +97,10 @@ CameraSpec ParseCamera(const JsonReader& j) {
     const Vec3 diag(v.x < 0 ? -1 : 1, v.y < 0 ? -1 : 1, v.z < 0 ? -1 : 1);
     c.position = c.lookAt + glm::length(v) * diag / std::sqrt(3.0);
   }
+  if (j.Has("distortion") && c.model != CameraModel::kPerspective)
+    j["distortion"].Fail(fmt::format(
+        "applies only to a perspective camera (this one is \"{}\"; the lens model distorts a central projection)",
+        projection));
   const bool ortho = c.model == CameraModel::kOrthographic;
   if (j.Has("view_width_m") != ortho)
     ortho ? j.Fail("an orthographic or isometric camera needs view_width_m (the width of the view in metres)")
@@ -117,6 +138,7 @@ CameraSpec ParseCamera(const JsonReader& j) {
     c.focalLength_mm = j["focal_length_mm"].Positive();
     c.pixelPitch_um = j["pixel_pitch_um"].Positive();
   }
+  if (j.Has("distortion")) c.distortion = ParseDistortion(j["distortion"], c);
   return c;
 }
 

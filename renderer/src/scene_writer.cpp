@@ -98,6 +98,12 @@ json CameraJson(const CameraSpec& c, const std::optional<CameraOptics>& optics) 
       j["pixel_pitch_um"] = c.pixelPitch_um;
     }
   }
+  if (c.distortion)
+    j["distortion"] = {{"k1", c.distortion->k1},
+                       {"k2", c.distortion->k2},
+                       {"p1", c.distortion->p1},
+                       {"p2", c.distortion->p2},
+                       {"k3", c.distortion->k3}};
   if (optics) {
     const CameraOptics dflt;
     json o = json::object();

@@ -10,16 +10,14 @@ namespace etalon::detail {
 
 ScreenShell ProjectShell(const Camera& cam, const RenderWindow& w, const Bounds3& b) {
   const int W = w.OutWidth(), H = w.OutHeight();
-  if (!b.IsBounded() || !cam.CornerBoundedProjection()) return {0, 0, W - 1, H - 1};
-  double lx = kInf, ly = kInf, hx = -kInf, hy = -kInf;
-  for (int i = 0; i < 8; ++i) {
-    auto px = cam.Project(b.Corner(i));
-    if (!px) return {0, 0, W - 1, H - 1};  // the box reaches behind the camera: no cheap bound
-    lx = std::min(lx, px->x);
-    ly = std::min(ly, px->y);
-    hx = std::max(hx, px->x);
-    hy = std::max(hy, px->y);
-  }
+  if (!b.IsBounded()) return {0, 0, W - 1, H - 1};
+  Vec3 corners[8];
+  for (int i = 0; i < 8; ++i) corners[i] = b.Corner(i);
+  // nullopt: the box reaches behind the camera, or the camera has no cheap bound (panoramic).
+  const std::optional<PixelBounds> image = cam.HullImageBounds(corners);
+  if (!image) return {0, 0, W - 1, H - 1};
+  if (image->IsEmpty()) return {0, 0, -1, -1};  // outside every ray of a distorted camera
+  const double lx = image->lo.x, ly = image->lo.y, hx = image->hi.x, hy = image->hi.y;
   // Camera pixel → output pixel, padded by one output pixel and the sub-sample footprint.
   auto toOut = [&](double v, int origin) { return (v - origin - 0.5 * (w.step - 1)) / w.step; };
   const double pad = 1.0 + 0.5;

@@ -11,18 +11,22 @@ etalon_add_test_support(NAME renderer_test_support
     support/stress_stats.cpp
   DEPS etalon::renderer)
 
+# OpenCV's calibration module is the independent check of the lens distortion model (cv::projectPoints,
+# cv::initUndistortRectifyMap); the library itself never links it.
+find_package(OpenCV 4 REQUIRED COMPONENTS calib3d)
 etalon_add_test(NAME renderer_tests LABELS unit
   SOURCES
     camera_test.cpp
     csg_test.cpp
     frame_pool_test.cpp
+    lens_distortion_test.cpp
     primitive_test.cpp
     render_test.cpp
     patch_test.cpp
     span_test.cpp
     special_rays_test.cpp
     sun_position_test.cpp
-  DEPS etalon::renderer renderer_test_support nlohmann_json::nlohmann_json)
+  DEPS etalon::renderer renderer_test_support nlohmann_json::nlohmann_json opencv_calib3d opencv_imgproc)
 etalon_add_test(NAME renderer_stress_tests LABELS stress
   SOURCES
     stress_cube_grid_test.cpp

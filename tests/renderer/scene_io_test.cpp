@@ -392,6 +392,79 @@ TEST(SceneIo, OtherCameraProjectionsAndTheirBadInput) {
   }
 }
 
+TEST(SceneIo, CameraDistortionParsesWithEveryKeyOptional) {
+  auto cam = [&](const std::string& extra) {
+    return SceneFromText(
+        R"({"camera": {"position": [0, -5, 2], "look_at": [0, 0, 0], "width": 64, "height": 48, "hfov_deg": 40)" +
+        extra + R"(}, "objects": []})");
+  };
+  EXPECT_FALSE(cam("").camera.distortion.has_value());  // absent: none
+  const CameraSpec some = cam(R"(, "distortion": {"k1": -0.2, "p2": 0.001})").camera;
+  ASSERT_TRUE(some.distortion.has_value());
+  EXPECT_EQ(some.distortion->k1, -0.2);
+  EXPECT_EQ(some.distortion->p2, 0.001);
+  EXPECT_EQ(some.distortion->k2, 0.0);
+  EXPECT_EQ(some.distortion->p1, 0.0);
+  EXPECT_EQ(some.distortion->k3, 0.0);
+  const CameraSpec all =
+      cam(R"(, "distortion": {"k1": -0.1, "k2": 0.02, "p1": 0.001, "p2": -0.002, "k3": -0.003})").camera;
+  ASSERT_TRUE(all.distortion.has_value());
+  EXPECT_EQ(all.distortion->k1, -0.1);
+  EXPECT_EQ(all.distortion->k2, 0.02);
+  EXPECT_EQ(all.distortion->p1, 0.001);
+  EXPECT_EQ(all.distortion->p2, -0.002);
+  EXPECT_EQ(all.distortion->k3, -0.003);
+  EXPECT_TRUE(cam(R"(, "distortion": {})").camera.distortion.has_value());  // all zero: no distortion
+  // The focal length form gives the same focal length in pixels to the check.
+  EXPECT_TRUE(SceneFromText(R"({"camera": {"position": [0, -5, 2], "look_at": [0, 0, 0], "width": 64, "height": 48,
+      "focal_length_mm": 4, "pixel_pitch_um": 5, "distortion": {"k1": -0.2}}, "objects": []})")
+                  .camera.distortion.has_value());
+}
+
+TEST(SceneIo, CameraDistortionBadInputNamesTheKey) {
+  auto cam = [&](const std::string& camera) {
+    return SceneFromText(R"({"camera": {"position": [0, -5, 2], "look_at": [0, 0, 0], "width": 64, "height": 48, )" +
+                         camera + R"(}, "objects": []})");
+  };
+  struct Case {
+    std::string camera, path, problem;
+  };
+  const std::vector<Case> cases = {
+      {R"("hfov_deg": 40, "distortion": {"k1": "0.1"})", "camera.distortion.k1",
+       "must be a number, got string \"0.1\""},
+      {R"("hfov_deg": 40, "distortion": {"k2": null})", "camera.distortion.k2", "must be a number, got null"},
+      {R"("hfov_deg": 40, "distortion": {"p1": true})", "camera.distortion.p1", "must be a number, got true"},
+      {R"("hfov_deg": 40, "distortion": {"k4": 0.1})", "camera.distortion.k4",
+       "unknown key (expected one of: k1, k2, p1, p2, k3)"},
+      {R"("hfov_deg": 40, "distortion": [-0.2, 0, 0, 0, 0])", "camera.distortion",
+       "must be an object, got an array of 5"},
+      {R"("hfov_deg": 40, "distortion": {"k1": 1e999})", "camera.distortion.k1",
+       "must be a finite number, got 1e999, beyond the range of a double (line 1, column 123)"},
+      {R"("hfov_deg": 40, "distortion": {"k1": 1e6})", "camera.distortion",
+       "stretches the image 313 times at ideal point (-0.007536, -0.006879) (normalised), in the image's "
+       "extent: no lens distorts by more than a factor of 10"},
+      {R"("hfov_deg": 120, "distortion": {"k1": -1})", "camera.distortion",
+       "folds the image: no ray reaches image point (-0.5, -0.5) px (the inverse of the distortion does not "
+       "converge); lens distortion must map the image one-to-one"},
+      {R"("projection": "orthographic", "view_width_m": 4, "distortion": {"k1": -0.1})", "camera.distortion",
+       "applies only to a perspective camera (this one is \"orthographic\"; the lens model distorts a central "
+       "projection)"},
+      {R"("projection": "panoramic", "hfov_deg": 180, "distortion": {"k1": -0.1})", "camera.distortion",
+       "applies only to a perspective camera (this one is \"panoramic\"; the lens model distorts a central "
+       "projection)"},
+  };
+  for (const Case& c : cases) {
+    const InputError e = ErrorOf([&] { cam(c.camera); });
+    EXPECT_EQ(e.file(), "s.json") << c.camera;
+    EXPECT_EQ(e.jsonPath(), c.path) << c.camera;
+    EXPECT_EQ(e.problem(), c.problem) << c.camera;
+  }
+  // JSON has no NaN: the file does not parse, and the error names the file, line and column.
+  const InputError nan = ErrorOf([&] { cam(R"("hfov_deg": 40, "distortion": {"k1": NaN})"); });
+  EXPECT_EQ(nan.file(), "s.json");
+  EXPECT_NE(nan.problem().find("line 1"), std::string::npos) << nan.what();
+}
+
 TEST(SceneIo, BundledModelsAndSceneParse) {
   for (const auto& e : fs::directory_iterator(fs::path(ETALON_SOURCE_DIR) / "models/parts")) {
     SCOPED_TRACE(e.path().string());

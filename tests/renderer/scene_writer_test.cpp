@@ -112,7 +112,28 @@ class RandomScene {
       c.focalLength_mm = rng_.Uniform(1, 500);
       c.pixelPitch_um = rng_.Uniform(0.5, 20);
     }
+    if (model == 0 && Coin()) c.distortion = Distortion(c);
     return c;
+  }
+
+  // A lens for the perspective camera c, scaled to its field (r_c: the normalised corner radius), some terms
+  // left at 0 (not written as absent: the writer writes all five); none when the draw is no lens over c's
+  // image (a wide view).
+  std::optional<LensDistortion> Distortion(const CameraSpec& c) {
+    const double rc = 0.5 * std::hypot(c.width, c.height) / etalon::Camera(c).focal_px();
+    auto term = [&](double scale, int power) {
+      return Coin() ? rng_.Uniform(-scale, scale) / std::pow(rc, power) : 0.0;
+    };
+    LensDistortion d;
+    d.k1 = term(0.2, 2);
+    d.k2 = term(0.05, 4);
+    d.p1 = term(0.005, 1);
+    d.p2 = term(0.005, 1);
+    d.k3 = term(0.01, 6);
+    CameraSpec withLens = c;
+    withLens.distortion = d;
+    if (!CameraDistortionProblem(withLens).empty()) return std::nullopt;
+    return d;
   }
 
   CameraOptics Optics() {
@@ -279,15 +300,18 @@ TEST(SceneWriter, RandomDescriptionsRoundTripExactly) {
   fs::create_directories(out);
   WriteTile(src / "tile.png");
   RandomScene gen(kSeed, src);
+  int distorted = 0;
   for (int i = 0; i < 300; ++i) {
     SCOPED_TRACE(fmt::format("seed {}, description {}", kSeed, i));
     const SceneDescription d = gen.Draw();
+    distorted += d.camera.distortion.has_value();
     const SceneDescription back = WrittenAndRead(d, out, "scene.json");
     const std::vector<std::string> diff = SceneDifferences(d, back);
     ASSERT_TRUE(diff.empty()) << "differences:" << Join(diff) << "\nwritten:\n" << SceneDescriptionToJson(d);
     // Written again from what was read: the same text (the writer is a function of the values).
     EXPECT_EQ(SceneDescriptionToJson(back), SceneDescriptionToJson(d));
   }
+  EXPECT_GT(distorted, 10) << "too few cameras with a lens distortion drawn";
 }
 
 TEST(SceneWriter, EveryBundledSceneRoundTrips) {
@@ -339,6 +363,23 @@ TEST(SceneWriter, WritesDefaultsOnlyWhereRequired) {
       "ground": {"height": 0.0, "albedo": 0.7}})",
                                                 "e.json");
   EXPECT_EQ(w, expected);
+}
+
+// camera.distortion is written with all five coefficients (an absent key reads as 0, so a written file reads
+// back as the same lens), and a camera without one is written without it.
+TEST(SceneWriter, WritesTheLensDistortionWithEveryCoefficient) {
+  SceneDescription d;
+  d.camera.hfov_deg = 50;
+  d.camera.distortion = LensDistortion{-0.21, 0.0, 0.0013, -0.0, 0.004};
+  const nlohmann::json w = ParseJsonText(SceneDescriptionToJson(d), "w.json");
+  EXPECT_EQ(w["camera"]["distortion"],
+            ParseJsonText(R"({"k1": -0.21, "k2": 0.0, "p1": 0.0013, "p2": -0.0, "k3": 0.004})", "e.json"));
+  TempDir tmp("distortion");
+  const SceneDescription back = WrittenAndRead(d, tmp.path(), "scene.json");
+  const std::vector<std::string> diff = SceneDifferences(d, back);
+  EXPECT_TRUE(diff.empty()) << Join(diff);
+  d.camera.distortion.reset();
+  EXPECT_FALSE(ParseJsonText(SceneDescriptionToJson(d), "w.json")["camera"].contains("distortion"));
 }
 
 TEST(SceneWriter, ModelFilesAreWrittenRelativeToTheFileOrAbsolute) {

@@ -149,6 +149,13 @@ class Differences {
     Num("camera.focalLength_mm", c.focalLength_mm, e.focalLength_mm);
     Num("camera.pixelPitch_um", c.pixelPitch_um, e.pixelPitch_um);
     if (Both("camera.hfov_deg", c.hfov_deg, e.hfov_deg)) Num("camera.hfov_deg", *c.hfov_deg, *e.hfov_deg);
+    if (Both("camera.distortion", c.distortion, e.distortion)) {
+      Num("camera.distortion.k1", c.distortion->k1, e.distortion->k1);
+      Num("camera.distortion.k2", c.distortion->k2, e.distortion->k2);
+      Num("camera.distortion.p1", c.distortion->p1, e.distortion->p1);
+      Num("camera.distortion.p2", c.distortion->p2, e.distortion->p2);
+      Num("camera.distortion.k3", c.distortion->k3, e.distortion->k3);
+    }
     if (Both("sun", a.sun, b.sun)) {
       const SunSpec &s = *a.sun, &t = *b.sun;
       Vec("sun.dirToSun", s.dirToSun, t.dirToSun);

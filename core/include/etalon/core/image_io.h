@@ -8,10 +8,13 @@
 
 namespace etalon {
 
+// The quality a JPEG is written at unless the caller gives another (OpenImageIO's default).
+inline constexpr int kDefaultJpegQuality = 98;
+
 // Writes a CV_32FC3 (R, G, B) or CV_32F / CV_8U / CV_16U image. Float data to an 8/16-bit format is
-// written as given (caller encodes). Throws InputError(path, "", problem) when the path is unwritable or
-// the format is unknown.
-void WriteImage(const std::string& path, const cv::Mat& image);
+// written as given (caller encodes). An 8-bit JPEG (.jpg, .jpeg) is written at `jpegQuality` (1–100).
+// Throws InputError(path, "", problem) when the path is unwritable or the format is unknown.
+void WriteImage(const std::string& path, const cv::Mat& image, int jpegQuality = kDefaultJpegQuality);
 
 // Linear radiance → display: scaled by `exposure`, clamped to [0, 1], sRGB-encoded, quantised to
 // `bits` (8 or 16). Returns CV_8UC3 or CV_16UC3 in R, G, B order.

@@ -8,26 +8,24 @@
 // the slit (push-broom) camera — one line of receptors, each image row taken from the next position of a
 // moving platform — and the panoramic camera, whose columns sweep an azimuth angle about the image's up
 // axis (a cylindrical image surface).
+//
+// The perspective camera may have lens distortion (camera.distortion, lens_distortion.h): a pixel is then a
+// distorted image position, and its ray goes through the ideal (pinhole) position the lens model maps to it.
 #pragma once
 
 #include <cmath>
 #include <cstdint>
 #include <optional>
+#include <span>
+#include <string>
 
 #include "etalon/core/math.h"
 #include "etalon/renderer/bounds.h"
+#include "etalon/renderer/lens_distortion.h"
 
 namespace etalon {
 
 enum class CameraModel : std::uint8_t { kPerspective, kOrthographic, kPushbroom, kPanoramic };
-
-// OpenCV's lens distortion model (the coefficients cv::calibrateCamera returns), in normalised image
-// coordinates (x, y) = ((u − cx)/f, (v − cy)/f) of the ideal pinhole: r² = x² + y²,
-//   x' = x (1 + k1 r² + k2 r⁴ + k3 r⁶) + 2 p1 x y + p2 (r² + 2 x²),
-//   y' = y (1 + k1 r² + k2 r⁴ + k3 r⁶) + p1 (r² + 2 y²) + 2 p2 x y.
-struct LensDistortion {
-  double k1 = 0, k2 = 0, p1 = 0, p2 = 0, k3 = 0;
-};
 
 struct CameraSpec {
   CameraModel model = CameraModel::kPerspective;
@@ -40,8 +38,14 @@ struct CameraSpec {
   int height = 480;
   double focalLength_mm = 16;
   double pixelPitch_um = 5;
-  std::optional<double> hfov_deg;  // when set, overrides focal length + pitch
+  std::optional<double> hfov_deg;            // when set, overrides focal length + pitch
   std::optional<LensDistortion> distortion;  // camera.distortion (perspective only); absent: none
+};
+
+// A rectangle of pixel positions, [lo, hi] (empty when lo > hi).
+struct PixelBounds {
+  Vec2 lo{kInf, kInf}, hi{-kInf, -kInf};
+  bool IsEmpty() const { return lo.x > hi.x || lo.y > hi.y; }
 };
 
 class Camera {
@@ -59,21 +63,28 @@ class Camera {
   const CameraSpec& spec() const { return spec_; }
 
   CameraModel model() const { return spec_.model; }
-  // True for the central projection through one point (screen shells and the view vector rely on it).
+  // True for the central projection through one point (screen shells and the view vector rely on it),
+  // with or without lens distortion.
   bool IsPerspective() const { return spec_.model == CameraModel::kPerspective; }
+  // True when the perspective camera has lens distortion (camera.distortion with a coefficient ≠ 0): a pixel
+  // is then a distorted image position, its ray goes through the ideal (undistorted) one.
+  bool Distorted() const { return lens_.has_value(); }
   // True when the image of a box in front of the camera lies within the rectangle of its corners' images:
   // x and y are linear or linear-fractional in the point (perspective, orthographic, push-broom), whose
-  // extremes over a polytope are at its vertices. Not for the panoramic camera's azimuth.
-  bool CornerBoundedProjection() const { return spec_.model != CameraModel::kPanoramic; }
+  // extremes over a polytope are at its vertices. Not for the panoramic camera's azimuth, nor with lens
+  // distortion, which bends straight edges (HullImageBounds bounds those images).
+  bool CornerBoundedProjection() const { return spec_.model != CameraModel::kPanoramic && !lens_; }
   // True when every primary ray starts at position() (perspective and panoramic).
   bool SingleCentre() const { return IsPerspective() || spec_.model == CameraModel::kPanoramic; }
 
   // Unit direction of the ray through the (continuous) pixel position (x, y).
   Vec3 Direction(double x, double y) const {
-    if (IsPerspective()) return glm::normalize(focal_px_ * forward_ + (x - cx_) * right_ - (y - cy_) * up_);
+    if (pinhole_) return glm::normalize(focal_px_ * forward_ + (x - cx_) * right_ - (y - cy_) * up_);
     return PrimaryRay(x, y).d;
   }
   Ray PrimaryRay(double x, double y) const {
+    // The undistorted perspective camera first, with one test: the renderer's common case stays as fast.
+    if (pinhole_) return Ray{position_, glm::normalize(focal_px_ * forward_ + (x - cx_) * right_ - (y - cy_) * up_)};
     switch (spec_.model) {
       case CameraModel::kPerspective:
         break;
@@ -88,18 +99,24 @@ class Camera {
                    glm::normalize(focal_px_ * (std::cos(phi) * forward_ + std::sin(phi) * right_) - (y - cy_) * up_)};
       }
     }
-    return Ray{position_, glm::normalize(focal_px_ * forward_ + (x - cx_) * right_ - (y - cy_) * up_)};
+    return Ray{position_, DistortedDirection(x, y)};
   }
 
   // Pixel coordinates of a world point; nullopt when it is not in front of the camera (or, for a
-  // panoramic camera, outside its sweep of ±π).
+  // panoramic camera, outside its sweep of ±π; with lens distortion, outside the image's ideal extent, where
+  // the lens model means nothing and no pixel sees it).
   std::optional<Vec2> Project(const Vec3& pWorld) const;
+
+  // A rectangle of pixel positions that holds every pixel whose primary ray meets the convex hull of
+  // `points` (the box of its image, up to a conservative pad with distortion); empty when no pixel can see
+  // it; nullopt when there is no such cheap bound (a point not in front of the camera, the panoramic camera).
+  std::optional<PixelBounds> HullImageBounds(std::span<const Vec3> points) const;
 
   // Unit vector from a visible point towards the receptor that sees it (the V of (1.4.9)).
   Vec3 ViewVector(const Vec3& p) const;
 
-  // The camera with the same pose and focal length but another image size (the principal point moves
-  // to the new centre, the field of view scales with the size).
+  // The camera with the same pose, focal length and lens distortion but another image size (the principal
+  // point moves to the new centre, the field of view scales with the size).
   Camera Resized(int width, int height) const;
 
  private:
@@ -107,8 +124,18 @@ class Camera {
   int width_, height_;
   Vec3 position_, forward_, right_, up_;
   double focal_px_, cx_, cy_;
-  double pixel_m_ = 0;  // orthographic pixel size
+  double pixel_m_ = 0;                  // orthographic pixel size
+  bool pinhole_ = false;                // perspective without distortion
+  std::optional<LensDistortion> lens_;  // set when the spec's distortion has a coefficient ≠ 0
+  IdealExtent extent_{};                // with lens_: the ideal normalised coordinates of the image's rays
+
+  // The ray direction through distorted pixel (x, y): through the ideal point the lens model inverts it to.
+  Vec3 DistortedDirection(double x, double y) const;
 };
+
+// Why the spec's lens distortion is no lens over its image (DistortionProblem with the spec's size and focal
+// length); "" when it is one or there is none.
+std::string CameraDistortionProblem(const CameraSpec& spec);
 
 // §5.1 auto-framing: the pixel pitch d = E / (m (I − 1)) that makes an object of bounding diameter E,
 // seen at distance `range` along the principal ray, fill the fraction m of an I-pixel frame; returned as
