@@ -96,8 +96,9 @@ std::optional<PixelBounds> Camera::HullImageBounds(std::span<const Vec3> points)
   // hull only through an ideal point inside both the box of the points' ideal images (the undistorted
   // projection, corner-bounded) and the image's ideal extent: the rectangle R of the two's intersection.
   // The lens map is one-to-one on the extent (the fold rule), so the image of R is bounded by the image of
-  // R's border: 32 points a side, the box of their images padded by the longest step between neighbours
-  // (a border arc between two points strays from them by less than that).
+  // R's border, sampled at about half a pixel (at least 8, at most 512 points a side); the box of the
+  // samples' images is padded by the longest step between neighbours, beyond which an arc of the border
+  // between two samples cannot stray (it would have to turn by more than 120° within a pixel).
   Vec2 lo(kInf), hi(-kInf);
   for (const Vec3& p : points) {
     const Vec3 v = p - position_;
@@ -110,18 +111,23 @@ std::optional<PixelBounds> Camera::HullImageBounds(std::span<const Vec3> points)
   lo = glm::max(lo, extent_.lo);
   hi = glm::min(hi, extent_.hi);
   if (lo.x > hi.x || lo.y > hi.y) return b;  // outside every ray of the image
-  constexpr int kPerSide = 32;
+  auto pixel = [&](const Vec2& ideal) {
+    const Vec2 q = lens_->Distort(ideal);
+    return Vec2(cx_ + focal_px_ * q.x, cy_ + focal_px_ * q.y);
+  };
   const Vec2 corners[4] = {lo, {hi.x, lo.y}, hi, {lo.x, hi.y}};
-  Vec2 prev(0.0);
   double step = 0;
-  for (int k = 0; k <= 4 * kPerSide; ++k) {
-    const int side = (k / kPerSide) % 4;
-    const Vec2 q = lens_->Distort(glm::mix(corners[side], corners[(side + 1) % 4], double(k % kPerSide) / kPerSide));
-    const Vec2 px(cx_ + focal_px_ * q.x, cy_ + focal_px_ * q.y);
-    b.lo = glm::min(b.lo, px);
-    b.hi = glm::max(b.hi, px);
-    if (k > 0) step = std::max(step, glm::length(px - prev));
-    prev = px;
+  for (int side = 0; side < 4; ++side) {
+    const Vec2 a = corners[side], e = corners[(side + 1) % 4];
+    const int n = std::clamp(static_cast<int>(std::ceil(2 * glm::length(pixel(e) - pixel(a)))), 8, 512);
+    Vec2 prev = pixel(a);
+    for (int k = 0; k <= n; ++k) {
+      const Vec2 px = k == 0 ? prev : pixel(glm::mix(a, e, double(k) / n));
+      b.lo = glm::min(b.lo, px);
+      b.hi = glm::max(b.hi, px);
+      step = std::max(step, glm::length(px - prev));
+      prev = px;
+    }
   }
   b.lo -= Vec2(step);
   b.hi += Vec2(step);

@@ -14,8 +14,10 @@
 #include <vector>
 
 #include "etalon/core/image_io.h"
+#include "etalon/renderer/camera.h"
 #include "support/cli_run.h"
 #include "support/image_headers.h"
+#include "support/scene_json.h"
 
 namespace {
 
@@ -375,6 +377,92 @@ TEST_F(RecognizeCli, FixedContentWhoseModelFailsIsBadInput) {
   r = Recognize();
   etalon::test::ExpectOneLineBadInput(r, "objects[0].model");
   EXPECT_FALSE(fs::exists(dir_ / "out.json"));
+}
+
+// --- lens distortion and JPEG photos (issue 14) -------------------------------------------------------------
+
+// The result's type, azimuth and positions.
+struct Found {
+  std::string type;
+  double azimuth_deg;
+  etalon::Vec2 px, world;
+};
+Found ReadFound(const fs::path& file) {
+  const nlohmann::json j = nlohmann::json::parse(std::ifstream(file));
+  return {j["type"].get<std::string>(), j["azimuth_deg"].get<double>(),
+          etalon::Vec2(j["position_px"][0].get<double>(), j["position_px"][1].get<double>()),
+          etalon::Vec2(j["position_world"][0].get<double>(), j["position_world"][1].get<double>())};
+}
+
+// A photo through a barrel lens (k1 = −0.2 on a 60° view, 320×240) of a bracket near the image's border,
+// where the lens moves it 5–9 px from where a pinhole would show it. Recognised with conditions that state
+// the lens, the bracket is found where the photo shows it: within 0.5 px (0.03 and 0.18 px here, as good as
+// the recogniser is on pinhole photos) and 0.5 mm. With the distortion left out of the conditions the same
+// photo gives a pose 11–14 mm off, 1.2–2.4 px from where the part is, at a lower score: the point of stating
+// the lens.
+TEST_F(RecognizeCli, DistortedPhotoIsRecognisedWhereItIsWithTheStatedLens) {
+  struct Case {
+    etalon::Vec2 at;
+    double azimuth_deg;
+  };
+  for (const Case& c : {Case{{-0.2, -0.05}, 0}, Case{{0.19095, -0.16013}, 120}}) {
+    SCOPED_TRACE(c.at.x);
+    nlohmann::json cond = nlohmann::json::parse(R"({ "camera": { "position": [0.0, -0.32, 0.38], "look_at": [0, 0, 0],
+      "width": 320, "height": 240, "hfov_deg": 60, "distortion": { "k1": -0.2 } },
+      "sun": { "azimuth_deg": 200, "elevation_deg": 45 }, "ground": { "height": 0, "albedo": 0.3 },
+      "search": { "azimuth_step_deg": 10 } })");
+    nlohmann::json scene = cond;
+    scene.erase("search");
+    scene["objects"] = {
+        {{"model", kParts + "bracket.json"}, {"position", {c.at.x, c.at.y, 0}}, {"azimuth_deg", c.azimuth_deg}}};
+    scene["render"] = {{"samples_per_pixel", 4}};
+    MakePhoto(scene.dump());
+    const etalon::Camera lens(etalon::test::Describe(scene).camera);
+    const etalon::Vec2 truth = *lens.Project(etalon::Vec3(c.at.x, c.at.y, 0));
+    const std::vector<std::string> models = {kParts + "cube.json", kParts + "bracket.json", kParts + "prism.json"};
+
+    Write("cond.json", cond.dump());
+    ASSERT_EQ(Recognize(models).code, 0);
+    const Found stated = ReadFound(dir_ / "out.json");
+    cond["camera"].erase("distortion");
+    Write("cond.json", cond.dump());
+    ASSERT_EQ(Recognize(models).code, 0);
+    const Found omitted = ReadFound(dir_ / "out.json");
+
+    const double statedPx = glm::length(stated.px - truth), omittedPx = glm::length(omitted.px - truth);
+    const double statedMm = 1000 * glm::length(stated.world - c.at),
+                 omittedMm = 1000 * glm::length(omitted.world - c.at);
+    std::printf("lens stated: %.2f px, %.2f mm, azimuth %.2f; omitted: %.2f px, %.2f mm, azimuth %.2f\n", statedPx,
+                statedMm, stated.azimuth_deg, omittedPx, omittedMm, omitted.azimuth_deg);
+    EXPECT_EQ(stated.type, "bracket");
+    EXPECT_LE(statedPx, 0.5);
+    EXPECT_LE(statedMm, 0.5);
+    EXPECT_LT(std::fabs(std::remainder(stated.azimuth_deg - c.azimuth_deg, 360.0)), 1.0);
+    EXPECT_GT(omittedPx, 1.0);
+    EXPECT_GT(omittedMm, 5.0);
+  }
+}
+
+// A JPEG photo (quality 90, as a camera saves it) is recognised as well as the PNG it was made from: the
+// same type, and positions within 0.5 px of each other.
+TEST_F(RecognizeCli, JpegPhotoIsRecognisedAsWellAsItsPng) {
+  MakePhoto(PhotoScene(40, 320, 240));
+  cv::Mat rgb;
+  etalon::ReadImage((dir_ / "photo.png").string()).convertTo(rgb, CV_8UC3);
+  etalon::WriteImage((dir_ / "photo.jpg").string(), rgb, 90);
+  Write("cond.json", Conditions(40, 320, 240));
+  const std::vector<std::string> models = {kParts + "cube.json", kParts + "bracket.json", kParts + "prism.json"};
+  ASSERT_EQ(Recognize(models, "photo.png").code, 0);
+  const Found png = ReadFound(dir_ / "out.json");
+  ASSERT_EQ(Recognize(models, "photo.jpg").code, 0);
+  const Found jpg = ReadFound(dir_ / "out.json");
+  std::printf("PNG (%.2f, %.2f) px at %.2f deg; JPEG (%.2f, %.2f) px at %.2f deg\n", png.px.x, png.px.y,
+              png.azimuth_deg, jpg.px.x, jpg.px.y, jpg.azimuth_deg);
+  EXPECT_EQ(png.type, "bracket");
+  EXPECT_EQ(jpg.type, png.type);
+  EXPECT_LE(glm::length(jpg.px - png.px), 0.5);
+  EXPECT_LT(std::fabs(std::remainder(jpg.azimuth_deg - png.azimuth_deg, 360.0)), 2.0);
+  EXPECT_LT(std::fabs(std::remainder(png.azimuth_deg - 120.0, 360.0)), 2.0);
 }
 
 }  // namespace

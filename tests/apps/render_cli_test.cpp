@@ -377,6 +377,60 @@ TEST_F(RenderCli, CameraFocalLengthWithoutPitch) {
       "scene.json: camera.pixel_pitch_um: required with focal_length_mm (or give hfov_deg instead)");
 }
 
+// camera.distortion (docs/file-formats.md): its coefficients are numbers, and a lens that folds the image
+// or stretches it beyond any real lens is refused with the reason.
+std::string CameraWithDistortion(const std::string& distortion, double hfov = 40, const std::string& projection = "") {
+  return R"({"camera": {"position": [0, -5, 2], "look_at": [0, 0, 0], "width": 32, "height": 24, "hfov_deg": )" +
+         std::to_string(hfov) + projection + R"(, "distortion": )" + distortion + "}}";
+}
+
+TEST_F(RenderCli, DistortionNotANumber) {
+  EXPECT_EQ(BadInput(Render(CameraWithDistortion(R"({"k1": "-0.2"})"))),
+            "scene.json: camera.distortion.k1: must be a number, got string \"-0.2\"");
+  EXPECT_EQ(BadInput(Render(CameraWithDistortion(R"({"k1": -0.2, "k5": 0})"))),
+            "scene.json: camera.distortion.k5: unknown key (expected one of: k1, k2, p1, p2, k3)");
+  EXPECT_EQ(BadInput(Render(CameraWithDistortion("-0.2"))),
+            "scene.json: camera.distortion: must be an object, got -0.2");
+}
+
+TEST_F(RenderCli, DistortionNaN) {
+  // JSON has no NaN (nor Infinity): the file does not parse.
+  const std::string msg = BadInput(Render(CameraWithDistortion(R"({"k1": NaN})")));
+  EXPECT_EQ(msg.rfind("scene.json: ", 0), 0u) << msg;
+  EXPECT_CONTAINS(msg, "line 1, column ");
+  EXPECT_EQ(BadInput(Render(CameraWithDistortion(R"({"p1": 1e400})"))),
+            "scene.json: camera.distortion.p1: must be a finite number, got 1e400, beyond the range of a double "
+            "(line 1, column 130)");
+}
+
+TEST_F(RenderCli, DistortionThatStretchesBeyondAnyLens) {
+  EXPECT_EQ(BadInput(Render(CameraWithDistortion(R"({"k1": 1e6})"))),
+            "scene.json: camera.distortion: stretches the image 313 times at ideal point (-0.007536, -0.006879) "
+            "(normalised), in the image's extent: no lens distorts by more than a factor of 10");
+}
+
+TEST_F(RenderCli, DistortionThatFoldsAWideView) {
+  EXPECT_EQ(BadInput(Render(CameraWithDistortion(R"({"k1": -1})", 100))),
+            "scene.json: camera.distortion: folds the image: no ray reaches image point (-0.5, -0.5) px (the inverse "
+            "of the distortion does not converge); lens distortion must map the image one-to-one");
+}
+
+TEST_F(RenderCli, DistortionOfAnotherProjection) {
+  EXPECT_EQ(BadInput(Render(CameraWithDistortion(R"({"k1": -0.1})", 40, R"(, "projection": "pushbroom",
+      "line_spacing_m": 0.1)"))),
+            "scene.json: camera.distortion: applies only to a perspective camera (this one is \"pushbroom\"; the lens "
+            "model distorts a central projection)");
+}
+
+// --width/--height keep the field of view, and a new aspect ratio reaches other parts of the lens.
+TEST_F(RenderCli, SizeOverrideThatMakesTheDistortionFold) {
+  const std::string scene = CameraWithDistortion(R"({"k1": -0.2})", 60);
+  EXPECT_EQ(Render(scene, {"--width", "64", "-q"}).code, 0);  // the same view, twice the pixels
+  fs::remove(dir_ / "out.png");
+  const std::string msg = BadInput(Render(scene, {"--width", "32", "--height", "64"}));
+  EXPECT_EQ(msg.rfind("--width: at 32x64 the camera's distortion folds the image: ", 0), 0u) << msg;
+}
+
 TEST_F(RenderCli, SamplesPerPixelNotASquare) {
   EXPECT_EQ(BadInput(Render(std::string("{") + kCamera + R"(, "render": {"samples_per_pixel": 3}})")),
             "scene.json: render.samples_per_pixel: must be a square number (1, 4, 9, 16, ...): the samples form an n x "
@@ -451,7 +505,7 @@ TEST_F(RenderCliOutputs, OutputIsADirectory) {
 
 TEST_F(RenderCliOutputs, WrongOutputExtension) {
   EXPECT_EQ(BadInput(RenderTo({"-o", "out.bmp"})),
-            "out.bmp: -o must be a .exr, .png, .tif or .tiff file, got \".bmp\"");
+            "out.bmp: -o must be a .exr, .png, .tif, .tiff, .jpg or .jpeg file, got \".bmp\"");
   EXPECT_FALSE(fs::exists(dir_ / "out.bmp"));
 }
 
@@ -498,6 +552,33 @@ TEST_F(RenderCliOutputs, QuietValidRenderPrintsNothing) {
   std::set<std::string> expected = before_;
   expected.insert("out.exr");
   EXPECT_EQ(Listing(dir_), expected);
+}
+
+// -o x.jpg: an 8-bit sRGB JPEG at quality 95 of the same image as the PNG (within the JPEG's loss).
+TEST_F(RenderCliOutputs, JpegOutputIsTheImageAtQuality95) {
+  RunResult r = RenderTo({"-o", "out.png", "-q"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = RenderTo({"-o", "out.jpg", "-q"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = RenderTo({"-o", "out.jpeg", "-q"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  int bits = 0;
+  const cv::Mat png = etalon::ReadImage((dir_ / "out.png").string());
+  const cv::Mat jpg = etalon::ReadImage((dir_ / "out.jpg").string(), &bits);
+  EXPECT_EQ(bits, 8);
+  ASSERT_EQ(jpg.size(), png.size());
+  ASSERT_EQ(jpg.channels(), 3);
+  EXPECT_LT(cv::norm(png, jpg, cv::NORM_L1) / (png.total() * 3), 4.0);  // mean error in 8-bit levels
+  EXPECT_EQ(etalon::test::ReadFile(dir_ / "out.jpg"), etalon::test::ReadFile(dir_ / "out.jpeg"));
+  // Quality 95, not the library's 98: the JPEG quantisation tables say so (the luminance DC step is 2 at 95,
+  // 1 at 98).
+  const std::string bytes = etalon::test::ReadFile(dir_ / "out.jpg");
+  const size_t dqt = bytes.find("\xff\xdb");
+  ASSERT_NE(dqt, std::string::npos);
+  EXPECT_EQ(static_cast<unsigned char>(bytes[dqt + 5]), 2u);
+  fs::remove(dir_ / "out.png");
+  EXPECT_EQ(BadInput(RenderTo({"-o", "x.jpg", "--bit-depth", "16"})),
+            "--bit-depth: a JPEG output has 8 bits per channel, not 16");
 }
 
 TEST_F(RenderCli, SizeOverrideThatDegeneratesTheImage) {

@@ -131,5 +131,45 @@ TEST(RenderReference, SupersampledLevelEqualsAveragedFinerLevel) {
   EXPECT_LT(maxDiff, 1e-6);
 }
 
+// With a strongly distorted camera a reference's footprint still holds every pixel of the object and of its
+// shadow: a long bar along the image's top edge (whose straight edges the barrel bows outwards, 2–3 px
+// beyond the images of its box's corners) and the cube near the image's corner, on a full render of each.
+TEST(ProjectedFootprint, HoldsTheObjectAndItsShadowThroughADistortedLens) {
+  SceneDescription d = ReferenceConditions();
+  d.camera.distortion = LensDistortion{-0.45, 0.1, 0.001, -0.002, 0};
+  d.sun = SunFromAngles(210, 60);  // a shadow that the footprint keeps whole (not capped at the object's size)
+  d.camera.position.x = 0;         // the image's rows along +X: the bar's box is tight
+  const Model bar = ParseModel(ReadJson(
+      ParseJsonText(R"({"name": "bar", "csg": {"box": {"min": [-0.22, -0.006, 0], "max": [0.22, 0.006, 0.012]}}})",
+                    "bar.json"),
+      "bar.json", ""));
+  const Model cube = LoadModel(ETALON_SOURCE_DIR "/models/parts/cube.json");
+  struct Case {
+    const Model* model;
+    Vec3 at;
+    double azimuth_deg;
+  };
+  for (const Case& c : {Case{&bar, Vec3(0.0, 0.13, 0), 0}, Case{&cube, Vec3(0.1, 0.1, 0), 30}}) {
+    SCOPED_TRACE(c.model->name);
+    SceneDescription one = d;
+    one.objects = {PlacedModel{std::make_shared<Model>(*c.model), c.at, c.azimuth_deg}};
+    const Scene scene = BuildScene(one);
+    const RenderOutput r = Render(scene);
+    for (const bool shadow : {false, true}) {
+      const cv::Rect fp = ProjectedFootprint(scene, 0, shadow, 0);
+      int object = 0;
+      for (int i = 0; i < r.id.rows; ++i)
+        for (int j = 0; j < r.id.cols; ++j) {
+          const bool mine = r.id.at<std::uint16_t>(i, j) == 2 ||
+                            (shadow && r.id.at<std::uint16_t>(i, j) == 1 && r.shadow.at<std::uint8_t>(i, j));
+          if (!mine) continue;
+          ++object;
+          ASSERT_TRUE(fp.contains(cv::Point(j, i))) << "pixel (" << j << ", " << i << ") outside " << fp;
+        }
+      EXPECT_GT(object, 50);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace etalon
