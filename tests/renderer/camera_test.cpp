@@ -290,6 +290,20 @@ TEST(DistortedCamera, ZeroCoefficientsAreTheUndistortedCamera) {
     }
 }
 
+// Resized keeps the focal length and the lens about the new centre: a point's image moves with the centre.
+TEST(DistortedCamera, ResizedKeepsTheLensAboutTheNewCentre) {
+  const Camera c(DistortedSpec());
+  const Camera r = c.Resized(400, 300);
+  EXPECT_TRUE(r.Distorted());
+  EXPECT_EQ(r.focal_px(), c.focal_px());
+  const Vec2 shift(0.5 * (400 - 320), 0.5 * (300 - 240));
+  for (const Vec3& p : PointsInView(c, 5, 200)) {
+    const Vec2 a = *c.Project(p), b = *r.Project(p);
+    EXPECT_NEAR(b.x - a.x, shift.x, 1e-9);
+    EXPECT_NEAR(b.y - a.y, shift.y, 1e-9);
+  }
+}
+
 // A point far outside the image's ideal extent, where the lens polynomial would fold it back into the
 // image (r = 3 with k1 = −0.2 gives r' = 3 (1 − 1.8) < 0), does not project.
 TEST(DistortedCamera, PointsOutsideTheLensExtentDoNotProject) {
