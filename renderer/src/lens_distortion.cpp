@@ -26,10 +26,6 @@ std::vector<Vec2> BorderPoints(const Vec2& h, int n) {
   return pts;
 }
 
-}  // namespace
-
-namespace {
-
 // The map and its Jacobian at one point, sharing their terms (the inverse needs both at every iterate).
 struct MapAndJacobian {
   Vec2 distorted;
@@ -94,7 +90,8 @@ std::optional<IdealExtent> IdealImageExtent(const LensDistortion& d, int width, 
     prev = u.ideal;
   }
   // The inverse image of the border is a closed curve around every ray of the image; between two of its
-  // points it bows out by less than their distance. The 1/32 margin keeps the rules below off the very edge.
+  // points it bows out by less than their distance. The 1/32 margin makes DistortionProblem's rules hold a
+  // little beyond the image, not just up to its last pixel.
   const double grow = std::max(step, std::max(hi.x - lo.x, hi.y - lo.y) / 32);
   return IdealExtent{lo - Vec2(grow), hi + Vec2(grow)};
 }
