@@ -13,6 +13,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <opencv2/imgproc.hpp>
 #include <sstream>
 
 #include "case_render.h"
@@ -29,6 +31,7 @@
 #include "etalon/datasets_synth/photo_chain.h"
 #include "etalon/datasets_synth/povray_export.h"
 #include "etalon/renderer/frame_pool.h"
+#include "etalon/renderer/lens_distortion.h"
 #include "etalon/renderer/model_io.h"
 #include "etalon/renderer/render.h"
 #include "etalon/renderer/scene_io.h"
@@ -298,6 +301,39 @@ struct CasePhoto {
   SunSpec sun;
 };
 
+// Neither exporter has a lens model: a distorted camera is rendered by `render` as its pinhole — the same
+// focal length and principal point — over a frame holding the distorted frame's ideal extent, then each
+// pixel of the distorted frame takes the pinhole image at its undistorted position (bilinear; the
+// exporters' own supersampling has integrated the pixels, the resampling adds under half a pixel of blur).
+cv::Mat ThroughLens(const SceneDescription& d, const std::function<cv::Mat(SceneDescription)>& render) {
+  const Camera camera(d.camera);
+  const double f = camera.focal_px();
+  const LensDistortion& lens = *d.camera.distortion;
+  const int W = d.camera.width, H = d.camera.height;
+  const std::optional<IdealExtent> ext = IdealImageExtent(lens, W, H, f);
+  ETALON_CHECK(ext.has_value(), "ThroughLens: the lens has no inverse over the frame");
+  const double hx = std::max(-ext->lo.x, ext->hi.x) * f + 2, hy = std::max(-ext->lo.y, ext->hi.y) * f + 2;
+  // The same parity as the frame, so that both centres are the principal point.
+  const int Wp = W + 2 * static_cast<int>(std::ceil(std::max(0.0, hx - 0.5 * (W - 1))));
+  const int Hp = H + 2 * static_cast<int>(std::ceil(std::max(0.0, hy - 0.5 * (H - 1))));
+  SceneDescription pinhole = d;
+  pinhole.camera.distortion.reset();
+  pinhole.camera.width = Wp;
+  pinhole.camera.height = Hp;
+  pinhole.camera.hfov_deg = Degrees(2.0 * std::atan(0.5 * Wp / f));
+  const cv::Mat wide = render(pinhole);
+  cv::Mat mapx(H, W, CV_32F), mapy(H, W, CV_32F);
+  for (int v = 0; v < H; ++v)
+    for (int u = 0; u < W; ++u) {
+      const Vec2 ideal = lens.Undistort(Vec2((u - 0.5 * (W - 1)) / f, (v - 0.5 * (H - 1)) / f)).ideal;
+      mapx.at<float>(v, u) = static_cast<float>(ideal.x * f + 0.5 * (Wp - 1));
+      mapy.at<float>(v, u) = static_cast<float>(ideal.y * f + 0.5 * (Hp - 1));
+    }
+  cv::Mat out;
+  cv::remap(wide, out, mapx, mapy, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+  return out;
+}
+
 // Renders the scene (the true capture with the objects placed) and simulates the camera: the photo chain of
 // photo_chain.h after a render with a border of the blur kernel's radius (the blur sees real scene there).
 // The exposure is set for a surface of `exposed`'s albedo.
@@ -319,16 +355,13 @@ CasePhoto RenderCasePhoto(const SynthOptions& o, const SceneDescription& rendere
   cv::Mat radiance = r.radiance;
   if (o.povray || o.cycles) {
     // Neither exporter can say etalon's fBm texture: their belt is plain, of the texture's mean albedo.
-    std::optional<Scene> plain;
-    if (d.ground && d.ground->texture) {
-      SceneDescription p = d;
-      p.ground->texture.reset();
-      plain = BuildScene(p);
-    }
-    const Scene& exported = plain ? *plain : scene;
-    radiance = o.povray
-                   ? RenderWithPovray(exported, o.supersample, id)
-                   : RenderWithCycles(exported, CyclesCaseOptions(o.cyclesSamples, d.tau0, o.seed, id), id).radiance;
+    auto external = [&](SceneDescription e) {
+      if (e.ground) e.ground->texture.reset();
+      const Scene exported = BuildScene(e);
+      return o.povray ? RenderWithPovray(exported, o.supersample, id)
+                      : RenderWithCycles(exported, CyclesCaseOptions(o.cyclesSamples, d.tau0, o.seed, id), id).radiance;
+    };
+    radiance = d.camera.distortion && !d.camera.distortion->IsNone() ? ThroughLens(d, external) : external(d);
   }
   const cv::Mat blurred = GaussianBlur(radiance, c.psfSigma)(inner);
   // Exposure: a surface of the part's albedo facing the sun (plus the full sky) maps to whiteLevel; Cycles'
@@ -475,7 +508,19 @@ SynthCase SynthGenerator::Generate(int index) const {
   const SceneDescription capture = [&] {
     SceneDescription d = CaseCapture(o, draw, sun, fr, c.id);
     Rng lens = stream(kLens);
-    if (lens.Uniform() < o.distortionFraction) d.camera.distortion = DrawLensDistortion(lens);
+    if (lens.Uniform() < o.distortionFraction) {
+      // A wide view gives a strong barrel no inverse at the frame's corners (its image turns back before
+      // them): such a draw is weakened (×0.7 at a time) until the frame, padded for the widest blur, is a
+      // lens's image.
+      LensDistortion l = DrawLensDistortion(lens);
+      const int W = d.camera.width + 2 * GaussianKernelRadius(o.psfSigmaMax);
+      const int H = d.camera.height + 2 * GaussianKernelRadius(o.psfSigmaMax);
+      const double f = Camera(d.camera).focal_px();
+      for (int i = 0; i < 12 && !DistortionProblem(l, W, H, f).empty(); ++i)
+        l = LensDistortion{Quantize(0.7 * l.k1, 6), Quantize(0.7 * l.k2, 6), Quantize(0.7 * l.p1, 6),
+                           Quantize(0.7 * l.p2, 6), 0.0};
+      if (DistortionProblem(l, W, H, f).empty()) d.camera.distortion = l;
+    }
     return d;
   }();
   const Camera camera(capture.camera);
