@@ -32,8 +32,8 @@ std::vector<Candidate> Search::CoarsePass(const std::vector<HypothesisCell>& cel
     const HypothesisCell& cell = cells[static_cast<size_t>(t.cell)];
     const Reference ref = RenderAt(t.model, Pose{cell.ground, t.azimuth}, level, 1);
     cv::Mat corr;
-    taskMatches[i] = MatchReference(ref, pyramid_[static_cast<size_t>(level)], level, cell.rect, 2, counters_,
-                                    dump ? &corr : nullptr, MatchSupport{PhotoSupport(level), -1});
+    taskMatches[i] = MatchReference(ref, pyramid_[static_cast<size_t>(level)], level, cell.rect, PeaksPerReference(),
+                                    counters_, dump ? &corr : nullptr, MatchSupport{PhotoSupport(level), -1});
     if (dump && !corr.empty()) {
       std::lock_guard<std::mutex> lock(dumpMutex_);
       WriteImage(fmt::format("{}/corr_pass{}_L{}_{}_az{:05.1f}_cell{}.exr", options_.dumpDir, pass, level,
@@ -98,7 +98,12 @@ std::vector<Candidate> Search::CoarsePasses() {
   // a 5° step of a part a few tens of pixels wide anyway); the second pass sweeps in each type's sweep step
   // at the places found.
   const bool localiseCoarsely = options_.pyramid && options_.localiseStep_deg > conditions_.search.azimuthStep_deg;
-  std::vector<Candidate> pool = CoarsePass(cells_, 1, localiseLevel_);
+  // The first pass sweeps the whole region once per photo: a later object's search takes its candidates
+  // from it (every reference kept a peak per object it may find), less those an object found explains.
+  if (firstPass_.empty()) firstPass_ = CoarsePass(cells_, 1, localiseLevel_);
+  std::vector<Candidate> pool;
+  for (const Candidate& c : firstPass_)
+    if (!Explained(c)) pool.push_back(c);
   // Second pass (re-render at the found ground position): the appearance of a part depends on where it
   // stands — perspective changes its scale and the side it shows. The sweep is repeated with hypotheses at
   // the best distinct places found, if they are seen from a direction noticeably different from the first

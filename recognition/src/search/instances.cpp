@@ -78,14 +78,13 @@ bool Search::CollidesWithInstances(const Candidate& c) const {
   return false;
 }
 
-void Search::SuppressInstance(const Candidate& c, bool known) {
+void Search::SuppressInstance(const Candidate& c) {
   // The object alone on the stage as it is now (the fixed content and the instances found so far hide and
   // shade it as in the photo): its pixels and the ground it shades join the fixed content's masks.
   const Placement p{&ModelOf(c.model), c.ground, c.azimuth_deg};
   const Scene scene = PlaceOnStage(stage_, {&p, 1});
   const cv::Rect footprint = ProjectedFootprint(scene, 0, true, 2);
-  if (known)
-    stage_.fixedObjects.push_back(PlacedModel{models_[static_cast<size_t>(c.model)].model, c.ground, c.azimuth_deg});
+  stage_.fixedObjects.push_back(PlacedModel{models_[static_cast<size_t>(c.model)].model, c.ground, c.azimuth_deg});
   if (footprint.empty()) return;
   const RenderOutput r =
       etalon::Render(scene, RenderWindow{footprint.x, footprint.y, footprint.width, footprint.height, 1});
@@ -95,9 +94,11 @@ void Search::SuppressInstance(const Candidate& c, bool known) {
     fixedFull_ = cv::Mat::zeros(photo_.size(), CV_8U);
     fixedShadowFull_ = cv::Mat::zeros(photo_.size(), CV_8U);
   }
-  cv::Mat f = fixedFull_(footprint), fs = fixedShadowFull_(footprint);
+  if (suppressedFull_.empty()) suppressedFull_ = cv::Mat::zeros(photo_.size(), CV_8U);
+  cv::Mat f = fixedFull_(footprint), fs = fixedShadowFull_(footprint), sf = suppressedFull_(footprint);
   f |= shadow | object;
   fs |= shadow;
+  sf |= object;  // not the shadow: another part may stand in it
   UpdateFixedLevels();
 }
 
@@ -111,6 +112,19 @@ bool Search::IsNewInstance(const Candidate& c) const {
     if (glm::length(c.position_px - f.position_px) < 0.25 * size) return false;
   }
   return true;
+}
+
+int Search::PeaksPerReference() const { return 2 + std::clamp(conditions_.search.maxInstances - 1, 0, 6); }
+
+bool Search::Explained(const Candidate& c) const {
+  if (!IsNewInstance(c)) return true;
+  const double size = shapes_[static_cast<size_t>(c.model)].diameter_px;
+  for (const Candidate& r : rejected_)
+    if (r.model == c.model && glm::length(c.position_px - r.position_px) < 0.25 * size) return true;
+  if (suppressedFull_.empty()) return false;
+  const int x = static_cast<int>(std::lround(c.position_px.x)), y = static_cast<int>(std::lround(c.position_px.y));
+  return x >= 0 && y >= 0 && x < suppressedFull_.cols && y < suppressedFull_.rows &&
+         suppressedFull_.at<std::uint8_t>(y, x) != 0;
 }
 
 void Search::VerifyInstances() {

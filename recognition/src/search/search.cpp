@@ -51,28 +51,42 @@ RecognitionResult Search::Run() {
   const int localise = localiseLevel_, coarsest = coarsestLevel_;
   const int maxInstances = std::max(1, conditions_.search.maxInstances);
   if (maxInstances > 1) MeasureFootprints();
-  for (int k = 0; k < maxInstances; ++k) {
+  // `fresh`: the first coarse pass was swept knowing every object found so far. Later objects take their
+  // candidates from the photo's first pass (CoarsePasses); only when that gives nothing new is it swept
+  // again, with the objects found in the references — then the search ends when still nothing credible
+  // and new is left. Each search is bounded: at most 2 per object (plus rejected candidates' retries).
+  bool fresh = true;
+  for (int tries = 0; static_cast<int>(instances_.size()) < maxInstances && tries < 3 * maxInstances; ++tries) {
     // Every object's search starts from the levels the photo's plan chose (CoarsePasses may move them).
     localiseLevel_ = localise;
     coarsestLevel_ = coarsest;
     std::vector<Candidate> keep = FindOne();
-    if (k == 0) Decide(keep);
-    if (keep.empty() || keep[0].score < options_.detectThreshold || !IsNewInstance(keep[0])) break;
-    // A candidate that would stand inside an object found is a wrong explanation of pixels that object
-    // already explains (or of what it hides): it is not reported, its pixels leave the support, and the
-    // search goes on.
-    const bool collides = CollidesWithInstances(keep[0]);
-    if (!collides) {
-      Found f{keep[0], std::nullopt, 0.0};
-      const auto other =
-          std::find_if(keep.begin(), keep.end(), [&](const Candidate& c) { return c.model != keep[0].model; });
-      if (other != keep.end()) {
-        f.runnerUp = *other;
-        f.margin = keep[0].jointScore - other->jointScore;
+    if (tries == 0) Decide(keep);
+    const bool credible = !keep.empty() && keep[0].score >= options_.detectThreshold;
+    // A candidate at an object found, or one that would stand inside one, is a wrong explanation of pixels
+    // that object already explains (or of what it hides): it is not reported, later searches skip its
+    // place (Explained), and the search goes on — its pixels stay, a neighbour may be seen there.
+    const bool rejected = credible && (!IsNewInstance(keep[0]) || CollidesWithInstances(keep[0]));
+    if (rejected) rejected_.push_back(keep[0]);
+    if (!credible || rejected) {
+      if (!fresh) {
+        firstPass_.clear();
+        fresh = true;
+        continue;
       }
-      instances_.push_back(f);
+      if (!credible) break;
+      continue;
     }
-    if (k + 1 < maxInstances) SuppressInstance(keep[0], !collides);
+    Found f{keep[0], std::nullopt, 0.0};
+    const auto other =
+        std::find_if(keep.begin(), keep.end(), [&](const Candidate& c) { return c.model != keep[0].model; });
+    if (other != keep.end()) {
+      f.runnerUp = *other;
+      f.margin = keep[0].jointScore - other->jointScore;
+    }
+    instances_.push_back(f);
+    if (static_cast<int>(instances_.size()) < maxInstances) SuppressInstance(keep[0]);
+    fresh = false;
   }
   if (maxInstances > 1) VerifyInstances();
   for (const Found& f : instances_) result_.instances.push_back(f.instance);

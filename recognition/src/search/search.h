@@ -58,6 +58,12 @@ class Search {
   void ChooseLevels();
   std::vector<Candidate> CoarsePasses();
   std::vector<Candidate> CoarsePass(const std::vector<HypothesisCell>& cells, int pass, int level);
+  // The best placements each coarse reference keeps: 2, and one more per further object that may be found.
+  int PeaksPerReference() const;
+  // instances.cpp: true when an object found explains candidate `c` — its origin is one's (IsNewInstance
+  // false) or lies on one's pixels (not its shadow, where another part may stand) — or it is at the place
+  // of a rejected candidate of its type.
+  bool Explained(const Candidate& c) const;
   // Model `model`'s azimuth step in coarse pass 1 (localising) or 2 (the sweep at the places found).
   double CoarseStep(int model, int pass) const;
   std::vector<HypothesisCell> PlacesFound(const std::vector<Candidate>& pool) const;
@@ -73,8 +79,8 @@ class Search {
   // One object: the coarse passes to the confirmation; its candidates best first (empty when none).
   std::vector<Candidate> FindOne();
   // instances.cpp: the found object's pixels and shadow leave the photo's support for the next search, and
-  // — `known` — it joins the stage as known content (later references show it).
-  void SuppressInstance(const Candidate& c, bool known);
+  // it joins the stage as known content (later references show it).
+  void SuppressInstance(const Candidate& c);
   // instances.cpp: true when `c` is another object than those found (not the same place and type).
   bool IsNewInstance(const Candidate& c) const;
   // instances.cpp: each model's footprint on the ground (its top view), once per search.
@@ -160,7 +166,10 @@ class Search {
     double margin = 0;
   };
   std::vector<Found> instances_;
-  std::vector<TopView> footprints_;  // per model (MeasureFootprints)
+  std::vector<Candidate> rejected_;   // candidates at or inside an object found (not reported)
+  std::vector<Candidate> firstPass_;  // the first coarse pass's candidates, computed once per photo
+  cv::Mat suppressedFull_;            // full resolution, CV_8U: the pixels of the objects found
+  std::vector<TopView> footprints_;   // per model (MeasureFootprints)
   // Results and counters.
   RecognitionResult result_;
   WorkCounters counters_;
