@@ -54,9 +54,10 @@ RecognitionResult Search::Run() {
   // `fresh`: the first coarse pass was swept knowing every object found so far. Later objects take their
   // candidates from the photo's first pass (CoarsePasses); only when that gives nothing new is it swept
   // again, with the objects found in the references — then the search ends when still nothing credible
-  // and new is left. Each search is bounded: at most 2 per object (plus rejected candidates' retries).
+  // is left. The searches are bounded: one per object that may be found and four more (rejected candidates
+  // and fresh passes).
   bool fresh = true;
-  for (int tries = 0; static_cast<int>(instances_.size()) < maxInstances && tries < 3 * maxInstances; ++tries) {
+  for (int tries = 0; static_cast<int>(instances_.size()) < maxInstances && tries < maxInstances + 4; ++tries) {
     // Every object's search starts from the levels the photo's plan chose (CoarsePasses may move them).
     localiseLevel_ = localise;
     coarsestLevel_ = coarsest;
