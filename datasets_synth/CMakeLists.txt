@@ -2,6 +2,7 @@
 etalon_add_module(NAME datasets_synth
   SOURCES
     src/capture_perturbation.cpp
+    src/case_lens.cpp
     src/case_render.cpp
     src/cycles_export.cpp
     src/cycles_export_mesh.cpp

@@ -17,6 +17,7 @@
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
+#include "case_lens.h"
 #include "case_render.h"
 #include "case_values.h"
 #include "distractors.h"
@@ -49,6 +50,7 @@ namespace etalon {
 
 using synth::CyclesCaseOptions;
 using synth::DistractorBankSeed;
+using synth::DrawCaseLens;
 using synth::DrawFraming;
 using synth::DrawSceneLayout;
 using synth::Framing;
@@ -59,6 +61,7 @@ using synth::RenderStrips;
 using synth::RenderWithCycles;
 using synth::RenderWithPovray;
 using synth::SceneLayout;
+using synth::ThroughLens;
 using synth::WrapDeg;
 
 struct SynthGenerator::Bank {
@@ -273,16 +276,6 @@ std::string ConditionsText(const SynthOptions& o, const SceneDescription& cond, 
   return SceneDescriptionToJson(cond, file);
 }
 
-// OpenCV's model, coefficients uniform in ranges a real industrial lens may show (docs/datasets.md).
-LensDistortion DrawLensDistortion(Rng& lens) {
-  LensDistortion d;
-  d.k1 = Quantize(lens.Uniform(-0.25, 0.15), 6);
-  d.k2 = Quantize(lens.Uniform(-0.05, 0.05), 6);
-  d.p1 = Quantize(lens.Uniform(-0.002, 0.002), 6);
-  d.p2 = Quantize(lens.Uniform(-0.002, 0.002), 6);
-  return d;
-}
-
 // A scene's belt: fBm noise between albedos g (1 ∓ c), whose mean is the plain belt's albedo g; the feature
 // size log-uniform in [5, 50] mm, the contrast c uniform in [0.1, 0.4] (less where g (1 + c) would exceed 1).
 nlohmann::json DrawBeltTexture(double groundAlbedo, Rng& belt) {
@@ -300,39 +293,6 @@ struct CasePhoto {
   double exposure = 0;
   SunSpec sun;
 };
-
-// Neither exporter has a lens model: a distorted camera is rendered by `render` as its pinhole — the same
-// focal length and principal point — over a frame holding the distorted frame's ideal extent, then each
-// pixel of the distorted frame takes the pinhole image at its undistorted position (bilinear; the
-// exporters' own supersampling has integrated the pixels, the resampling adds under half a pixel of blur).
-cv::Mat ThroughLens(const SceneDescription& d, const std::function<cv::Mat(SceneDescription)>& render) {
-  const Camera camera(d.camera);
-  const double f = camera.focal_px();
-  const LensDistortion& lens = *d.camera.distortion;
-  const int W = d.camera.width, H = d.camera.height;
-  const std::optional<IdealExtent> ext = IdealImageExtent(lens, W, H, f);
-  ETALON_CHECK(ext.has_value(), "ThroughLens: the lens has no inverse over the frame");
-  const double hx = std::max(-ext->lo.x, ext->hi.x) * f + 2, hy = std::max(-ext->lo.y, ext->hi.y) * f + 2;
-  // The same parity as the frame, so that both centres are the principal point.
-  const int Wp = W + 2 * static_cast<int>(std::ceil(std::max(0.0, hx - 0.5 * (W - 1))));
-  const int Hp = H + 2 * static_cast<int>(std::ceil(std::max(0.0, hy - 0.5 * (H - 1))));
-  SceneDescription pinhole = d;
-  pinhole.camera.distortion.reset();
-  pinhole.camera.width = Wp;
-  pinhole.camera.height = Hp;
-  pinhole.camera.hfov_deg = Degrees(2.0 * std::atan(0.5 * Wp / f));
-  const cv::Mat wide = render(pinhole);
-  cv::Mat mapx(H, W, CV_32F), mapy(H, W, CV_32F);
-  for (int v = 0; v < H; ++v)
-    for (int u = 0; u < W; ++u) {
-      const Vec2 ideal = lens.Undistort(Vec2((u - 0.5 * (W - 1)) / f, (v - 0.5 * (H - 1)) / f)).ideal;
-      mapx.at<float>(v, u) = static_cast<float>(ideal.x * f + 0.5 * (Wp - 1));
-      mapy.at<float>(v, u) = static_cast<float>(ideal.y * f + 0.5 * (Hp - 1));
-    }
-  cv::Mat out;
-  cv::remap(wide, out, mapx, mapy, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
-  return out;
-}
 
 // Renders the scene (the true capture with the objects placed) and simulates the camera: the photo chain of
 // photo_chain.h after a render with a border of the blur kernel's radius (the blur sees real scene there).
@@ -508,19 +468,8 @@ SynthCase SynthGenerator::Generate(int index) const {
   const SceneDescription capture = [&] {
     SceneDescription d = CaseCapture(o, draw, sun, fr, c.id);
     Rng lens = stream(kLens);
-    if (lens.Uniform() < o.distortionFraction) {
-      // A wide view gives a strong barrel no inverse at the frame's corners (its image turns back before
-      // them): such a draw is weakened (×0.7 at a time) until the frame, padded for the widest blur, is a
-      // lens's image.
-      LensDistortion l = DrawLensDistortion(lens);
-      const int W = d.camera.width + 2 * GaussianKernelRadius(o.psfSigmaMax);
-      const int H = d.camera.height + 2 * GaussianKernelRadius(o.psfSigmaMax);
-      const double f = Camera(d.camera).focal_px();
-      for (int i = 0; i < 12 && !DistortionProblem(l, W, H, f).empty(); ++i)
-        l = LensDistortion{Quantize(0.7 * l.k1, 6), Quantize(0.7 * l.k2, 6), Quantize(0.7 * l.p1, 6),
-                           Quantize(0.7 * l.p2, 6), 0.0};
-      if (DistortionProblem(l, W, H, f).empty()) d.camera.distortion = l;
-    }
+    if (lens.Uniform() < o.distortionFraction)
+      if (const auto l = DrawCaseLens(o, d.camera, lens)) d.camera.distortion = *l;
     return d;
   }();
   const Camera camera(capture.camera);

@@ -90,7 +90,7 @@ void Search::SuppressInstance(const Candidate& c) {
       etalon::Render(scene, RenderWindow{footprint.x, footprint.y, footprint.width, footprint.height, 1});
   const cv::Mat shadow = (r.shadow > 0) & (r.id == 1);
   const cv::Mat object = r.id == kCandidateId;
-  if (fixedFull_.empty()) {
+  if (fixedFull_.empty()) {  // (a new matrix: the stage's own masks stay as rendered)
     fixedFull_ = cv::Mat::zeros(photo_.size(), CV_8U);
     fixedShadowFull_ = cv::Mat::zeros(photo_.size(), CV_8U);
   }
@@ -131,11 +131,11 @@ void Search::VerifyInstances() {
   if (instances_.size() < 2) return;
   // Back to the stage's own fixed content: each instance's reference now carries the others itself.
   stage_.fixedObjects.resize(baseFixed_);
-  fixedFull_.release();
-  fixedShadowFull_.release();
+  fixedFull_ = baseFixedFull_;
+  fixedShadowFull_ = baseFixedShadowFull_;
   fixedShadow_.clear();
   photoSupport_.clear();
-  RenderFixedContent();
+  if (!fixedFull_.empty()) UpdateFixedLevels();
   const Clock::time_point t0 = Clock::now();
   while (!instances_.empty()) {
     std::vector<Found> checked = instances_;

@@ -232,6 +232,9 @@ void Search::RenderFixedContent() {
     fixedShadowFull_.release();
     return;
   }
+  // Kept apart: SuppressInstance adds to fixedFull_ in place; VerifyInstances goes back to these.
+  baseFixedFull_ = fixedFull_.clone();
+  baseFixedShadowFull_ = fixedShadowFull_.clone();
   UpdateFixedLevels();
 }
 

@@ -154,8 +154,9 @@ class Search {
   int coarsestLevel_ = 0;
   std::vector<cv::Mat> pyramid_;         // the photo's pyramid, levels 0 … localiseLevel_
   cv::Mat fixedFull_, fixedShadowFull_;  // full resolution, CV_8U: fixed content ∪ its ground shadow; the shadow
-  std::vector<cv::Mat> fixedShadow_;     // per level, CV_8U: the ground in the fixed content's shadow (empty: none)
-  std::vector<cv::Mat> photoSupport_;    // per level, CV_8U: the photo without the fixed content and its shadow
+  cv::Mat baseFixedFull_, baseFixedShadowFull_;  // the same for the stage's own fixed content alone
+  std::vector<cv::Mat> fixedShadow_;   // per level, CV_8U: the ground in the fixed content's shadow (empty: none)
+  std::vector<cv::Mat> photoSupport_;  // per level, CV_8U: the photo without the fixed content and its shadow
   // Several instances: the stage's own fixed content (the first baseFixed_ of stage_.fixedObjects; the
   // instances found follow it) and the instances found, best first.
   size_t baseFixed_ = 0;
